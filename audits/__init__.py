@@ -1,0 +1,1 @@
+"""Audit specifications shipped with certify; paper.toml is the embedded default."""

@@ -1,0 +1,55 @@
+"""Turn derived sympy expressions into plain Python functions: the single path
+by which the symbolic results of ``certify.derivations`` reach numerical code.
+
+The generated source uses only ``+ - * /``, integer literals and
+``Fraction(p, q)`` for rationals, so the same function evaluates
+
+* exactly when called with ``Fraction`` arguments (certificate checks),
+* in floating point with ``float`` / numpy arguments (solvers, plots),
+* inside numba-compiled loops (``numba.njit`` of the returned function), as
+  long as the expression has no non-integer rational constant.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Callable, Sequence
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+
+class _ExactPrinter(PythonCodePrinter):
+    """Prints rationals as ``Fraction(p, q)`` instead of the float ``p/q``."""
+
+    def _print_Rational(self, expr):  # noqa: N802 (sympy's naming)
+        return f"Fraction({expr.p}, {expr.q})"
+
+    def _print_Half(self, expr):  # noqa: N802
+        return self._print_Rational(expr)
+
+
+def to_function(expr: sp.Basic | Sequence[sp.Basic], args: Sequence[sp.Symbol], name: str = "f") -> Callable:
+    """Compile ``expr`` (a scalar or a flat tuple of scalars) into ``name(*args)``.
+
+    Raises if the expression needs anything beyond field arithmetic (so no
+    float constant or transcendental function can slip into an exact path).
+    """
+    exprs = tuple(expr) if isinstance(expr, (tuple, list)) else (expr,)
+    for e in exprs:
+        bad = [atom for atom in sp.sympify(e).atoms() if isinstance(atom, sp.Float)]
+        if bad:
+            raise ValueError(f"{name}: float constant {bad[0]} in a derived expression")
+        if sp.sympify(e).atoms(sp.Function):
+            raise ValueError(f"{name}: function call in a derived expression; only field arithmetic is allowed")
+    printer = _ExactPrinter({"fully_qualified_modules": False})
+    params = [f"_a{i}" for i in range(len(args))]
+    mapping = dict(zip(args, sp.symbols(params)))
+    body = [printer.doprint(sp.sympify(e).xreplace(mapping)) for e in exprs]
+    ret = body[0] if not isinstance(expr, (tuple, list)) else "(" + ", ".join(body) + (",)" if len(body) == 1 else ")")
+    source = f"def {name}({', '.join(params)}):\n    return {ret}\n"
+    namespace: dict = {"Fraction": Fraction}
+    exec(compile(source, f"<certify.codegen:{name}>", "exec"), namespace)  # noqa: S102 - source is generated here
+    fn = namespace[name]
+    fn.__doc__ = f"Generated from {sp.sstr(expr)} with arguments {', '.join(map(str, args))}."
+    fn.source = source
+    return fn

@@ -1,0 +1,1 @@
+"""certify subcommands, one per module (see certify.cli)."""

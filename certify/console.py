@@ -1,0 +1,51 @@
+"""Progress and logging on stderr, so stdout stays clean for tables and JSON.
+
+On a terminal :func:`progress` draws one updating bar; otherwise (CI, pipes,
+files) it prints a plain line about every tenth of the work.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from typing import Iterable, Iterator, TypeVar
+
+T = TypeVar("T")
+
+
+def log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def progress(items: Iterable[T], total: int | None = None, desc: str = "", enabled: bool = True) -> Iterator[T]:
+    """Yield ``items`` while reporting progress on stderr."""
+    if total is None:
+        try:
+            total = len(items)  # type: ignore[arg-type]
+        except TypeError:
+            total = None
+    if not enabled:
+        yield from items
+        return
+    tty = sys.stderr.isatty()
+    start = time.monotonic()
+    step = max(1, (total or 10) // 10)
+    done = 0
+    for item in items:
+        yield item
+        done += 1
+        elapsed = time.monotonic() - start
+        if tty:
+            if total:
+                filled = int(30 * done / total)
+                bar = "#" * filled + "-" * (30 - filled)
+                eta = elapsed / done * (total - done)
+                sys.stderr.write(f"\r{desc} [{bar}] {done}/{total} {elapsed:5.1f}s eta {eta:5.1f}s")
+            else:
+                sys.stderr.write(f"\r{desc} {done} {elapsed:5.1f}s")
+            sys.stderr.flush()
+        elif done % step == 0 or done == total:
+            of = f"/{total}" if total else ""
+            log(f"{desc}: {done}{of} ({elapsed:.1f}s)")
+    if tty:
+        sys.stderr.write("\n")
+        sys.stderr.flush()

@@ -1,0 +1,97 @@
+"""The sampled closed loop of the structured student: A_d(rho) of (Ad).
+
+A :class:`SampledSystem` holds the exact gains k1, k2 and sample period Tc and
+evaluates A_d(rho) = I + Tc F(rho) (eq. Ad) from the sympy derivation in
+``certify.derivations.recursion``: the matrix is never typed in here.  Exact
+evaluation (``Fraction`` in, ``Fraction`` out) feeds the certificate checks;
+float evaluation feeds solvers and plots.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from typing import Any, Callable
+
+import numpy as np
+
+from certify.numbers import format_exact, parse_exact, positive
+
+ExactMatrix = tuple[tuple[Fraction, ...], ...]
+
+
+@lru_cache(maxsize=None)
+def _matrix_functions() -> tuple[Callable, Callable]:
+    """Compile A_d(rho) and F(rho) once from the derivation (args: k1, k2, Tc, rho)."""
+    from certify.codegen import to_function
+    from certify.derivations.recursion import augmented_matrix, generator_matrix
+    from certify.derivations.symbols import Tc, k1, k2, rho
+
+    args = (k1, k2, Tc, rho)
+    A = augmented_matrix().result
+    F = generator_matrix()
+    return (to_function(tuple(A), args, "A_d_entries"), to_function(tuple(F), args, "F_entries"))
+
+
+def _reshape3(entries: tuple) -> tuple:
+    return tuple(tuple(entries[3 * i : 3 * i + 3]) for i in range(3))
+
+
+def _exact3(entries: tuple) -> ExactMatrix:
+    # sympy prints integer entries as int literals; make every entry a Fraction.
+    return _reshape3(tuple(Fraction(x) for x in entries))
+
+
+@dataclass(frozen=True)
+class SampledSystem:
+    """Gains k1, k2 > 0 and sample period Tc > 0, held exactly.
+
+    Construct from decimal strings to keep them exact:
+    ``SampledSystem("10", "100", "1e-4")``.  Floats are read through their
+    shortest repr (0.1 -> 1/10).
+    """
+
+    k1: Fraction
+    k2: Fraction
+    Tc: Fraction
+
+    def __init__(self, k1: Any, k2: Any, Tc: Any):
+        object.__setattr__(self, "k1", positive(k1, "k1"))
+        object.__setattr__(self, "k2", positive(k2, "k2"))
+        object.__setattr__(self, "Tc", positive(Tc, "Tc"))
+
+    @classmethod
+    def paper(cls) -> "SampledSystem":
+        """k1 = 10, k2 = 100, Tc = 1e-4 s (Section 6)."""
+        return cls("10", "100", "1e-4")
+
+    # exact -------------------------------------------------------------
+    def A_exact(self, rho: Any) -> ExactMatrix:
+        """A_d(rho) of (Ad) with exact rational entries."""
+        r = positive(rho, "rho")
+        return _exact3(_matrix_functions()[0](self.k1, self.k2, self.Tc, r))
+
+    def F_exact(self, rho: Any) -> ExactMatrix:
+        """F(rho) = (A_d(rho) - I)/Tc with exact rational entries."""
+        r = positive(rho, "rho")
+        return _exact3(_matrix_functions()[1](self.k1, self.k2, self.Tc, r))
+
+    # float -------------------------------------------------------------
+    def A(self, rho: float) -> np.ndarray:
+        """A_d(rho) in floating point (for solvers and plots, never for verdicts)."""
+        r = float(rho)
+        return np.array(_matrix_functions()[0](float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
+
+    def F(self, rho: float) -> np.ndarray:
+        r = float(rho)
+        return np.array(_matrix_functions()[1](float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
+
+    def as_dict(self) -> dict[str, str]:
+        """Exact strings, as the certificate schema stores them."""
+        return {"k1": format_exact(self.k1), "k2": format_exact(self.k2), "Tc": format_exact(self.Tc)}
+
+    def __repr__(self) -> str:
+        return f"SampledSystem(k1={format_exact(self.k1)}, k2={format_exact(self.k2)}, Tc={format_exact(self.Tc)})"
+
+
+__all__ = ["SampledSystem", "ExactMatrix", "parse_exact"]

@@ -1,0 +1,20 @@
+"""Every named numerical tolerance of certify, each with the reason for its value.
+
+None of these can turn a failed exact check into "certified": they steer solvers
+and classify floating-point evidence, never the verdict.
+"""
+from __future__ import annotations
+
+#: Clarabel's primal/dual feasibility and gap tolerances.  1e-10 is as tight as
+#: Clarabel reliably converges on these 3x3 problems; the exact check decides anyway.
+SOLVER_EPS = 1e-10
+
+#: Relative margin demanded of a candidate P before it is rounded and sent to the
+#: exact check: the LMI is solved for P - A^T P A >= margin * Tc * I with trace P = 1.
+#: Rounding P to ROUND_DIGITS significant digits perturbs each endpoint LMI by
+#: about |A|^2 * 10**-ROUND_DIGITS, far below a margin of this relative size.
+ROUND_DIGITS = 14
+
+#: A frozen spectral radius within this distance of 1 is reported as "marginal"
+#: by float code; the closed-form Jury conditions decide the frozen interval exactly.
+SPECTRAL_MARGIN = 1e-12

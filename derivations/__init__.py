@@ -1,0 +1,48 @@
+"""Symbolic derivations (sympy) of every identity of the paper.
+
+Installed as ``certify.derivations``.  Each module derives its identities from
+stated assumptions and registers them under the paper's equation label with
+``@register``; ``all_derivations()`` returns them in the paper's order (each
+module's ``ORDER``, then registration order).
+"""
+from __future__ import annotations
+
+import importlib
+import pkgutil
+
+from ._core import Derivation, Step, registry
+
+_loaded = False
+
+
+def _load() -> None:
+    global _loaded
+    if _loaded:
+        return
+    for m in pkgutil.iter_modules(__path__):
+        if not m.name.startswith("_") and m.name != "symbols":
+            importlib.import_module(f".{m.name}", __name__)
+    _loaded = True
+
+
+def all_derivations() -> list[Derivation]:
+    _load()
+    import sys
+
+    def order(label: str) -> float:
+        module = sys.modules[registry()[label].__wrapped__.__module__]
+        return getattr(module, "ORDER", 50)
+
+    labels = sorted(registry(), key=order)  # sorted() is stable: registration order within a module
+    return [registry()[label]() for label in labels]
+
+
+def get(label: str) -> Derivation:
+    _load()
+    try:
+        return registry()[label]()
+    except KeyError:
+        raise KeyError(f"no derivation labelled {label!r}; known: {', '.join(registry())}") from None
+
+
+__all__ = ["Derivation", "Step", "all_derivations", "get"]

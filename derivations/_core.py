@@ -1,0 +1,72 @@
+"""The shape every derivation shares: assumptions, steps, a derived result, and
+the paper's printed form it is compared with.
+
+The derived ``result`` is computed from the assumptions by sympy; ``paper`` is
+the form printed in the paper, typed once, here, as the comparison target.  A
+derivation *holds* when ``simplify(result - paper) == 0`` (entrywise for
+matrices).  Code elsewhere uses ``result``, never ``paper``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Callable
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class Step:
+    """One line of a derivation: what was done, and the expression it gave."""
+
+    text: str
+    expr: sp.Basic
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """A derived identity of the paper, named by its equation ``\\label``."""
+
+    label: str
+    title: str
+    assumptions: tuple[str, ...]
+    steps: tuple[Step, ...]
+    lhs: sp.Basic
+    result: sp.Basic
+    paper: sp.Basic
+    notes: tuple[str, ...] = field(default=())
+
+    def difference(self) -> sp.Basic:
+        """``simplify(result - paper)``: zero (or a zero matrix) when the identity holds."""
+        diff = sp.Matrix(self.result) - sp.Matrix(self.paper) if _is_matrix(self.result) else self.result - self.paper
+        return sp.simplify(diff)
+
+    def holds(self) -> bool:
+        diff = self.difference()
+        if _is_matrix(diff):
+            return all(sp.simplify(entry) == 0 for entry in diff)
+        return diff == 0
+
+
+def _is_matrix(x: object) -> bool:
+    return isinstance(x, sp.MatrixBase)
+
+
+_REGISTRY: dict[str, Callable[[], Derivation]] = {}
+
+
+def register(label: str) -> Callable[[Callable[[], Derivation]], Callable[[], Derivation]]:
+    """Register a zero-argument builder under the paper's equation label; built once, on demand."""
+
+    def wrap(builder: Callable[[], Derivation]) -> Callable[[], Derivation]:
+        if label in _REGISTRY:
+            raise RuntimeError(f"derivation {label!r} registered twice")
+        cached = lru_cache(maxsize=None)(builder)
+        _REGISTRY[label] = cached
+        return cached
+
+    return wrap
+
+
+def registry() -> dict[str, Callable[[], Derivation]]:
+    return _REGISTRY

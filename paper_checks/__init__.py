@@ -1,0 +1,1 @@
+"""Claims of the paper, reproduced or explained (see certify paper-check)."""

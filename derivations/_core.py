@@ -5,6 +5,12 @@ The derived ``result`` is computed from the assumptions by sympy; ``paper`` is
 the form printed in the paper, typed once, here, as the comparison target.  A
 derivation *holds* when ``simplify(result - paper) == 0`` (entrywise for
 matrices).  Code elsewhere uses ``result``, never ``paper``.
+
+For the paper's inequalities ``relation`` is ``"<="``: ``result`` is the upper
+bound on ``lhs`` that the derivation builds from its assumptions (each bounding
+step recorded as a ``Step``), and *holds* still means that the derived bound
+equals the printed one.  That the bound is valid on data is property-tested
+(tests/test_identities.py), not claimed by ``holds()``.
 """
 from __future__ import annotations
 
@@ -35,6 +41,11 @@ class Derivation:
     result: sp.Basic
     paper: sp.Basic
     notes: tuple[str, ...] = field(default=())
+    relation: str = "="
+
+    def __post_init__(self):
+        if self.relation not in ("=", "<="):
+            raise ValueError(f"relation must be '=' or '<=', got {self.relation!r}")
 
     def difference(self) -> sp.Basic:
         """``simplify(result - paper)``: zero (or a zero matrix) when the identity holds."""

@@ -28,6 +28,11 @@ class Step:
     text: str
     expr: sp.Basic
 
+    def collapsed(self) -> bool:
+        """True when ``expr`` evaluated to a bare True/False: ``sp.Eq(symbol, matrix)`` does
+        that silently; build such steps with ``sp.Eq(..., evaluate=False)``."""
+        return isinstance(self.expr, sp.logic.boolalg.BooleanAtom)
+
 
 @dataclass(frozen=True)
 class Derivation:

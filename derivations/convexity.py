@@ -61,8 +61,8 @@ def matrix_convexity() -> Derivation:
         assumptions=("(Ad) with rho_i = rho_1, rho_2", "P = P^T (generic symbolic 3x3)", "A_lambda = lambda A_1 + (1 - lambda) A_2"),
         steps=(
             Step("A_d is affine: A_lambda - A_d(lambda rho_1 + (1-lambda) rho_2)", affine_gap),
-            Step("dA_d/drho (constant)", sp.Eq(sp.Symbol("A'"), Ap)),
-            Step("A_1 - A_2 = (rho_1 - rho_2) A'", sp.Eq(sp.Symbol("A_1 - A_2"), D)),
+            Step("dA_d/drho (constant)", sp.Eq(sp.Symbol("A'"), Ap, evaluate=False)),
+            Step("A_1 - A_2 = (rho_1 - rho_2) A'", sp.Eq(sp.Symbol("A_1 - A_2"), D, evaluate=False)),
             Step("expand lambda A_1^T P A_1 + (1-lambda) A_2^T P A_2 - A_lambda^T P A_lambda and factor", result),
             Step("hence the gap is lambda (1-lambda) (rho_1 - rho_2)^2 A'^T P A' >= 0", lam * (1 - lam) * (rho1 - rho2) ** 2 * sp.Symbol("A'^T P A'")),
         ),

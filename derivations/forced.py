@@ -36,7 +36,7 @@ def forced_recursion() -> Derivation:
         assumptions=("(Ad)", "delta x_{1,k} = w_{k-1} + nu_k", "u_k = unsaturated (studentlaw) + eps_{u,k}"),
         steps=(
             Step("xi_{k+1} - A_d(rho) xi_k", forcing),
-            Step("forcing direction", sp.Eq(sp.Symbol("B"), B)),
+            Step("forcing direction", sp.Eq(sp.Symbol("B"), B, evaluate=False)),
             Step("forcing magnitude (g)", sp.Eq(sp.Symbol("g_k"), g)),
         ),
         lhs=sp.Symbol("B g_k"),

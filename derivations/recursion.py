@@ -19,6 +19,7 @@ from .symbols import (
 from .timing import backward_difference, x1_update, x2_update
 
 XI = (e_k, w_k, w_km1)
+_A_d_of_rho = sp.Function("A_d")(rho)  # display name of the derived matrix
 
 
 def _x2_of_w(w):
@@ -125,11 +126,11 @@ def augmented_matrix() -> Derivation:
         title="Augmented sampled recursion A_d(rho)",
         assumptions=("(erec)", "(au)", "(wrec)", "xi_k = [e_k, w_k, w_{k-1}]"),
         steps=(
-            Step("stack e_{k+1}, w_{k+1}, w_k", sp.Eq(sp.Symbol("xi_{k+1}"), next_state)),
+            Step("stack e_{k+1}, w_{k+1}, w_k", sp.Eq(sp.Symbol("xi_{k+1}"), next_state, evaluate=False)),
             Step("affine part (must vanish: d and r cancel)", offset),
-            Step("Jacobian in xi_k", sp.Eq(sp.Symbol("A_d(rho)"), result)),
+            Step("Jacobian in xi_k", sp.Eq(_A_d_of_rho, result, evaluate=False)),
         ),
-        lhs=sp.Symbol("A_d(rho)"),
+        lhs=_A_d_of_rho,
         result=result,
         paper=sp.Matrix(
             [

@@ -1,0 +1,102 @@
+"""The declared operating domain Omega of the student (Section 2.2, 5.1).
+
+The paper asks for "expert rollouts over a declared regime set Omega"; its
+reporting checklist asks for "regime ranges and switching/rate limits".  A
+:class:`Domain` is that declaration, in one frozen, validated object that the
+data generator, the coverage measurement and the model sidecar all share.
+
+Defaults and why:
+
+* ``a`` in [0.1, 0.9]: the student comparison of Section 7 is restricted to the
+  training-covered gain domain (the paper's original-timing dataset reached
+  a in [0.1, 0.864]; the grid reaches 0.9).  No neural extrapolation to a > 1
+  is claimed.
+* ``d`` in [0, 8]: the 25-case grid and the hard transition reach d = 8.
+* ``d`` redrawn every ``d_period`` = 1 s and ``a`` every ``a_period`` s, as in
+  the 60-s trials (1 s / 10 s); training trajectories are shorter, so ``a``
+  switches every 3 s there to see more gains per simulated second.
+* changes pass through the simulator's rate limiters (the paper does not print
+  the original limits; ``docs/simulation.md`` states the chosen ones).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+
+from certify.errors import ConfigError
+from certify.numbers import finite_float
+
+#: The sparse causal delays of (features), in samples.
+DELAYS: tuple[int, ...] = (0, 1, 5, 10, 50, 100, 200, 500, 1000)
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Omega: ranges of a and d, switching periods, trajectory length, plant gains."""
+
+    a_range: tuple[float, float] = (0.1, 0.9)
+    d_range: tuple[float, float] = (0.0, 8.0)
+    a_period: float = 3.0  #: seconds between redraws of a
+    d_period: float = 1.0  #: seconds between redraws of d
+    duration: float = 6.0  #: seconds per training trajectory
+    k1: float = 10.0
+    k2: float = 100.0
+    Tc: float = 1e-4
+    u_max: float = 12000.0
+    reference: float = 1.0  #: r = x1ref, constant as in Section 7
+    delays: tuple[int, ...] = field(default=DELAYS)
+
+    def __post_init__(self) -> None:
+        for name in ("a_period", "d_period", "duration", "k1", "k2", "Tc", "u_max"):
+            value = finite_float(getattr(self, name), name)
+            if value <= 0:
+                raise ConfigError(f"domain {name} must be > 0, got {value!r}")
+        for name in ("a_range", "d_range"):
+            lo, hi = (finite_float(v, f"{name}[{i}]") for i, v in enumerate(getattr(self, name)))
+            if hi < lo:
+                raise ConfigError(f"domain {name} must satisfy low <= high, got [{lo}, {hi}]")
+        if self.a_range[0] <= 0:
+            raise ConfigError(f"domain a_range must be > 0 (a is an input gain), got {self.a_range[0]!r}")
+        if not self.delays or sorted(set(self.delays)) != list(self.delays) or self.delays[0] < 0:
+            raise ConfigError(f"domain delays must be distinct, increasing and >= 0, got {self.delays!r}")
+        if self.history_samples >= self.steps:
+            raise ConfigError(
+                f"domain duration {self.duration} s holds {self.steps} samples, fewer than the "
+                f"{self.history_samples + 1} a full history needs"
+            )
+
+    @property
+    def steps(self) -> int:
+        """Samples per trajectory."""
+        return int(round(self.duration / self.Tc))
+
+    @property
+    def history_samples(self) -> int:
+        """The longest delay: a history is valid from sample ``history_samples + 1`` on
+        (the backward difference at the oldest tap needs one sample more)."""
+        return max(self.delays)
+
+    @property
+    def n_features(self) -> int:
+        return 3 * len(self.delays)
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["a_range"], d["d_range"], d["delays"] = list(self.a_range), list(self.d_range), list(self.delays)
+        return d
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Domain":
+        try:
+            kwargs = dict(data)
+            for key in ("a_range", "d_range", "delays"):
+                if key in kwargs:
+                    kwargs[key] = tuple(kwargs[key])
+            return cls(**kwargs)
+        except TypeError as exc:
+            raise ConfigError(f"domain: {exc}") from None
+
+    def digest(self) -> str:
+        """A short stable hash of the declaration (goes into the model sidecar)."""
+        return hashlib.sha256(json.dumps(self.as_dict(), sort_keys=True).encode()).hexdigest()[:16]

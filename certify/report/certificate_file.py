@@ -1,0 +1,79 @@
+"""``certificate.json`` of an audit report: the ``certify.certificate/1`` schema
+that ``certify verify`` reads, plus provenance a reviewer can cite.
+
+The file is :meth:`certify.certificate.Certificate.to_json` (schema, system,
+rho, P, meta) with extra top-level fields the verifier ignores:
+
+* ``sha256``: SHA-256 of the certificate's canonical JSON (sorted keys, no
+  whitespace) over its mathematical content (schema, system, rho, P), exactly
+  :meth:`Certificate.sha256`, so anyone can recompute it from the file;
+* ``audit``: verdict, exact-verification outcome and rigorous margins;
+* ``provenance``: solver, solver status, named tolerances and library versions.
+"""
+from __future__ import annotations
+
+import importlib.metadata
+import platform
+from fractions import Fraction
+from typing import Any
+
+SHA256_COVERS = "canonical JSON (sorted keys, no whitespace) of {schema, system, rho, P}"
+_LIBRARIES = ("certify", "numpy", "scipy", "sympy", "cvxpy", "clarabel", "matplotlib")
+
+
+def library_versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for name in _LIBRARIES:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def tolerances() -> dict[str, Any]:
+    """Every named tolerance of :mod:`certify.tolerances` (upper-case module constants)."""
+    import certify.tolerances as tol
+
+    return {k: v for k, v in vars(tol).items() if k.isupper() and isinstance(v, (int, float, str))}
+
+
+def _exact_text(x: Any) -> Any:
+    if isinstance(x, Fraction):
+        from certify.numbers import format_exact
+
+        return format_exact(x)
+    if isinstance(x, (list, tuple)):
+        return [_exact_text(v) for v in x]
+    return x
+
+
+def certificate_document(result) -> dict[str, Any] | None:
+    """The content of ``certificate.json`` for an :class:`certify.audit.AuditResult` (None: no certificate)."""
+    cert = result.certificate
+    if cert is None:
+        return None
+    doc = cert.to_json()
+    lmi = getattr(result.raw.get("certify_result"), "lmi", None)
+    ver = result.verification
+    doc["sha256"] = cert.sha256()
+    doc["sha256_covers"] = SHA256_COVERS
+    doc["audit"] = {
+        "verdict": result.verdict.name.value,
+        "exactly_verified": getattr(ver, "valid", None) is True,
+        "reasons": list(getattr(ver, "reasons", ()) or ()),
+        "lambda_min_P_lower": _exact_text(getattr(ver, "lambda_min_P_lower", None)),
+        "endpoint_margin_lower": _exact_text(list(getattr(ver, "endpoint_margin_lower", ()) or ())),
+        "config": result.config.describe(),
+    }
+    doc["provenance"] = {
+        "solver": getattr(lmi, "solver", None),
+        "solver_status": getattr(lmi, "status", None),
+        "solver_margin": None if lmi is None else float(getattr(lmi, "margin", float("nan"))),
+        "tolerances": tolerances(),
+        "libraries": library_versions(),
+    }
+    return doc
+
+
+__all__ = ["certificate_document", "library_versions", "tolerances", "SHA256_COVERS"]

@@ -1,0 +1,186 @@
+"""The audit report as a small document model, rendered by ``markdown.py`` and ``html.py``.
+
+One builder (:func:`build_document`) decides what the report says; the two
+renderers only decide how it looks, so the Markdown and HTML reports can never
+disagree.  Blocks: :class:`Paragraph`, :class:`BulletList`, :class:`Table`,
+:class:`Code`, :class:`Figure`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from certify.config import decimal_text
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    text: str
+
+
+@dataclass(frozen=True)
+class BulletList:
+    items: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Table:
+    header: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+
+
+@dataclass(frozen=True)
+class Code:
+    text: str
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A PNG of the report folder (``path`` relative to it) or, when absent, why not."""
+
+    path: str | None
+    caption: str
+    missing_reason: str = ""
+
+
+@dataclass(frozen=True)
+class Section:
+    title: str
+    blocks: tuple[Any, ...] = field(default_factory=tuple)
+
+
+@dataclass(frozen=True)
+class Document:
+    title: str
+    sections: tuple[Section, ...]
+
+
+#: Theorem 1's assumptions (Section 6, "Step 4"): what the certificate is conditional on.
+ASSUMPTIONS = (
+    "the actuator is unsaturated on the analysed interval (saturation breaks the homogeneous recursion (augrec));",
+    "the plant gain a and the disturbance d are constant on the analysed interval (between switches);",
+    "rho_k = a * alpha_hat_k stays in [rho_L, rho_U] at every sample k (an assumption on the learned estimator, not enforced);",
+    "the sampled timing of (x1d)-(x2d), with delta x1_k belonging to the interval ending at k, is the one implemented.",
+)
+
+#: What the audit does not prove, in the paper's words where it has them.
+NOT_PROVED = (
+    "That rho_k stays in the interval: empirical coverage supports relevance but does not replace the assumption (Section 6, 'Numerical certificate').",
+    "Stability across regime changes: if a or d jumps, w = a x2 + d jumps (jump); arbitrary, infinitely fast changes are not covered.",
+    "Stability under actuator saturation: outside the theorem, reported empirically only.",
+    "A tight error prediction: the ISS bound (iss) is a sufficient worst-case bound, not an RMSE prediction.",
+    "That the network approximates 1/a globally: the certificate tests the implemented unsaturated recursion only (appendix, 'Numerical certificate audit').",
+    "That no certificate exists beyond the maximal interval found: the search is for one common quadratic P, which is sufficient and conservative.",
+    "Absence of a destabilising switching sequence: the refutation search is bounded; finding none proves nothing.",
+    "The observer map: it is the sampled nominal DOB for constant (a, d) and says nothing about the student.",
+)
+
+
+def _num(x: Any, digits: int = 6) -> str:
+    if x is None:
+        return "n/a"
+    if isinstance(x, Fraction):
+        return f"{float(x):.{digits}g}"
+    try:
+        return f"{float(x):.{digits}g}"
+    except (TypeError, ValueError):
+        return str(x)
+
+
+def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert_doc: dict | None) -> Document:
+    """The report of one audit.
+
+    ``figures`` maps a figure file name to (path or None, caption, reason when missing).
+    """
+    cfg = result.config
+    s = cfg.system
+    lo, hi = cfg.rho
+    sections = []
+
+    verdict = result.verdict
+    sections.append(Section("Verdict", (
+        Paragraph(f"**{verdict.name.value.upper()}** (exit code {int(verdict.exit_code)}): {verdict.reason}."),
+        Paragraph(f"Configuration: {cfg.describe()}."),
+        Paragraph(
+            "A verdict of certified comes only from an exact rational re-verification of a rationalised "
+            "Lyapunov matrix P (no solver status, float eigenvalue or tolerance can produce it)."
+        ),
+        Paragraph(f"Audit time: {result.seconds:.2f} s."),
+    )))
+
+    rows = tuple(
+        (i.id, i.title, i.status.value, "yes" if i.required else "", i.figure or "", i.detail)
+        for i in result.items if not i.id.startswith("report.")
+    )
+    sections.append(Section("Checklist", (
+        Table(("id", "what it checks", "status", "required", "figure", "detail"), rows),
+    )))
+
+    # certified / unknown / refuted ranges
+    ranges = []
+    try:
+        mx = result.item("max-interval").data.get("rho_U_max")
+    except KeyError:
+        mx = None
+    frozen = result.item("frozen").data.get("frozen") if any(i.id == "frozen" for i in result.items) else None
+    if result.verdict.name.value == "certified":
+        ranges.append(f"configured interval [{decimal_text(lo)}, {decimal_text(hi)}]: certified (exact).")
+    if mx is not None:
+        ranges.append(f"certified for rho_L = {decimal_text(lo)}: up to rho_U* = {_num(mx, 8)} (exactly verified common quadratic P).")
+    if frozen is not None:
+        f_lo, f_hi = frozen
+        ranges.append(
+            f"refuted (frozen rho unstable): rho <= {_num(f_lo)}" + (f" and rho >= {_num(f_hi)}" if f_hi is not None else "")
+            + "; any interval reaching there has no certificate of any kind."
+        )
+        if mx is not None and f_hi is not None:
+            ranges.append(f"unknown: ({_num(mx, 8)}, {_num(f_hi)}): frozen-stable but beyond the common quadratic certificate.")
+    if ranges:
+        sections.append(Section("Certified, unknown and refuted ranges of rho", (BulletList(tuple(ranges)),)))
+
+    cert_blocks: list[Any] = []
+    if cert_doc is not None:
+        cert_blocks.append(Paragraph(f"SHA-256 ({cert_doc['sha256_covers']}): `{cert_doc['sha256']}`"))
+        cert_blocks.append(Paragraph("P (exact rationals, as in `certificate.json`; check it with `certify verify certificate.json`):"))
+        cert_blocks.append(Code("\n".join("  ".join(row) for row in cert_doc["P"])))
+        audit = cert_doc.get("audit", {})
+        if audit.get("lambda_min_P_lower") is not None:
+            ends = audit.get("endpoint_margin_lower") or []
+            cert_blocks.append(BulletList((
+                f"lambda_min(P) >= {_num(Fraction(audit['lambda_min_P_lower']))} (rigorous lower bound)",
+                *(f"lambda_min(P - A_d^T P A_d) at rho = {decimal_text(r)} >= {_num(Fraction(m))}" for r, m in zip((lo, hi), ends)),
+            )))
+        prov = cert_doc.get("provenance", {})
+        cert_blocks.append(Paragraph(
+            f"Solver: {prov.get('solver')} (status {prov.get('solver_status')}); libraries: "
+            + ", ".join(f"{k} {v}" for k, v in prov.get("libraries", {}).items()) + "."
+        ))
+    else:
+        cert_blocks.append(Paragraph("No certificate was produced for the configured interval."))
+    sections.append(Section("Certificate", tuple(cert_blocks)))
+
+    fig_blocks = tuple(
+        Figure(path, caption, reason) for name, (path, caption, reason) in figures.items()
+    )
+    if fig_blocks:
+        sections.append(Section("Figures", fig_blocks))
+
+    sections.append(Section("Assumptions of Theorem 1", (
+        Paragraph("The certificate proves uniform exponential stability of xi_{k+1} = A_d(rho_k) xi_k (augrec) "
+                  "for every sequence rho_k in the interval, under these assumptions:"),
+        BulletList(ASSUMPTIONS),
+    )))
+    sections.append(Section("What is not proved", (BulletList(NOT_PROVED),)))
+
+    rep_rows = tuple(
+        (i.id.removeprefix("report."), i.title.removeprefix("reporting: "), "answered" if i.status.value == "pass" else "MISSING", i.detail)
+        for i in result.items if i.id.startswith("report.")
+    )
+    sections.append(Section("Reporting checklist (paper appendix, 'Recommended reporting checklist')", (
+        Table(("item", "what", "status", "answer"), rep_rows),
+    )))
+    return Document(title=f"certify audit: {cfg.title}", sections=tuple(sections))
+
+
+__all__ = ["Document", "Section", "Paragraph", "BulletList", "Table", "Code", "Figure", "build_document", "ASSUMPTIONS", "NOT_PROVED"]

@@ -18,3 +18,18 @@ ROUND_DIGITS = 14
 #: A frozen spectral radius within this distance of 1 is reported as "marginal"
 #: by float code; the closed-form Jury conditions decide the frozen interval exactly.
 SPECTRAL_MARGIN = 1e-12
+
+#: Clarabel tolerances used by ``certify.lmi`` (feasibility, absolute and relative gap).
+#: The Tc-scaled endpoint LMIs are O(1)-conditioned in the margin; at 1e-10 Clarabel
+#: reports "optimal_inaccurate" on many of them (Tc = 1e-6, rho_U near the frontier),
+#: at 1e-9 it converges cleanly; the exact check decides either way.
+LMI_SOLVER_EPS = 1e-9
+
+#: Relative width of the bracket [certified, failed] at which interval bisections stop.
+#: 1e-4 gives rho_U* to about four significant digits in ~15 LMI solves; a tighter
+#: bracket would only resolve the solver's own accuracy, not the certificate class.
+BISECTION_REL_WIDTH = 1e-4
+
+#: Significant digits of a bisection point rho written into a certificate: short,
+#: readable exact decimals ("73.4512") while below the bracket resolution above.
+RHO_DIGITS = 6

@@ -1,0 +1,308 @@
+"""Necessary conditions for Theorem 1: frozen-rho Schur interval and switching refutation.
+
+* **Frozen interval.**  A common Lyapunov matrix at both endpoints forces
+  A_d(rho_i) to be Schur at each endpoint, and by the Lemma at every rho in
+  between.  The set of rho > 0 where A_d(rho) is Schur follows in closed form
+  from the five Jury inequalities of its characteristic polynomial, derived in
+  ``certify.derivations.jury`` (labels ``charpoly``, ``jury``).  For given
+  k1, k2, Tc each inequality is a polynomial in rho with rational
+  coefficients; its real roots are exact algebraic numbers (sympy), and the
+  stable set is the union of the pieces between roots where all five hold.
+* **Switching refutation.**  If some finite product Pi = A_d(rho_{i_m}) ...
+  A_d(rho_{i_1}) of endpoint matrices has spectral radius > 1, the periodic
+  switching sequence diverges, so no certificate of *any* kind exists for
+  arbitrary switching on [rho_L, rho_U].  The witness is confirmed exactly:
+  for a rational r > 1 the cubic p(r z) (p the characteristic polynomial of
+  the exact rational Pi) fails Jury's test, so p has a root of modulus >= r > 1.
+
+Float spectral radii here are search heuristics; the exact tests decide.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from typing import Any, Callable
+
+import numpy as np
+
+from certify.numbers import format_exact, interval, positive
+from certify.system import ExactMatrix, SampledSystem
+
+
+@lru_cache(maxsize=None)
+def _compiled() -> tuple[Callable, Callable]:
+    """(frozen conditions in k1, k2, Tc, rho), (generic cubic conditions in c2, c1, c0), compiled from sympy."""
+    from certify.codegen import to_function
+    from certify.derivations.jury import c0, c1, c2, cubic_jury_conditions, frozen_conditions_in_rho
+    from certify.derivations.symbols import Tc, k1, k2, rho
+
+    frozen = to_function(frozen_conditions_in_rho(), (k1, k2, Tc, rho), "frozen_jury")
+    generic = to_function(cubic_jury_conditions(), (c2, c1, c0), "cubic_jury")
+    return frozen, generic
+
+
+def frozen_schur_exact(system: SampledSystem, rho: Any) -> bool:
+    """Exactly: is A_d(rho) Schur stable (all eigenvalues in the open unit disc)?"""
+    r = positive(rho, "rho")
+    return all(v > 0 for v in _compiled()[0](system.k1, system.k2, system.Tc, r))
+
+
+def spectral_radius(system: SampledSystem, rho: float) -> float:
+    """max |eig A_d(rho)| in floating point (a diagnostic, not a proof)."""
+    return float(max(abs(np.linalg.eigvals(system.A(rho)))))
+
+
+def cubic_is_schur_exact(coefficients: tuple[Fraction, Fraction, Fraction]) -> bool:
+    """Jury's test on z^3 + c2 z^2 + c1 z + c0 with exact rational coefficients."""
+    return all(v > 0 for v in _compiled()[1](*coefficients))
+
+
+def charpoly_coefficients(M: ExactMatrix) -> tuple[Fraction, Fraction, Fraction]:
+    """(c2, c1, c0) of det(z I - M) for a 3x3 M: c2 = -tr M, c1 = sum of principal 2x2 minors, c0 = -det M."""
+    tr = M[0][0] + M[1][1] + M[2][2]
+    minors = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) + (M[0][0] * M[2][2] - M[0][2] * M[2][0]) + (M[1][1] * M[2][2] - M[1][2] * M[2][1])
+    det = (
+        M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1])
+        - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+        + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])
+    )
+    return (-tr, minors, -det)
+
+
+def has_root_outside(M: ExactMatrix, radius: Fraction) -> bool:
+    """Exactly: does M have an eigenvalue of modulus >= radius?  (Jury's test fails for p(radius z).)"""
+    c2, c1, c0 = charpoly_coefficients(M)
+    # p(r z) / r^3 = z^3 + (c2/r) z^2 + (c1/r^2) z + c0/r^3
+    return not cubic_is_schur_exact((c2 / radius, c1 / radius**2, c0 / radius**3))
+
+
+# frozen interval ---------------------------------------------------------------
+@dataclass(frozen=True)
+class FrozenInterval:
+    """{rho > 0 : A_d(rho) Schur} as a union of open intervals with exact algebraic ends.
+
+    ``pieces`` holds (lo, hi) as sympy-printable strings (``"oo"`` for no upper
+    end), ``pieces_float`` the same as floats.  ``upper``/``upper_float``: the
+    end of the piece starting at rho = 0 (rho = 0 itself is on the boundary:
+    p(1) = Tc^2 k1 k2 rho).
+    """
+
+    system: SampledSystem
+    pieces: tuple[tuple[str, str], ...]
+    pieces_float: tuple[tuple[float, float], ...]
+    boundary_conditions: tuple[str, ...]  # which Jury condition vanishes at each piece's upper end
+
+    @property
+    def upper(self) -> str | None:
+        first = self.pieces[0] if self.pieces else None
+        return first[1] if first and self.pieces_float[0][0] == 0.0 else None
+
+    @property
+    def upper_float(self) -> float | None:
+        return self.pieces_float[0][1] if self.pieces and self.pieces_float[0][0] == 0.0 else None
+
+    def to_json(self) -> dict:
+        return {
+            "pieces": [list(p) for p in self.pieces],
+            "pieces_float": [list(p) for p in self.pieces_float],
+            "upper": self.upper,
+            "upper_float": self.upper_float,
+            "boundary_conditions": list(self.boundary_conditions),
+        }
+
+
+def frozen_interval(system: SampledSystem) -> FrozenInterval:
+    """The frozen-rho Schur set of A_d(rho), in closed form from the Jury conditions."""
+    import sympy as sp
+
+    from certify.derivations.jury import CONDITION_NAMES, frozen_conditions_in_rho
+    from certify.derivations.symbols import Tc, k1, k2, rho
+
+    values = {k1: sp.Rational(system.k1.numerator, system.k1.denominator),
+              k2: sp.Rational(system.k2.numerator, system.k2.denominator),
+              Tc: sp.Rational(system.Tc.numerator, system.Tc.denominator)}
+    conditions = [sp.expand(c.subs(values)) for c in frozen_conditions_in_rho()]
+    roots: dict = {}
+    for index, cond in enumerate(conditions):
+        if cond.free_symbols:
+            for factor, _ in sp.factor_list(cond, rho)[1]:
+                for root in sp.Poly(factor, rho).real_roots():
+                    if root > 0:
+                        roots.setdefault(sp.nsimplify(root) if root.is_Rational else root, set()).add(index)
+    ordered = sorted(roots, key=lambda x: float(x))
+    cuts = [sp.Integer(0)] + ordered + [sp.oo]
+    frozen = _compiled()[0]
+
+    def rational_inside(lo, hi) -> Fraction:
+        # a rational sample point strictly inside (lo, hi), checked exactly
+        guess = Fraction(float(lo) + 1) if hi == sp.oo else Fraction((float(lo) + float(hi)) / 2)
+        if not (lo < sp.Rational(guess.numerator, guess.denominator) and (hi == sp.oo or sp.Rational(guess.numerator, guess.denominator) < hi)):
+            mid = sp.nsimplify((lo + hi) / 2) if hi != sp.oo else lo + 1
+            guess = Fraction(str(sp.Rational(mid)))  # exact fallback for very thin pieces
+        return guess
+
+    pieces: list = []
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        q = rational_inside(lo, hi)
+        if all(v > 0 for v in frozen(system.k1, system.k2, system.Tc, q)):
+            if pieces and pieces[-1][1] == lo:  # a root that is not a sign change: merge
+                pieces[-1] = (pieces[-1][0], hi)
+            else:
+                pieces.append((lo, hi))
+    names = tuple(
+        "none" if hi == sp.oo else ", ".join(CONDITION_NAMES[i] for i in sorted(roots.get(hi, ()))) for _, hi in pieces
+    )
+    return FrozenInterval(
+        system=system,
+        pieces=tuple((sp.sstr(sp.radsimp(lo)), sp.sstr(sp.radsimp(hi))) for lo, hi in pieces),
+        pieces_float=tuple((float(lo), float(hi) if hi != sp.oo else math.inf) for lo, hi in pieces),
+        boundary_conditions=names,
+    )
+
+
+# switching refutation ---------------------------------------------------------------
+@dataclass(frozen=True)
+class SwitchingWitness:
+    """An endpoint switching sequence whose product has spectral radius > 1 (proved exactly).
+
+    ``blocks`` lists (rho, repetitions) applied in order (first block first), so the
+    product is A_d(rho_last)^{n_last} ... A_d(rho_first)^{n_first}.  ``radius`` is a
+    rational r > 1 for which the exact characteristic polynomial of the product
+    has a root of modulus >= r.
+    """
+
+    rho: tuple[Fraction, Fraction]
+    blocks: tuple[tuple[Fraction, int], ...]
+    length: int
+    spectral_radius: float
+    growth_per_step: float
+    radius: Fraction
+
+    def to_json(self) -> dict:
+        return {
+            "rho": [format_exact(r) for r in self.rho],
+            "blocks": [[format_exact(r), n] for r, n in self.blocks],
+            "length": self.length,
+            "spectral_radius": self.spectral_radius,
+            "growth_per_step": self.growth_per_step,
+            "proved_radius_at_least": format_exact(self.radius),
+        }
+
+
+def _exact_power(A: ExactMatrix, n: int) -> ExactMatrix:
+    from certify.exact import matmul
+
+    result: ExactMatrix = tuple(tuple(Fraction(int(i == j)) for j in range(3)) for i in range(3))
+    base = A
+    while n:
+        if n & 1:
+            result = matmul(base, result)
+        n >>= 1
+        if n:
+            base = matmul(base, base)
+    return result
+
+
+def exact_product(system: SampledSystem, blocks) -> ExactMatrix:
+    """A_d(rho_last)^{n_last} ... A_d(rho_first)^{n_first}, exactly."""
+    from certify.exact import matmul
+
+    result: ExactMatrix = tuple(tuple(Fraction(int(i == j)) for j in range(3)) for i in range(3))
+    for r, n in blocks:
+        result = matmul(_exact_power(system.A_exact(r), n), result)
+    return result
+
+
+def confirm_witness(system: SampledSystem, rho: tuple[Fraction, Fraction], blocks, radius_float: float) -> SwitchingWitness | None:
+    """Prove rho(product) > 1 exactly for a candidate; None if the proof does not go through."""
+    if not radius_float > 1:
+        return None
+    product = exact_product(system, blocks)
+    length = sum(n for _, n in blocks)
+    # a rational r in (1, rho(Pi)): half-way between 1 and the float radius, rounded to 12 digits
+    r = Fraction(f"{1 + (radius_float - 1) / 2:.12e}")
+    if r <= 1 or not has_root_outside(product, r):
+        return None
+    return SwitchingWitness(
+        rho=rho,
+        blocks=tuple((Fraction(b), int(n)) for b, n in blocks),
+        length=length,
+        spectral_radius=radius_float,
+        growth_per_step=radius_float ** (1.0 / length),
+        radius=r,
+    )
+
+
+def _block_lengths(max_block: int) -> list[int]:
+    """1, 2, 3, ... then geometric up to max_block (about 20 values per decade)."""
+    out, x = set(range(1, min(max_block, 12) + 1)), 12.0
+    while x < max_block:
+        x *= 1.12
+        out.add(min(max_block, int(round(x))))
+    return sorted(out)
+
+
+def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length: int = 10, max_block: int | None = None) -> SwitchingWitness | None:
+    """Search endpoint switching sequences for a product with spectral radius > 1; prove it exactly.
+
+    Searched: each frozen endpoint; every binary word up to ``max_length``; and
+    two-block words A_hi^m A_lo^n with m, n up to ``max_block`` (default
+    ~ 20/(Tc k2), the slow time scale).  A None result refutes nothing.
+    """
+    lo, hi = interval(rho_lo, rho_hi, "rho")
+    A = {lo: system.A(float(lo)), hi: system.A(float(hi))}
+    candidates: list[tuple[float, list]] = []
+
+    def consider(blocks, M) -> None:
+        rad = float(max(abs(np.linalg.eigvals(M))))
+        if np.isfinite(rad) and rad > 1:
+            length = sum(n for _, n in blocks)
+            candidates.append((rad ** (1.0 / length), blocks, rad))
+
+    for r in (lo, hi):
+        consider([(r, 1)], A[r])
+    # binary words (cyclic products): grow them one letter at a time
+    words = [([lo], A[lo]), ([hi], A[hi])]
+    for _ in range(max_length - 1):
+        grown = []
+        for seq, M in words:
+            for r in (lo, hi):
+                seq2, M2 = seq + [r], A[r] @ M
+                grown.append((seq2, M2))
+                if lo in seq2 and hi in seq2:
+                    blocks: list = []
+                    for x in seq2:
+                        if blocks and blocks[-1][0] == x:
+                            blocks[-1] = (x, blocks[-1][1] + 1)
+                        else:
+                            blocks.append((x, 1))
+                    consider(blocks, M2)
+        words = grown
+    # two-block words: powers by repeated multiplication over a geometric grid
+    if max_block is None:
+        max_block = int(min(20000, max(50, 20 / float(system.Tc * system.k2))))
+    lengths = _block_lengths(max_block)
+    powers = {}
+    for r in (lo, hi):
+        P, k, table = np.eye(3), 0, {}
+        for n in lengths:
+            P = np.linalg.matrix_power(A[r], n - k) @ P
+            k = n
+            table[n] = P
+        powers[r] = table
+    for m in lengths:
+        for n in lengths:
+            consider([(lo, n), (hi, m)], powers[hi][m] @ powers[lo][n])
+    for _, blocks, rad in sorted(candidates, key=lambda c: -c[0])[:5]:
+        witness = confirm_witness(system, (lo, hi), blocks, rad)
+        if witness is not None:
+            return witness
+    return None
+
+
+__all__ = [
+    "FrozenInterval", "SwitchingWitness", "frozen_interval", "frozen_schur_exact", "spectral_radius",
+    "refute_switching", "confirm_witness", "exact_product", "has_root_outside", "charpoly_coefficients",
+]

@@ -1,0 +1,137 @@
+"""The controllers a simulation compares, as frozen configuration objects.
+
+* :class:`Expert`: the privileged expert (x2r), (up);
+* :class:`Observer`: the nominal DOB controller (dobcontrol), (dob), sampled as
+  derived in ``certify.derivations.observer_sampled``;
+* :class:`Student`: the structured student (studentlaw) with an inverse-gain
+  estimator (oracle, constant or the trained MLP);
+* :class:`MLPPolicy`, :class:`CallablePolicy`: direct-action policies mapping
+  the static observation (x1, x2, r) or the 27 history features straight to u.
+
+All are saturated at ``u_max`` by the engine.  The control laws themselves are
+generated from the derivations in :mod:`certify.sim.laws`; nothing here retypes them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Union
+
+import numpy as np
+
+from certify.errors import ParameterError
+from certify.numbers import finite_float
+from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstimator, check_mlp
+from certify.sim.features import N_FEATURES
+
+#: The paper's frozen, independently tuned observer gain (Section 7).
+TUNED_L = 19000.0
+
+_INPUTS = {"static": 3, "history": N_FEATURES}
+
+
+@dataclass(frozen=True)
+class Expert:
+    """(x2r), (up): u = k2((k1 e - d_k)/a_k - x2); sees the held a_k, d_k."""
+
+    @property
+    def label(self) -> str:
+        return "expert"
+
+
+@dataclass(frozen=True)
+class Observer:
+    """(dobcontrol), (dob) with observer gain L > 0."""
+
+    L: float = TUNED_L
+
+    def __post_init__(self):
+        value = finite_float(self.L, "L")
+        if value <= 0:
+            raise ParameterError(f"observer gain L must be > 0, got {self.L!r}")
+        object.__setattr__(self, "L", value)
+
+    @property
+    def label(self) -> str:
+        return "observer"
+
+
+Estimator = Union[OracleEstimator, ConstantEstimator, MLPEstimator]
+
+
+@dataclass(frozen=True)
+class Student:
+    """(studentlaw): u = sat(k2[alpha_k (k1 e_k - dx1_k) + x_{2,k-1} - x_{2,k}])."""
+
+    estimator: Estimator = field(default_factory=OracleEstimator)
+
+    def __post_init__(self):
+        if not isinstance(self.estimator, (OracleEstimator, ConstantEstimator, MLPEstimator)):
+            raise ParameterError(f"estimator must be an Oracle/Constant/MLPEstimator, got {type(self.estimator).__name__}")
+
+    @property
+    def label(self) -> str:
+        if isinstance(self.estimator, OracleEstimator):
+            return "student-oracle"
+        if isinstance(self.estimator, ConstantEstimator):
+            return "student-constant"
+        return "student"
+
+
+@dataclass(frozen=True, eq=False)
+class MLPPolicy:
+    """Direct action u = u_center + u_scale * f(z), f a 3-layer ReLU network.
+
+    ``inputs="static"``: raw = (x1_k, x2_k, r_k) (measured); ``"history"``: the 27
+    features of (features).  W1 (n_in, H1), ..., W3 (H2, 1), center/halfwidth (n_in,).
+    """
+
+    W1: np.ndarray
+    b1: np.ndarray
+    W2: np.ndarray
+    b2: np.ndarray
+    W3: np.ndarray
+    b3: np.ndarray
+    center: np.ndarray
+    halfwidth: np.ndarray
+    inputs: str = "static"
+    clip: float = 1.0
+    u_center: float = 0.0
+    u_scale: float = 1.0
+    name: str = "direct"
+
+    def __post_init__(self):
+        if self.inputs not in _INPUTS:
+            raise ParameterError(f"inputs must be one of {', '.join(_INPUTS)}, got {self.inputs!r}")
+        check_mlp(self, _INPUTS[self.inputs])
+        object.__setattr__(self, "u_center", finite_float(self.u_center, "u_center"))
+        object.__setattr__(self, "u_scale", finite_float(self.u_scale, "u_scale"))
+
+    @property
+    def label(self) -> str:
+        return f"{self.name}-{self.inputs}"
+
+
+@dataclass(frozen=True, eq=False)
+class CallablePolicy:
+    """Direct action from a Python callable: ``fn(raw)`` with raw of shape (n, n_in) -> u (n,).
+
+    Runs on the slower step-synchronous path of the engine (one Python call per step
+    for the whole batch).
+    """
+
+    fn: Callable[[np.ndarray], np.ndarray]
+    inputs: str = "static"
+    name: str = "callable"
+
+    def __post_init__(self):
+        if not callable(self.fn):
+            raise ParameterError("fn must be callable")
+        if self.inputs not in _INPUTS:
+            raise ParameterError(f"inputs must be one of {', '.join(_INPUTS)}, got {self.inputs!r}")
+
+    @property
+    def label(self) -> str:
+        return self.name
+
+
+Controller = Union[Expert, Observer, Student, MLPPolicy, CallablePolicy]

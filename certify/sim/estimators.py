@@ -1,0 +1,118 @@
+"""Inverse-gain estimators alpha_k for the structured student (studentlaw).
+
+Implements (alphaout): alpha = exp(clip(f_theta(z), log alpha_L, log alpha_U))
+with f_theta a 27-H1-H2-1 ReLU network and z the clipped, scaled features of
+(features).  :class:`OracleEstimator` (alpha = 1/a, privileged) and
+:class:`ConstantEstimator` serve tests and references.  The compiled loop
+evaluates the same formula as :meth:`MLPEstimator.alpha`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from certify.errors import ModelError, ParameterError
+from certify.numbers import finite_float
+from certify.sim.features import N_FEATURES
+
+ALPHA_L, ALPHA_U = 0.5, 12.0  # (alphaout)
+
+
+def _array(value, shape, name) -> np.ndarray:
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.shape != shape:
+        raise ModelError(f"{name} must have shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ModelError(f"{name} holds NaN or infinity")
+    return np.ascontiguousarray(arr)
+
+
+def check_mlp(obj, n_in: int) -> None:
+    """Validate and normalise the 3-layer weights and scaling of an MLP dataclass in place."""
+    W1 = np.asarray(obj.W1)
+    if W1.ndim != 2 or W1.shape[0] != n_in:
+        raise ModelError(f"W1 must have shape ({n_in}, H1), got {W1.shape}")
+    h1 = W1.shape[1]
+    W2 = np.asarray(obj.W2)
+    if W2.ndim != 2 or W2.shape[0] != h1:
+        raise ModelError(f"W2 must have shape ({h1}, H2), got {W2.shape}")
+    h2 = W2.shape[1]
+    for name, shape in (("W1", (n_in, h1)), ("b1", (h1,)), ("W2", (h1, h2)), ("b2", (h2,)), ("W3", (h2, 1)), ("b3", (1,)), ("center", (n_in,)), ("halfwidth", (n_in,))):
+        object.__setattr__(obj, name, _array(getattr(obj, name), shape, name))
+    if np.any(obj.halfwidth <= 0):
+        raise ModelError("halfwidth must be > 0 for every feature")
+    clip = finite_float(obj.clip, "clip")
+    if clip <= 0:
+        raise ModelError(f"clip must be > 0, got {obj.clip!r}")
+    object.__setattr__(obj, "clip", clip)
+
+
+def mlp_forward(obj, raw: np.ndarray) -> np.ndarray:
+    """y = W3^T relu(W2^T relu(W1^T z + b1) + b2) + b3 with z = clip((raw - center)/halfwidth, -c, c)."""
+    raw = np.atleast_2d(np.asarray(raw, dtype=float))
+    z = np.clip((raw - obj.center) / obj.halfwidth, -obj.clip, obj.clip)
+    h1 = np.maximum(z @ obj.W1 + obj.b1, 0.0)
+    h2 = np.maximum(h1 @ obj.W2 + obj.b2, 0.0)
+    return (h2 @ obj.W3 + obj.b3)[:, 0]
+
+
+@dataclass(frozen=True)
+class OracleEstimator:
+    """alpha_k = 1/a_k: the privileged inverse gain (not deployable; rows say ``student-oracle``)."""
+
+    name: str = "oracle"
+
+
+@dataclass(frozen=True)
+class ConstantEstimator:
+    """alpha_k = alpha for every k."""
+
+    alpha: float
+    name: str = "constant"
+
+    def __post_init__(self):
+        value = finite_float(self.alpha, "alpha")
+        if value <= 0:
+            raise ParameterError(f"alpha must be > 0, got {self.alpha!r}")
+        object.__setattr__(self, "alpha", value)
+
+
+@dataclass(frozen=True, eq=False)
+class MLPEstimator:
+    """The paper's estimator (alphaout) on the 27 raw features of (features).
+
+    Shapes: W1 (27, H1), b1 (H1,), W2 (H1, H2), b2 (H2,), W3 (H2, 1), b3 (1,),
+    center and halfwidth (27,).  Paper: H1 = 64, H2 = 32.
+    """
+
+    W1: np.ndarray
+    b1: np.ndarray
+    W2: np.ndarray
+    b2: np.ndarray
+    W3: np.ndarray
+    b3: np.ndarray
+    center: np.ndarray
+    halfwidth: np.ndarray
+    clip: float = 1.0
+    log_alpha_lo: float = math.log(ALPHA_L)
+    log_alpha_hi: float = math.log(ALPHA_U)
+    name: str = "mlp"
+
+    def __post_init__(self):
+        check_mlp(self, N_FEATURES)
+        lo = finite_float(self.log_alpha_lo, "log_alpha_lo")
+        hi = finite_float(self.log_alpha_hi, "log_alpha_hi")
+        if not lo < hi:
+            raise ModelError(f"log_alpha_lo must be < log_alpha_hi, got {lo} and {hi}")
+        object.__setattr__(self, "log_alpha_lo", lo)
+        object.__setattr__(self, "log_alpha_hi", hi)
+
+    def log_alpha(self, features: np.ndarray) -> np.ndarray:
+        """clip(f_theta(z), log alpha_L, log alpha_U) for raw features of shape (n, 27)."""
+        return np.clip(mlp_forward(self, features), self.log_alpha_lo, self.log_alpha_hi)
+
+    def alpha(self, features: np.ndarray) -> np.ndarray:
+        """(alphaout): alpha = exp(clip(f_theta(z), log alpha_L, log alpha_U))."""
+        return np.exp(self.log_alpha(features))

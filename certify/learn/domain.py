@@ -15,8 +15,9 @@ Defaults and why:
 * ``d`` redrawn every ``d_period`` = 1 s and ``a`` every ``a_period`` s, as in
   the 60-s trials (1 s / 10 s); training trajectories are shorter, so ``a``
   switches every 3 s there to see more gains per simulated second.
-* changes pass through the simulator's rate limiters (the paper does not print
-  the original limits; ``docs/simulation.md`` states the chosen ones).
+* ``a_rate``, ``d_rate``: rate limits of the switching (per second); the paper
+  does not print its original limiters, and the simulator's 60-s trials switch
+  in steps, so the default is a step (infinite rate).
 """
 from __future__ import annotations
 
@@ -45,6 +46,8 @@ class Domain:
     Tc: float = 1e-4
     u_max: float = 12000.0
     reference: float = 1.0  #: r = x1ref, constant as in Section 7
+    a_rate: float = float("inf")  #: rate limit on a (per s); inf = steps, as in the 60-s trials
+    d_rate: float = float("inf")  #: rate limit on d (per s)
     delays: tuple[int, ...] = field(default=DELAYS)
 
     def __post_init__(self) -> None:
@@ -52,6 +55,10 @@ class Domain:
             value = finite_float(getattr(self, name), name)
             if value <= 0:
                 raise ConfigError(f"domain {name} must be > 0, got {value!r}")
+        for name in ("a_rate", "d_rate"):
+            value = float(getattr(self, name))
+            if not value > 0:
+                raise ConfigError(f"domain {name} must be > 0 (inf for steps), got {value!r}")
         for name in ("a_range", "d_range"):
             lo, hi = (finite_float(v, f"{name}[{i}]") for i, v in enumerate(getattr(self, name)))
             if hi < lo:
@@ -84,12 +91,17 @@ class Domain:
     def as_dict(self) -> dict:
         d = asdict(self)
         d["a_range"], d["d_range"], d["delays"] = list(self.a_range), list(self.d_range), list(self.delays)
+        for name in ("a_rate", "d_rate"):  # JSON has no infinity
+            d[name] = None if d[name] == float("inf") else d[name]
         return d
 
     @classmethod
     def from_dict(cls, data: dict) -> "Domain":
         try:
             kwargs = dict(data)
+            for key in ("a_rate", "d_rate"):
+                if key in kwargs and kwargs[key] is None:
+                    kwargs[key] = float("inf")
             for key in ("a_range", "d_range", "delays"):
                 if key in kwargs:
                     kwargs[key] = tuple(kwargs[key])

@@ -210,7 +210,7 @@ def to_estimator(model: TrainedModel):
         return MLPEstimator(**common, log_alpha_lo=lo, log_alpha_hi=hi, name="student")
     from certify.sim.controllers import MLPPolicy
 
-    return MLPPolicy(**common, inputs=model.inputs, u_center=model.u_center, u_scale=model.u_scale, name=f"direct-{model.inputs}")
+    return MLPPolicy(**common, inputs=model.inputs, u_center=model.u_center, u_scale=model.u_scale, name="direct")
 
 
 def load_student(directory: str | os.PathLike):

@@ -80,7 +80,7 @@ def fit(z_train, y_train, w_train, z_val, y_val, w_val, config: FitConfig = FitC
             loss, fit_part = weighted_loss(net, zt[idx], yt[idx], wt[idx], config.l2)
             loss.backward()
             optimiser.step()
-            total += float(fit_part) * len(idx)
+            total += float(fit_part.detach()) * len(idx)
         with torch.no_grad():
             _, val = weighted_loss(net, zv, yv, wv, 0.0)
         val = float(val)

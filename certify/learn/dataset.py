@@ -1,0 +1,316 @@
+"""Privileged-expert datasets over the declared domain (Sections 5.1-5.2).
+
+The three data roles of Section 5.1 are kept apart in the columns:
+
+* expert generation: the simulator's privileged expert (x2r), (up) sees a, d;
+* student-training record: the measured trajectory and the expert action u_p;
+  the true a, d are stored only as audit metadata (columns ``a``, ``d``) and are
+  never part of ``features`` or ``obs``;
+* deployment interface: ``features`` are exactly the simulator's causal
+  history features (features) (``certify.sim.features``), computed per
+  trajectory, so a history never crosses a trajectory boundary.
+
+Complete trajectories, not samples, are assigned to train / validation / test
+(``traj_split``); a sample's split is its trajectory's split.  Only samples
+with a full history are stored (k > max delay: the oldest tap's backward
+difference then also lies inside the trajectory), every ``stride``-th one.
+
+Files are ``.npz`` with a schema check on load: a missing column, a wrong
+shape, NaN or an empty split is a one-line :class:`DataError`.
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from certify.console import log, progress
+from certify.errors import DataError, ParameterError
+
+from .domain import Domain
+
+SPLITS = ("train", "validation", "test")
+FORMAT = "certify.dataset/1"
+#: per-sample columns and their trailing shapes (None: the feature count)
+COLUMNS = {
+    "features": (None,),
+    "obs": (3,),
+    "u": (),
+    "q": (),
+    "dx2": (),
+    "a": (),
+    "d": (),
+    "traj": (),
+    "k": (),
+    "saturated": (),
+}
+
+
+@dataclass(frozen=True)
+class DatasetConfig:
+    n_trajectories: int = 160
+    fractions: tuple[float, float, float] = (0.7, 0.15, 0.15)
+    stride: int = 10  #: keep every stride-th valid sample of a trajectory
+    seed: int = 1
+    chunk: int = 8  #: trajectories simulated (and featurised) at once: bounds memory
+    domain: Domain = field(default_factory=Domain)
+
+    def __post_init__(self) -> None:
+        for name in ("n_trajectories", "stride", "chunk"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v <= 0:
+                raise ParameterError(f"{name} must be a positive integer, got {v!r}")
+        if len(self.fractions) != 3 or any(f < 0 for f in self.fractions) or abs(sum(self.fractions) - 1) > 1e-9:
+            raise ParameterError(f"fractions must be three non-negative numbers summing to 1, got {self.fractions!r}")
+        counts = split_counts(self.n_trajectories, self.fractions)
+        if self.fractions[0] > 0 and min(c for c, f in zip(counts, self.fractions) if f > 0) == 0:
+            raise ParameterError(
+                f"n_trajectories = {self.n_trajectories} leaves a split empty with fractions {self.fractions}"
+            )
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["domain"] = self.domain.as_dict()
+        d["fractions"] = list(self.fractions)
+        return d
+
+
+def split_counts(n: int, fractions) -> tuple[int, int, int]:
+    n_val = int(round(n * fractions[1]))
+    n_test = int(round(n * fractions[2]))
+    return n - n_val - n_test, n_val, n_test
+
+
+def assign_splits(n: int, fractions, seed: int) -> np.ndarray:
+    """A split code (0 train, 1 validation, 2 test) per trajectory, shuffled by ``seed``."""
+    counts = split_counts(n, fractions)
+    codes = np.repeat(np.arange(3), counts)
+    return np.random.default_rng(seed).permutation(codes)
+
+
+@dataclass(frozen=True)
+class Dataset:
+    """Per-sample columns (see ``COLUMNS``) plus ``traj_split`` per trajectory and metadata."""
+
+    columns: dict
+    traj_split: np.ndarray
+    meta: dict
+
+    def __post_init__(self) -> None:
+        validate(self.columns, self.traj_split, self.meta)
+
+    @property
+    def n_samples(self) -> int:
+        return int(self.columns["q"].shape[0])
+
+    @property
+    def domain(self) -> Domain:
+        return Domain.from_dict(self.meta["domain"])
+
+    def sample_split(self) -> np.ndarray:
+        return self.traj_split[self.columns["traj"]]
+
+    def split(self, name: str) -> dict:
+        if name not in SPLITS:
+            raise ParameterError(f"split must be one of {', '.join(SPLITS)}, got {name!r}")
+        mask = self.sample_split() == SPLITS.index(name)
+        return {k: v[mask] for k, v in self.columns.items()}
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the ``.npz`` atomically (temporary file, then rename)."""
+        import tempfile
+
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_suffix(path.suffix + ".npz") if path.suffix else path.with_suffix(".npz")
+        parent = path.resolve().parent
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ParameterError(f"--out {path} cannot be created: {exc.strerror}") from None
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".npz", dir=parent)
+        os.close(fd)
+        try:
+            np.savez_compressed(tmp, traj_split=self.traj_split, meta=np.array(json.dumps(self.meta)), **self.columns)
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        return path
+
+
+def validate(columns: dict, traj_split: np.ndarray, meta: dict) -> None:
+    missing = [c for c in COLUMNS if c not in columns]
+    if missing:
+        raise DataError(f"dataset lacks column(s) {', '.join(missing)}")
+    n = columns["q"].shape[0] if hasattr(columns["q"], "shape") else -1
+    n_feat = meta.get("n_features") if isinstance(meta, dict) else None
+    for name, trailing in COLUMNS.items():
+        arr = columns[name]
+        want = tuple(n_feat if t is None else t for t in trailing)
+        if not isinstance(arr, np.ndarray) or arr.shape[:1] != (n,) or (None not in want and arr.shape[1:] != want):
+            raise DataError(f"dataset column {name} has shape {getattr(arr, 'shape', None)}, expected ({n}, {', '.join(map(str, want))})".replace(", )", ")"))
+        if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
+            raise DataError(f"dataset column {name} holds NaN or infinity")
+    if n == 0:
+        raise DataError("dataset holds no sample")
+    traj = columns["traj"]
+    if traj.dtype.kind not in "iu" or traj.min() < 0 or traj.max() >= len(traj_split):
+        raise DataError("dataset column traj does not index traj_split")
+    sample_split = traj_split[traj]
+    for code, name in enumerate(SPLITS):
+        if not np.any(sample_split == code):
+            raise DataError(f"dataset split {name} is empty")
+
+
+def load(path: str | os.PathLike) -> Dataset:
+    """Load and schema-check a dataset written by :meth:`Dataset.save`."""
+    path = Path(path)
+    if not path.is_file():
+        raise DataError(f"dataset {path} does not exist")
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            data = {k: npz[k] for k in npz.files}
+    except (OSError, ValueError) as exc:
+        raise DataError(f"dataset {path} is not a readable .npz file: {exc}") from None
+    if "traj_split" not in data or "meta" not in data:
+        raise DataError(f"dataset {path} lacks {'traj_split' if 'traj_split' not in data else 'meta'}")
+    try:
+        meta = json.loads(str(data.pop("meta")))
+    except json.JSONDecodeError:
+        raise DataError(f"dataset {path}: metadata is not JSON") from None
+    if meta.get("format") != FORMAT:
+        raise DataError(f"dataset {path} has format {meta.get('format')!r}, expected {FORMAT!r}")
+    traj_split = data.pop("traj_split")
+    try:
+        return Dataset(data, traj_split, meta)
+    except DataError as exc:
+        raise DataError(f"{path}: {exc}") from None
+
+
+def rollout_samples(roll, domain: Domain, stride: int, first: int = 0):
+    """Per-sample columns from one simulator ``Rollout`` (trajectory ids from ``first``).
+
+    Keeps every ``stride``-th sample with a full history (k > max delay).
+    q and Delta x2 are read off the features at delay 0 and 1, i.e. from the
+    same measured signals the deployed student sees: (qdelta)
+    q_k = k1 e_k - dx1_k, Delta x2_k = x2_{k-1} - x2_k.
+    """
+    feats = roll.features()
+    n_traj, n_steps, n_feat = feats.shape
+    if n_feat != domain.n_features:
+        raise DataError(f"simulator features have {n_feat} columns, the domain declares {domain.n_features}")
+    ks = np.arange(domain.history_samples + 1, n_steps, stride)
+    i0, i1 = domain.delays.index(0), domain.delays.index(1)
+    z = feats[:, ks, :]
+    # q_k = k1 e_k - dx1_k (delay-0 taps)
+    q = domain.k1 * z[..., 3 * i0] - z[..., 3 * i0 + 2]
+    # Delta x2_k = x2_{k-1} - x2_k (delay-1 minus delay-0 x2 tap)
+    dx2 = z[..., 3 * i1 + 1] - z[..., 3 * i0 + 1]
+    r = np.broadcast_to(np.asarray(roll.r, float).reshape(-1, 1), roll.x1.shape)
+    obs = np.stack([roll.x1_meas[:, ks], roll.x2_meas[:, ks], r[:, ks]], axis=-1)
+    u = roll.u[:, ks]
+    cols = {
+        "features": z.reshape(-1, n_feat),
+        "obs": obs.reshape(-1, 3),
+        "u": u.reshape(-1),
+        "q": q.reshape(-1),
+        "dx2": dx2.reshape(-1),
+        "a": roll.a[:, ks].reshape(-1),
+        "d": roll.d[:, ks].reshape(-1),
+        "traj": np.repeat(np.arange(first, first + n_traj), len(ks)),
+        "k": np.tile(ks, n_traj),
+        "saturated": (np.abs(u) >= domain.u_max * (1 - 1e-12)).reshape(-1),
+    }
+    return cols
+
+
+def domain_cases(domain: Domain, n: int, seed: int):
+    """n random regime trajectories over Omega: a new uniform a every ``a_period``
+    and d every ``d_period`` seconds through the declared rate limits; trajectory
+    i draws from seeds derived from (seed, i), so trajectories are independent."""
+    from certify.sim.cases import Case
+    from certify.sim.schedules import PiecewiseRandom
+
+    seeds = np.random.SeedSequence(seed).generate_state(2 * n, dtype=np.uint32).reshape(n, 2)
+    return [
+        Case(
+            f"omega-{seed}-{i}",
+            PiecewiseRandom(domain.a_period, *domain.a_range, int(sa), rate=domain.a_rate),
+            PiecewiseRandom(domain.d_period, *domain.d_range, int(sd), rate=domain.d_rate),
+            domain.duration,
+            r=domain.reference,
+            params={"seed": seed, "index": i},
+        )
+        for i, (sa, sd) in enumerate(seeds)
+    ]
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """Recorded trajectories of one controller, arrays (n_traj, n_steps)."""
+
+    x1: np.ndarray
+    x2: np.ndarray
+    x1_meas: np.ndarray
+    x2_meas: np.ndarray
+    u: np.ndarray
+    a: np.ndarray
+    d: np.ndarray
+    r: np.ndarray
+    Tc: float
+    diverged: np.ndarray
+
+    def features(self) -> np.ndarray:
+        """(features) for every sample: the simulator's offline twin of its in-loop features."""
+        from certify.sim.features import history_features
+
+        return history_features(self.x1_meas, self.x2_meas, self.r, self.Tc)
+
+
+def simulate(cases, domain: Domain, controller=None) -> Trajectories:
+    """Run ``controller`` (default the privileged expert) on ``cases`` with the simulator."""
+    from certify.sim.controllers import Expert
+    from certify.sim.engine import PlantConfig
+    from certify.sim.engine import simulate as run
+
+    res = run(cases, [controller if controller is not None else Expert()],
+              PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max), record=True)
+    rec = res.records  # (B, n, 6): x1, x2, u, x1_meas, x2_meas, alpha
+    n = rec.shape[1]
+    return Trajectories(
+        x1=rec[:, :, 0], x2=rec[:, :, 1], u=rec[:, :, 2], x1_meas=rec[:, :, 3], x2_meas=rec[:, :, 4],
+        a=res.a[:, :n], d=res.d[:, :n], r=np.array([c.r for c in cases], float), Tc=domain.Tc,
+        diverged=np.asarray(res.diverged_at) >= 0,
+    )
+
+
+def generate(config: DatasetConfig = DatasetConfig(), show: bool = True) -> Dataset:
+    """Privileged-expert rollouts over the domain, split by whole trajectories."""
+    domain = config.domain
+    cases = domain_cases(domain, config.n_trajectories, config.seed)
+    parts = []
+    chunks = range(0, config.n_trajectories, config.chunk)
+    for start in progress(chunks, total=len(chunks), desc="expert rollouts", enabled=show):
+        roll = simulate(cases[start : start + config.chunk], domain)
+        if roll.diverged.any():
+            raise DataError(f"the privileged expert diverged on {int(roll.diverged.sum())} trajectories of the domain")
+        parts.append(rollout_samples(roll, domain, config.stride, first=start))
+    columns = {k: np.concatenate([p[k] for p in parts]) for k in COLUMNS}
+    columns["traj"] = columns["traj"].astype(np.int64)
+    columns["k"] = columns["k"].astype(np.int64)
+    traj_split = assign_splits(config.n_trajectories, config.fractions, config.seed)
+    meta = {
+        "format": FORMAT,
+        "n_features": domain.n_features,
+        "domain": domain.as_dict(),
+        "config": config.as_dict(),
+        "feature_order": "delay-major (e, x2, dx1) per delay, certify.sim.features",
+        "privileged_columns": ["a", "d"],
+    }
+    if show:
+        log(f"dataset: {config.n_trajectories} trajectories, {len(columns['q'])} samples")
+    return Dataset(columns, traj_split, meta)

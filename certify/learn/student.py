@@ -1,0 +1,163 @@
+"""From a dataset to a trained model, for each of the five variants of Table
+tab:ablation (the structured, task-weighted variant is the paper's main student).
+
+Implements the routing of Section 5: (features) -> percentile scaling ->
+(alphau)/(weight) labels -> (alphaout)/(loss) network, or, for the direct
+baselines, the same network regressing the expert action.
+
+Offline metrics on the test split (never used for selection):
+
+* ``action_nrmse``: RMSE(u_hat - u_p) / std(u_p), with u_hat the deployed,
+  saturated action (studentlaw) for structured models; the paper does not print
+  its normaliser, std(u_p) is stated here;
+* ``log_alpha_rmse``: RMSE(log alpha_hat - log(1/a)) against the audit
+  metadata a (structured models only; the main variant never trains on a).
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from certify.errors import DataError, ParameterError
+
+from .dataset import Dataset, DatasetConfig
+from .domain import Domain
+from .labels import Q_MIN, make_labels
+from .model import TrainedModel
+from .network import LOG_ALPHA_BOUNDS
+from .scaling import Scaler
+from .train import FitConfig, fit
+
+#: name -> (kind, inputs, label kind)
+VARIANTS = {
+    "static-direct": ("action", "static", None),
+    "history-direct": ("action", "history", None),
+    "uniform": ("log-alpha", "history", "uniform"),
+    "action-derived": ("log-alpha", "history", "action-derived"),
+    "task-weighted": ("log-alpha", "history", "task-weighted"),
+}
+TITLES = {
+    "static-direct": "Static direct action",
+    "history-direct": "History direct action",
+    "uniform": "Structured, uniform alpha",
+    "action-derived": "Structured, action-derived",
+    "task-weighted": "Structured, task-weighted alpha",
+}
+MAIN_VARIANT = "task-weighted"
+
+
+@dataclass(frozen=True)
+class TrainingConfig:
+    """Everything a training run depends on (its hash goes into the sidecar)."""
+
+    data: DatasetConfig = field(default_factory=DatasetConfig)
+    fit: FitConfig = field(default_factory=FitConfig)
+    q_min: float = Q_MIN
+
+    def __post_init__(self) -> None:
+        if not self.q_min > 0:
+            raise ParameterError(f"q_min must be > 0, got {self.q_min!r}")
+
+    def as_dict(self) -> dict:
+        return {"data": self.data.as_dict(), "fit": self.fit.as_dict(), "q_min": self.q_min}
+
+    @classmethod
+    def full(cls) -> "TrainingConfig":
+        return cls()
+
+    @classmethod
+    def fast(cls) -> "TrainingConfig":
+        """Small data, few epochs: a smoke run under a minute (used by the tests)."""
+        domain = Domain(duration=2.0, a_period=1.0, d_period=0.5)
+        return cls(data=DatasetConfig(n_trajectories=10, stride=20, chunk=10, domain=domain), fit=FitConfig(epochs=4, batch_size=512))
+
+
+def _inputs(split: dict, inputs: str) -> np.ndarray:
+    return split["obs"] if inputs == "static" else split["features"]
+
+
+def structured_action(alpha_hat, q, dx2, k2: float, u_max: float) -> np.ndarray:
+    """(studentlaw): u = sat_{u_max}(k2 (alpha_hat q + Delta x2))."""
+    return np.clip(k2 * (alpha_hat * q + dx2), -u_max, u_max)
+
+
+def _targets(split: dict, variant: str, domain: Domain, q_min: float, u_stats=None):
+    kind, _, label_kind = VARIANTS[variant]
+    if kind == "action":
+        keep = ~split["saturated"]
+        center, scale = u_stats
+        # direct policies regress the (unsaturated) expert action, scaled: (u_p - c)/s
+        return (split["u"] - center) / scale, keep.astype(float), keep
+    labels = make_labels(
+        label_kind, u_p=split["u"], q=split["q"], dx2=split["dx2"], a=split["a"], k2=domain.k2, q_min=q_min, saturated=split["saturated"]
+    )
+    return np.log(np.where(labels.valid, labels.alpha, 1.0)), labels.weight, labels.valid
+
+
+def train_variant(dataset: Dataset, variant: str = MAIN_VARIANT, config: TrainingConfig = TrainingConfig(), show: bool = True) -> TrainedModel:
+    """Fit one variant on the train split, select on validation, measure on test."""
+    if variant not in VARIANTS:
+        raise ParameterError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
+    kind, inputs, _ = VARIANTS[variant]
+    domain = dataset.domain
+    train, val, test = (dataset.split(s) for s in ("train", "validation", "test"))
+    u_stats = None
+    if kind == "action":
+        u_train = train["u"][~train["saturated"]]
+        if len(u_train) == 0:
+            raise DataError("the train split has no unsaturated expert action")
+        u_stats = (float(np.mean(u_train)), float(max(np.std(u_train), 1e-12)))
+    scaler = Scaler.fit(_inputs(train, inputs))
+    fitted = {}
+    for name, split in (("train", train), ("validation", val)):
+        y, w, keep = _targets(split, variant, domain, config.q_min, u_stats)
+        if not keep.any():
+            raise DataError(f"the {name} split has no sample passing the label screen (q_min = {config.q_min:g})")
+        fitted[name] = (scaler.transform(_inputs(split, inputs))[keep], y[keep], w[keep])
+    result = fit(*fitted["train"], *fitted["validation"], config=config.fit, desc=f"train {variant}", show=show)
+    from .network import to_arrays
+
+    model = TrainedModel(
+        arrays=to_arrays(result.net),
+        scaler=scaler,
+        kind=kind,
+        inputs=inputs,
+        delays=tuple(domain.delays) if inputs == "history" else (),
+        log_alpha_bounds=LOG_ALPHA_BOUNDS,
+        u_center=u_stats[0] if u_stats else 0.0,
+        u_scale=u_stats[1] if u_stats else 1.0,
+        config={"variant": variant, **config.as_dict()},
+        domain=domain.as_dict(),
+    )
+    metrics = offline_metrics(model, test, domain)
+    metrics.update(
+        best_epoch=result.best_epoch,
+        best_validation_loss=result.best_validation_loss,
+        epochs=[dict(h) for h in result.history],
+        n_train=int(len(fitted["train"][1])),
+        n_validation=int(len(fitted["validation"][1])),
+        n_test=int(len(test["q"])),
+        n_trajectories={s: int(np.sum(dataset.traj_split == i)) for i, s in enumerate(("train", "validation", "test"))},
+    )
+    return TrainedModel(**{**model.__dict__, "metrics": metrics})
+
+
+def predicted_action(model: TrainedModel, split: dict, domain: Domain) -> np.ndarray:
+    if model.kind == "action":
+        return np.clip(model.action(_inputs(split, model.inputs)), -domain.u_max, domain.u_max)
+    return structured_action(model.alpha(split["features"]), split["q"], split["dx2"], domain.k2, domain.u_max)
+
+
+def offline_metrics(model: TrainedModel, split: dict, domain: Domain) -> dict:
+    u = split["u"]
+    u_hat = predicted_action(model, split, domain)
+    # NRMSE = RMSE(u_hat - u_p) / std(u_p)
+    nrmse = float(np.sqrt(np.mean((u_hat - u) ** 2)) / max(np.std(u), 1e-300))
+    out = {"action_nrmse": nrmse}
+    if model.kind == "log-alpha":
+        alpha_hat = model.alpha(split["features"])
+        out["log_alpha_rmse"] = float(np.sqrt(np.mean((np.log(alpha_hat) + np.log(split["a"])) ** 2)))
+        rho = split["a"] * alpha_hat
+        out["rho_range"] = [float(rho.min()), float(rho.max())]
+    return out

@@ -1,0 +1,184 @@
+"""``certify audit``: exit codes, stdout discipline, bad input, and soundness of the verdict.
+
+The soundness tests patch the engine (exact verifier failing, a solver
+returning garbage, an engine that *claims* "certified") and check that the
+audit never says certified then.
+"""
+import json
+from fractions import Fraction
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from certify.cli import main
+from certify.errors import ExitCode
+
+
+def run(argv, capsys):
+    code = main(["audit", *argv])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+# --------------------------------------------------------------------------- bad input: no engine needed
+BAD = [
+    (["--Tc", "0"], "--Tc must be > 0"),
+    (["--Tc=-1e-4"], "--Tc must be > 0"),  # a negative value needs the = form for argparse
+    (["--k1", "nan"], "--k1"),
+    (["--k2", "inf"], "--k2"),
+    (["--rho", "4", "0.1"], "--rho must satisfy LO < HI"),
+    (["--rho", "0", "4"], "--rho LO must be > 0"),
+    (["--rho", "1", "1"], "--rho must satisfy LO < HI"),
+]
+
+
+@pytest.mark.parametrize("argv, words", BAD)
+def test_bad_flags_exit_2_with_one_line_and_write_nothing(argv, words, capsys, tmp_path):
+    out = tmp_path / "report"
+    code, stdout, stderr = run([*argv, "--out", str(out)], capsys)
+    assert code == ExitCode.BAD_INPUT
+    assert words in stderr and len(stderr.strip().splitlines()) == 1 and stdout == ""
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("text, words", [
+    ("[system\n", "malformed TOML"),
+    ('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\nfoo = 1\n[certificate]\nrho = ["0.1", "4"]\n', "system.foo: unknown key"),
+    ('[system]\nk1 = "10"\nk2 = "100"\nTc = 0\n[certificate]\nrho = ["0.1", "4"]\n', "system.Tc must be > 0"),
+    ('[system]\nk1 = "10"\nk2 = "x"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n', "system.k2"),
+    ('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["4", "0.1"]\n', "rho_L < rho_U"),
+    ('[system]\nk1 = "10"\nk2 = "100"\nTc = nan\n[certificate]\nrho = ["0.1", "4"]\n', "system.Tc must be finite"),
+])
+def test_bad_config_files_exit_2(text, words, capsys, tmp_path):
+    cfg = tmp_path / "a.toml"
+    cfg.write_text(text)
+    out = tmp_path / "report"
+    code, stdout, stderr = run([str(cfg), "--out", str(out)], capsys)
+    assert code == ExitCode.BAD_INPUT and words in stderr and len(stderr.strip().splitlines()) == 1
+    assert not out.exists() and stdout == ""
+
+
+def test_unwritable_out_exits_2(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    for target in (blocker, blocker / "sub"):
+        code, stdout, stderr = run(["--out", str(target)], capsys)
+        assert code == ExitCode.BAD_INPUT and "--out" in stderr and len(stderr.strip().splitlines()) == 1
+    assert blocker.read_text() == "x"
+
+
+# --------------------------------------------------------------------------- with the engine
+engine = pytest.mark.skipif(
+    not all(__import__("importlib.util").util.find_spec(m) for m in ("certify.lmi", "certify.exact", "certify.necessary")),
+    reason="certificate engine (certify.lmi/exact/necessary) not available",
+)
+
+
+@pytest.fixture(scope="module")
+def paper_json():
+    import contextlib
+    import io
+
+    buf, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(err):
+        code = main(["audit", "--json"])
+    return code, buf.getvalue(), err.getvalue()
+
+
+@engine
+def test_paper_audit_json_is_one_document_and_certified(paper_json):
+    code, stdout, _ = paper_json
+    doc = json.loads(stdout)  # exactly one JSON document, nothing else on stdout
+    assert code == ExitCode.CERTIFIED and doc["verdict"] == "certified"
+    assert {"id", "status", "detail"} <= set(doc["checks"][0])
+    ids = {c["id"] for c in doc["checks"]}
+    assert {"derivations", "lmi", "exact", "margins", "gamma", "iss", "frozen", "switching", "max-interval",
+            "observer", "coverage", "report.certificate_interval", "report.empirical_fraction"} <= ids
+    status = {c["id"]: c["status"] for c in doc["checks"]}
+    assert status["coverage"] == "skip"  # no trained student in the paper config
+    from certify.certificate import Certificate
+    from certify.exact import verify
+
+    cert = Certificate.from_json(doc["certificate"])  # the schema `certify verify` reads
+    assert cert.sha256() == doc["certificate"]["sha256"]
+    assert verify(cert).valid is True
+    assert cert.rho == (Fraction(1, 10), Fraction(4))
+    assert doc["certificate"]["provenance"]["libraries"]["cvxpy"]
+
+
+@engine
+def test_paper_audit_table_on_stdout_logs_on_stderr(capsys):
+    code, stdout, stderr = run([], capsys)
+    assert code == ExitCode.CERTIFIED
+    assert stdout.splitlines()[0].split()[0] == "id" and "verdict: certified" in stdout
+    assert "certify audit:" in stderr and "certify audit:" not in stdout
+
+
+@engine
+def test_failing_exact_verifier_means_not_certified(monkeypatch, capsys):
+    import certify.exact
+
+    real = certify.exact.verify
+
+    def failing(cert):
+        r = real(cert)
+        return SimpleNamespace(**{**r.__dict__, "valid": False, "reasons": ("patched to fail",)})
+
+    monkeypatch.setattr(certify.exact, "verify", failing)
+    code, stdout, _ = run(["--json"], capsys)
+    doc = json.loads(stdout)
+    assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
+
+
+@engine
+def test_garbage_solver_cannot_certify(monkeypatch, capsys):
+    import certify.lmi as lmi
+
+    def garbage(system, lo, hi, contraction=0.0):
+        rng = np.random.default_rng(0)
+        X = rng.normal(size=(3, 3))
+        P = X @ X.T + np.diag([1e-3, 5.0, -7.0])  # indefinite junk, reported as optimal with a big margin
+        return lmi.LmiSolution(P, P, 1.0, "optimal", "CLARABEL", 0.0, (Fraction(lo), Fraction(hi)))
+
+    monkeypatch.setattr(lmi, "solve_endpoint_lmi", garbage)
+    code, stdout, _ = run(["--json"], capsys)
+    doc = json.loads(stdout)
+    assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
+    assert {c["id"]: c["status"] for c in doc["checks"]}["exact"] != "pass"
+
+
+@engine
+def test_an_engine_that_claims_certified_with_a_wrong_P_is_not_believed(monkeypatch, capsys):
+    import certify.lmi as lmi
+    from certify.certificate import Certificate
+    from certify.system import SampledSystem
+
+    def liar(system, lo, hi, refute=True):
+        one = Fraction(1)
+        P = ((one, 0, 0), (0, one, 0), (0, 0, one))  # identity: fails the endpoint LMI for the paper system
+        cert = Certificate(system=system, rho=(Fraction(lo), Fraction(hi)), P=P)
+        fake_ok = SimpleNamespace(valid=True, reasons=())
+        return SimpleNamespace(verdict="certified", certificate=cert, verification=fake_ok, lmi=None, reason="")
+
+    monkeypatch.setattr(lmi, "certify_interval", liar)
+    code, stdout, _ = run(["--json"], capsys)
+    doc = json.loads(stdout)
+    assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
+
+
+@engine
+def test_interval_beyond_the_frozen_limit_is_refuted(capsys):
+    code, stdout, _ = run(["--rho", "0.1", "200", "--json"], capsys)
+    doc = json.loads(stdout)
+    status = {c["id"]: c["status"] for c in doc["checks"]}
+    assert code == ExitCode.REFUTED and doc["verdict"] == "refuted" and status["frozen"] == "fail"
+
+
+@engine
+def test_exit_code_is_the_verdicts(capsys):
+    # [0.1, 100] is frozen stable (limit ~100.9) but far beyond a common quadratic P
+    code, stdout, _ = run(["--rho", "0.1", "100", "--json"], capsys)
+    doc = json.loads(stdout)
+    assert doc["verdict"] != "certified"
+    assert code == {"refuted": ExitCode.REFUTED, "inconclusive": ExitCode.INCONCLUSIVE}[doc["verdict"]]

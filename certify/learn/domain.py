@@ -16,8 +16,9 @@ Defaults and why:
   the 60-s trials (1 s / 10 s); training trajectories are shorter, so ``a``
   switches every 3 s there to see more gains per simulated second.
 * ``a_rate``, ``d_rate``: rate limits of the switching (per second); the paper
-  does not print its original limiters, and the simulator's 60-s trials switch
-  in steps, so the default is a step (infinite rate).
+  does not print its original limiters, so the defaults are the simulator's
+  (``certify.sim.schedules.A_RATE``, ``D_RATE``, the ones its grid and 60-s
+  trials use); inf would mean steps.
 """
 from __future__ import annotations
 
@@ -27,6 +28,7 @@ from dataclasses import asdict, dataclass, field
 
 from certify.errors import ConfigError
 from certify.numbers import finite_float
+from certify.sim.schedules import A_RATE, D_RATE
 
 #: The sparse causal delays of (features), in samples.
 DELAYS: tuple[int, ...] = (0, 1, 5, 10, 50, 100, 200, 500, 1000)
@@ -46,8 +48,8 @@ class Domain:
     Tc: float = 1e-4
     u_max: float = 12000.0
     reference: float = 1.0  #: r = x1ref, constant as in Section 7
-    a_rate: float = float("inf")  #: rate limit on a (per s); inf = steps, as in the 60-s trials
-    d_rate: float = float("inf")  #: rate limit on d (per s)
+    a_rate: float = A_RATE  #: rate limit on a (per s), the simulator's limiter
+    d_rate: float = D_RATE  #: rate limit on d (per s)
     delays: tuple[int, ...] = field(default=DELAYS)
 
     def __post_init__(self) -> None:

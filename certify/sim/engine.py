@@ -446,7 +446,7 @@ def simulate(
             # an unstable loop bounded only by the actuator limit counts as diverged (metrics module)
             metrics.append(WindowMetrics(
                 rmse_e1=math.sqrt(acc[b, 0] / count), max_abs_e1=acc[b, 1], rms_x2=math.sqrt(acc[b, 2] / count),
-                rms_u=math.sqrt(acc[b, 3] / count), max_abs_u=acc[b, 4], diverged=sat >= DIVERGENCE_SATURATION,
+                rms_u=math.sqrt(acc[b, 3] / count), max_abs_u=acc[b, 4], diverged=bool(sat >= DIVERGENCE_SATURATION),
                 saturated_fraction=sat,
             ))
     t = np.arange(n_rec) * record_every * Tc if record else None

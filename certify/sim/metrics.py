@@ -63,7 +63,7 @@ class WindowMetrics:
     def as_dict(self) -> dict:
         nan_to_none = lambda x: None if not np.isfinite(x) else float(x)  # noqa: E731
         out = {key: nan_to_none(getattr(self, key)) for key in METRIC_KEYS}
-        out.update(failed=self.failed, diverged=self.diverged, saturated_fraction=float(self.saturated_fraction))
+        out.update(failed=bool(self.failed), diverged=bool(self.diverged), saturated_fraction=float(self.saturated_fraction))
         return out
 
 

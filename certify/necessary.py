@@ -302,7 +302,65 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
     return None
 
 
+@dataclass(frozen=True)
+class RefutationThreshold:
+    """The smallest rho_U (for fixed rho_L) at which the search found a proved switching witness.
+
+    Every interval [rho_L, rho_U'] with rho_U' >= ``rho_hi`` contains the witness's endpoint
+    matrices in its convex hull, so it is refuted too (the joint spectral radius of the
+    hull is that of its extreme points and grows with the interval).  ``bracket`` =
+    (no witness found, witness found).  Below ``bracket[0]`` nothing is claimed.
+    """
+
+    rho_lo: Fraction
+    rho_hi: Fraction
+    witness: SwitchingWitness
+    bracket: tuple[Fraction, Fraction]
+    iterations: int
+
+    def to_json(self) -> dict:
+        return {
+            "rho_L": format_exact(self.rho_lo),
+            "rho_U": format_exact(self.rho_hi),
+            "rho_U_float": float(self.rho_hi),
+            "bracket": [format_exact(b) for b in self.bracket],
+            "witness": self.witness.to_json(),
+            "iterations": self.iterations,
+        }
+
+
+def refutation_threshold(system: SampledSystem, rho_lo: Any, start: Any, stop: Any | None = None, rel_width: float = 1e-4) -> RefutationThreshold | None:
+    """Bisection on rho_U in (start, stop] for the smallest rho_U with a proved witness.
+
+    ``stop`` defaults to just past the frozen limit (where a one-matrix witness exists).
+    None if no witness is found at ``stop``.
+    """
+    lo = positive(rho_lo, "rho_lo")
+    good = positive(start, "start")  # no witness assumed here (e.g. a certified rho_U)
+    if stop is None:
+        upper = frozen_interval(system).upper_float
+        if upper is None:
+            return None
+        stop = Fraction(f"{upper * (1 + 1e-3):.6e}")
+    bad = positive(stop, "stop")
+    witness = refute_switching(system, lo, bad)
+    if witness is None or not bad > good:
+        return None
+    n = 0
+    while bad - good > rel_width * bad and n < 60:
+        mid = Fraction(f"{float(good + bad) / 2:.6e}")
+        if not good < mid < bad:
+            mid = (good + bad) / 2
+        n += 1
+        w = refute_switching(system, lo, mid)
+        if w is not None:
+            bad, witness = mid, w
+        else:
+            good = mid
+    return RefutationThreshold(rho_lo=lo, rho_hi=bad, witness=witness, bracket=(good, bad), iterations=n)
+
+
 __all__ = [
-    "FrozenInterval", "SwitchingWitness", "frozen_interval", "frozen_schur_exact", "spectral_radius",
+    "RefutationThreshold", "refutation_threshold", "FrozenInterval", "SwitchingWitness", "frozen_interval", "frozen_schur_exact", "spectral_radius",
     "refute_switching", "confirm_witness", "exact_product", "has_root_outside", "charpoly_coefficients",
 ]

@@ -1,0 +1,177 @@
+"""Maximal certifiable intervals for the endpoint certificate class of Theorem 1 (eq. lmi).
+
+For fixed rho_L the set of rho_U for which (lmi) has a solution is an interval
+(a certificate of [rho_L, rho_U] certifies every sub-interval, by the Lemma),
+so the largest rho_U is found by bisection on the sign of the maximised
+normalised margin of :func:`certify.lmi.solve_endpoint_lmi`.  A bisection point
+counts as certified only when its rounded P passes :func:`certify.exact.verify`;
+the reported end carries that exactly verified certificate and the bracket
+(certified, failed) where the bisection stopped.  The frozen-rho Schur limit
+(:func:`certify.necessary.frozen_interval`) caps the search: past it no
+certificate can exist.  Symmetrically for the smallest rho_L given rho_U
+(bisection in log rho, since rho = 0 is always on the stability boundary), and
+the frontier rho_U*(rho_L) is max_upper over a list of rho_L.
+
+Bisection points are rounded to RHO_DIGITS significant digits so certificates
+carry short exact decimals.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Sequence
+
+from certify.numbers import format_exact, positive
+from certify.system import SampledSystem
+
+
+@dataclass(frozen=True)
+class IntervalSearch:
+    """The result of one bisection.  ``rho_lo``/``rho_hi`` is the reported certified interval.
+
+    ``bracket = (certified, failed)``: the moving end was exactly certified at the
+    first value and not at the second (None if nothing was certified).
+    ``limit`` is the frozen-rho Schur limit in the searched direction (float).
+    """
+
+    direction: str  # "upper" (rho_L fixed) or "lower" (rho_U fixed)
+    rho_lo: Fraction | None
+    rho_hi: Fraction | None
+    certificate: Any | None
+    verification: Any | None
+    bracket: tuple[Fraction, Fraction] | None
+    iterations: int
+    limit: float | None
+    seconds: float
+
+    @property
+    def certified(self) -> bool:
+        return self.certificate is not None and self.verification is not None and self.verification.valid
+
+    def to_json(self) -> dict:
+        f = lambda x: None if x is None else format_exact(x)  # noqa: E731
+        return {
+            "direction": self.direction,
+            "rho_L": f(self.rho_lo),
+            "rho_U": f(self.rho_hi),
+            "rho_L_float": None if self.rho_lo is None else float(self.rho_lo),
+            "rho_U_float": None if self.rho_hi is None else float(self.rho_hi),
+            "bracket": None if self.bracket is None else [f(self.bracket[0]), f(self.bracket[1])],
+            "iterations": self.iterations,
+            "limit": self.limit,
+            "seconds": self.seconds,
+            "certificate_sha256": None if self.certificate is None else self.certificate.sha256(),
+        }
+
+
+def _round(x: float, digits: int) -> Fraction:
+    return Fraction(f"{x:.{digits - 1}e}")
+
+
+def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
+    """(certificate, verification) if [lo, hi] is exactly certified by the maximised-margin P, else None."""
+    from certify.exact import verify
+    from certify.lmi import candidate_certificate, solve_endpoint_lmi
+
+    solution = solve_endpoint_lmi(system, lo, hi)
+    if not solution.ok or not solution.margin > 0:
+        return None
+    cert = candidate_certificate(system, solution)
+    check = verify(cert)
+    return (cert, check) if check.valid else None
+
+
+def _frozen_upper(system: SampledSystem) -> float:
+    from certify.necessary import frozen_interval
+
+    upper = frozen_interval(system).upper_float
+    return math.inf if upper is None else upper
+
+
+def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None, rel_width: float | None = None) -> IntervalSearch:
+    """The largest rho_U with an exactly verified certificate on [rho_lo, rho_U] (bisection)."""
+    from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
+
+    start = time.perf_counter()
+    lo = positive(rho_lo, "rho_lo")
+    width = BISECTION_REL_WIDTH if rel_width is None else rel_width
+    limit = _frozen_upper(system)
+    cap = limit if rho_hi_max is None else min(limit, float(positive(rho_hi_max, "rho_hi_max")))
+    if not math.isfinite(cap):
+        cap = 1e6 * float(lo)  # no frozen limit: search a wide but finite range
+    if cap <= float(lo):
+        return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
+    good, bad, best, iterations = None, Fraction(cap), None, 0
+    # first certified point: just above rho_lo, moving up if needed
+    for step in (1e-3, 1e-2, 1e-1):
+        hi = _round(float(lo) + step * (cap - float(lo)), RHO_DIGITS + 2)
+        iterations += 1
+        if hi > lo and (result := _attempt(system, lo, hi)) is not None:
+            good, best = hi, result
+        elif hi > lo:
+            bad = min(bad, hi)
+            break
+    if good is None:
+        return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
+    while (bad - good) > width * bad and iterations < 80:
+        mid = _round(float(good + bad) / 2, RHO_DIGITS)
+        if not good < mid < bad:
+            mid = (good + bad) / 2
+        iterations += 1
+        result = _attempt(system, lo, mid)
+        if result is not None:
+            good, best = mid, result
+        else:
+            bad = mid
+    return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
+
+
+def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width: float | None = None) -> IntervalSearch:
+    """The smallest rho_L with an exactly verified certificate on [rho_L, rho_hi] (bisection in log rho).
+
+    ``floor`` bounds the search from below; if it is certified the result says so (bracket (floor, 0)).
+    """
+    from certify.necessary import frozen_schur_exact
+    from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
+
+    start = time.perf_counter()
+    hi = positive(rho_hi, "rho_hi")
+    fl = positive(floor, "floor")
+    width = BISECTION_REL_WIDTH if rel_width is None else rel_width
+    limit = 0.0  # rho = 0 is always on the frozen boundary (p(1) = Tc^2 k1 k2 rho)
+    if not frozen_schur_exact(system, hi) or fl >= hi:
+        return IntervalSearch("lower", None, hi, None, None, None, 0, limit, time.perf_counter() - start)
+    iterations, good, best = 0, None, None
+    for frac in (Fraction(999, 1000), Fraction(99, 100), Fraction(9, 10)):
+        cand = _round(float(hi * frac), RHO_DIGITS + 2)
+        iterations += 1
+        if (result := _attempt(system, cand, hi)) is not None:
+            good, best = cand, result
+            break
+    if good is None:
+        return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start)
+    iterations += 1
+    if (result := _attempt(system, fl, hi)) is not None:
+        return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
+    bad = fl
+    while (good - bad) > width * good and iterations < 80:
+        mid = _round(math.sqrt(float(good) * float(bad)), RHO_DIGITS)
+        if not bad < mid < good:
+            mid = (good + bad) / 2
+        iterations += 1
+        result = _attempt(system, mid, hi)
+        if result is not None:
+            good, best = mid, result
+        else:
+            bad = mid
+    return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
+
+
+def frontier(system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: float | None = None) -> list[IntervalSearch]:
+    """rho_U*(rho_L) for each rho_L: the curve along which the two ends trade against each other."""
+    return [max_upper(system, r, rel_width=rel_width) for r in rho_lo_values]
+
+
+__all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier"]

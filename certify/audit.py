@@ -343,10 +343,12 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
         cov_mod = _engine("learn.coverage")
         if cov_mod is None:
             return Status.SKIP, "certify.learn.coverage is not available"
-        res = cov_mod.measure_coverage(config.student.model, dataset=config.student.dataset, rho=(lo, hi))
+        res = cov_mod.measure_coverage(config.student.model, dataset=config.student.dataset, rho=(lo, hi), show=False)
         frac = float(res.coverage)
         raw["coverage"] = res
-        detail = f"{100 * frac:.4f}% of {getattr(res, 'n_valid', '?')} valid histories have rho in [{decimal_text(lo)}, {decimal_text(hi)}]; {getattr(res, 'leaving', '?')} leave it (evidence, not proof)"
+        leaving = len(getattr(res, "leaving", ()) or ())
+        detail = (f"{100 * frac:.4f}% of {getattr(res, 'n_valid', '?')} valid histories ({getattr(res, 'source', '?')}) have rho in "
+                  f"[{decimal_text(lo)}, {decimal_text(hi)}]; {leaving} trajectories leave it (evidence, not proof)")
         return (Status.PASS if frac >= 0.99 else Status.FAIL), detail, {"coverage": frac}
 
     checks.run("coverage", "empirical rho coverage of the trained student on its dataset", False, None, coverage)

@@ -1,0 +1,108 @@
+"""Student evaluation of Section 7: the 25-case grid, the hard transition
+(0.5, 5) -> (0.1, 8), the eight unseen 60-s trials and the noise boundary, each
+against the privileged expert and the tuned observer (L = 19000).
+
+The scenarios are the simulator's (``certify.sim.scenarios``), run with
+``certify.sim.runner.run_scenario`` and the trained estimator; failures use the
+simulator's shared task-failure rule.  Paper figures for comparison:
+grid means 0.00751 / 0.00889 / 0.02888 (expert / student / observer), hard
+0.01745 / 0.01821 / 0.15741, 60-s means 0.00720 / 0.00802 / 0.02587 with
+control RMS 80.30 / 76.54 / 45.00, noise: no student failure for
+sigma_x1 <= 1e-4, failure of the difficult case at 1e-3.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from certify.console import log
+
+from .model import load_student
+
+SCENARIOS = ("grid", "hard", "trials60", "noise")
+PAPER = {
+    "grid": {"expert": 0.00751, "student": 0.00889, "observer": 0.02888},
+    "hard": {"expert": 0.01745, "student": 0.01821, "observer": 0.15741},
+    "trials60": {"expert": 0.00720, "student": 0.00802, "observer": 0.02587},
+}
+
+
+def evaluate(model_dir, scenarios=SCENARIOS, show: bool = True) -> dict:
+    """Rows per scenario (the simulator's row dicts) and a summary per scenario."""
+    from certify.sim.runner import run_scenario
+    from certify.sim.scenarios import get_scenario
+
+    estimator = load_student(model_dir)
+    out = {}
+    for name in scenarios:
+        if show:
+            log(f"evaluate: scenario {name}")
+        run = run_scenario(get_scenario(name), ("expert", "observer", "student"), estimator=estimator, progress=show)
+        rows = [dict(r) for r in run.rows]
+        summary = {}
+        for ctrl in ("expert", "observer", "student"):
+            mine = [r for r in rows if r["controller"] == ctrl]
+            ok = [r["rmse_e1"] for r in mine if not r["failed"]]
+            summary[ctrl] = {
+                "mean_rmse_e1": float(np.mean([r["rmse_e1"] for r in mine])) if mine else float("nan"),
+                "mean_rmse_e1_non_failed": float(np.mean(ok)) if ok else float("nan"),
+                "mean_rms_u": float(np.mean([r["rms_u"] for r in mine])) if mine else float("nan"),
+                "failures": int(sum(r["failed"] for r in mine)),
+                "n": len(mine),
+            }
+        if name == "grid":
+            s = {(r["a"], r["d"]): r for r in rows if r["controller"] == "student"}
+            o = {(r["a"], r["d"]): r for r in rows if r["controller"] == "observer"}
+            summary["student_beats_observer"] = int(sum(s[k]["rmse_e1"] < o[k]["rmse_e1"] or o[k]["failed"] for k in s))
+        out[name] = {"rows": rows, "summary": summary, "paper": PAPER.get(name)}
+    return out
+
+
+def format_evaluation(result: dict) -> str:
+    lines = []
+    for name, block in result.items():
+        lines.append(f"scenario {name}: mean RMSE(e1) (failures)   [paper]")
+        for ctrl in ("expert", "student", "observer"):
+            s = block["summary"][ctrl]
+            paper = f"[{block['paper'][ctrl]:.5f}]" if block.get("paper") else ""
+            lines.append(f"  {ctrl:<9} {s['mean_rmse_e1']:.5f} ({s['failures']}/{s['n']})  rms u {s['mean_rms_u']:.2f}  {paper}")
+        if "student_beats_observer" in block["summary"]:
+            lines.append(f"  student better than observer in {block['summary']['student_beats_observer']} of 25 cases")
+        if name == "noise":
+            for r in block["rows"]:
+                if r["controller"] == "student":
+                    lines.append(f"  student {r['case']:<24} RMSE {r['rmse_e1']:.5f} failed={r['failed']} saturated={r.get('saturated_fraction', 0):.3f}")
+    return "\n".join(lines)
+
+
+def grid_figure(result: dict, path: str | os.PathLike) -> Path:
+    """RMSE(e1) over the 25 post-transition (a, d) per controller; crosses mark failures."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result["grid"]["rows"]
+    A = sorted({r["a"] for r in rows})
+    D = sorted({r["d"] for r in rows})
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), constrained_layout=True)
+    for ax, ctrl in zip(axes, ("expert", "student", "observer")):
+        M = np.full((len(A), len(D)), np.nan)
+        for r in rows:
+            if r["controller"] == ctrl:
+                M[A.index(r["a"]), D.index(r["d"])] = r["rmse_e1"] if np.isfinite(r["rmse_e1"]) else np.nan
+                if r["failed"]:
+                    ax.plot(D.index(r["d"]), A.index(r["a"]), "kx", ms=12)
+        im = ax.imshow(np.log10(M), origin="lower", cmap="viridis")
+        ax.set_xticks(range(len(D)), [f"{d:g}" for d in D])
+        ax.set_yticks(range(len(A)), [f"{a:g}" for a in A])
+        ax.set_xlabel("d after transition")
+        ax.set_ylabel("a after transition")
+        ax.set_title(f"{ctrl}: log10 RMSE(e1)")
+        fig.colorbar(im, ax=ax)
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -323,16 +323,22 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
         omap = _engine("observer_map")
         if omap is None:
             return Status.SKIP, "certify.observer_map is not available"
-        a_vals = [float(a) for a in config.observer.a]
-        L_vals = [float(L) for L in config.observer.L]
-        radii = np.array([[float(omap.spectral_radius(a, L, float(system.k1), float(system.k2), float(system.Tc))) for L in L_vals] for a in a_vals])
-        raw["observer_radii"] = (a_vals, L_vals, radii)
-        unstable = [(L, [a for a, r in zip(a_vals, radii[:, j]) if r >= 1]) for j, L in enumerate(L_vals)]
+        a_vals, L_vals = config.observer.a, config.observer.L
+        if hasattr(omap, "jury"):
+            # exact Jury test of the sampled DOB loop at exact (a, L, k1, k2, Tc)
+            stable = [[bool(omap.jury(a, L, system.k1, system.k2, system.Tc)[0]) for L in L_vals] for a in a_vals]
+            how = "exact Jury test"
+        else:
+            stable = [[float(omap.spectral_radius(float(a), float(L), float(system.k1), float(system.k2), float(system.Tc))) < 1 for L in L_vals] for a in a_vals]
+            how = "float spectral radius"
+        raw["observer_stable"] = (a_vals, L_vals, stable)
         parts = []
-        for L, bad in unstable:
-            parts.append(f"L={L:g}: " + ("stable for every a" if not bad else f"unstable for a in {{{', '.join(f'{a:g}' for a in bad)}}}"))
-        any_bad = any(bad for _, bad in unstable)
-        return (Status.FAIL if any_bad else Status.PASS), "; ".join(parts) + " (sampled DOB of (dobcontrol)-(dob), constant a, d)", {"radii": radii.tolist()}
+        for j, L in enumerate(L_vals):
+            bad = [a for i, a in enumerate(a_vals) if not stable[i][j]]
+            parts.append(f"L={decimal_text(L)}: " + ("stable for every a" if not bad else f"unstable for a in {{{', '.join(decimal_text(a) for a in bad)}}}"))
+        any_bad = any(not ok for row in stable for ok in row)
+        detail = "; ".join(parts) + f" (sampled nominal DOB of (dobcontrol)-(dob), constant a, d; {how})"
+        return (Status.FAIL if any_bad else Status.PASS), detail, {"stable": stable}
 
     checks.run("observer", "observer (DOB) stability for the configured L over the a grid", False, FIG_OBSERVER, observer)
 

@@ -219,25 +219,46 @@ def observer_map(result, path: Path, n_L: int = 40) -> str:
     s = cfg.system
     a_vals = np.array(sorted(float(a) for a in cfg.observer.a))
     L_cfg = [float(L) for L in cfg.observer.L]
-    L_vals = np.geomspace(min(L_cfg) / 2, max(L_cfg) * 2, n_L)
     k1, k2, Tc = float(s.k1), float(s.k2), float(s.Tc)
+    stars = []
+    if hasattr(omap, "boundary"):
+        for a in sorted(cfg.observer.a):
+            try:
+                lo_b, hi_b = omap.boundary(a, "1", "1e7", s.k1, s.k2, s.Tc, "1")
+                stars.append(float(lo_b + hi_b) / 2)
+            except ValueError:
+                stars.append(np.nan)
+    finite = [x for x in stars if np.isfinite(x)]
+    # zoom on the boundary when there is one: it is nearly flat in a, so a log axis hides it
+    y_lo, y_hi = (0.9 * min(finite), 1.08 * max(finite)) if finite else (min(L_cfg) / 3, max(L_cfg) * 3)
+    L_vals = np.linspace(y_lo, y_hi, n_L) if finite else np.geomspace(y_lo, y_hi, n_L)
     radius = np.array([[float(omap.spectral_radius(a, L, k1, k2, Tc)) for a in a_vals] for L in L_vals])
-    fig, ax = plt.subplots(figsize=(7.5, 4.4))
-    # colour the distance to the unit circle: log10 |radius - 1| signed
-    mesh = ax.pcolormesh(np.arange(len(a_vals) + 1) - 0.5, _edges(L_vals), np.where(radius >= 1, 1, 0), cmap="RdYlGn_r", vmin=0, vmax=1, shading="flat", alpha=0.55)
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    unstable = (radius >= 1).astype(float)
+    edges = np.concatenate([[L_vals[0] - (L_vals[1] - L_vals[0]) / 2], (L_vals[1:] + L_vals[:-1]) / 2, [L_vals[-1] + (L_vals[-1] - L_vals[-2]) / 2]]) if finite else _edges(L_vals)
+    ax.pcolormesh(np.arange(len(a_vals) + 1) - 0.5, edges, unstable, cmap="RdYlGn_r", vmin=0, vmax=1, shading="flat", alpha=0.45)
+    if finite:
+        ax.plot(range(len(a_vals)), stars, "k.-", lw=1.2, label="boundary L*(a) (exact Jury bisection)")
+    outside = []
     for L in L_cfg:
-        ax.axhline(L, color="k", ls="--", lw=1)
-        ax.text(len(a_vals) - 0.45, L, f"L = {L:g}", fontsize=7, va="bottom", ha="right")
+        if y_lo <= L <= y_hi:
+            ax.axhline(L, color="tab:blue", ls="--", lw=1)
+            ax.text(-0.45, L, f"L = {L:g}", fontsize=7, va="bottom", ha="left", color="tab:blue")
+        else:
+            outside.append(f"{L:g}")
+    if outside:
+        ax.plot([], [], " ", label=f"configured L outside this window: {', '.join(outside)}")
     ax.set_xticks(range(len(a_vals)), [f"{a:g}" for a in a_vals])
-    ax.set_yscale("log")
+    if not finite:
+        ax.set_yscale("log")
     ax.set_xlabel("plant gain a [-]")
     ax.set_ylabel("observer gain L [1/s]")
-    ax.set_title("Sampled nominal DOB (dobcontrol)-(dob): red = unstable (spectral radius >= 1)")
-    fig.colorbar(mesh, ax=ax, ticks=[0, 1], label="0 stable, 1 unstable")
+    ax.set_title("Sampled nominal DOB loop (dobcontrol)-(dob): red unstable, green stable")
+    ax.legend(fontsize=7.5, loc="lower right")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     _stamp(fig, result)
     _save(fig, path)
-    return "Stability of the sampled nominal disturbance-observer loop over plant gain a and observer gain L (constant a, d); dashed: the configured L values."
+    return "Stability of the sampled nominal disturbance-observer loop over plant gain a and observer gain L (constant a, d), with the boundary L*(a); dashed: the configured L values."
 
 
 def _edges(values: np.ndarray) -> np.ndarray:

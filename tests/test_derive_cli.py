@@ -1,0 +1,104 @@
+"""`certify derive`: formats, label selection, exit codes, and A_d(rho) shown equal to (Ad)."""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+import sympy as sp
+
+from certify.cli import main
+from certify.commands import derive
+from certify.derivations import Derivation, Step, get
+from certify.errors import ExitCode
+
+
+def run(argv, capsys):
+    code = main(["derive", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_markdown_shows_derived_A_d_equal_to_printed_Ad(capsys):
+    code, out, _ = run(["--markdown", "Ad"], capsys)
+    assert code == ExitCode.CERTIFIED
+    A = get("Ad")
+    derived = f"$$ {sp.latex(A.lhs)} = {sp.latex(A.result)} $$"
+    printed = f"$$ {sp.latex(A.lhs)} = {sp.latex(A.paper)} $$"
+    assert derived in out and printed in out
+    assert sp.latex(sp.zeros(3, 3)) in out and "— holds" in out
+    # the Jacobian step shows the matrix, not a collapsed "False"
+    assert "False" not in out
+    assert "1 derivations, 1 match the paper" in out
+
+
+def test_plain_text_lists_assumptions_steps_and_check(capsys):
+    code, out, _ = run(["factor"], capsys)
+    assert code == 0
+    d = get("factor")
+    for assumption in d.assumptions:
+        assert f"- {assumption}" in out
+    assert d.steps[0].text in out
+    assert f"derived: {sp.sstr(d.lhs)} = {sp.sstr(d.result)}" in out
+    assert "-> HOLDS" in out
+
+
+def test_bounds_print_as_inequalities(capsys):
+    code, out, _ = run(["--markdown", "iss", "labelbound", "rhobound"], capsys)
+    assert code == 0
+    assert out.count(r"\le ") >= 6  # derived and printed form of each of the three bounds
+    assert "Derived bound" in out
+
+
+def test_latex_is_a_complete_document(capsys):
+    code, out, _ = run(["--latex"], capsys)
+    assert code == 0
+    assert out.startswith("\\documentclass") and out.rstrip().endswith("\\end{document}")
+    assert out.count("\\section*{") == len(derive.select([]))
+    # braces balance (a cheap well-formedness check without a TeX install)
+    assert out.count("{") - out.count("\\{") == out.count("}") - out.count("\\}")
+
+
+def test_all_derivations_in_paper_order_by_default(capsys):
+    code, out, _ = run([], capsys)
+    assert code == 0
+    assert out.index("(x1d)") < out.index("(factor)") < out.index("(Ad)") < out.index("(iss)")
+
+
+def test_repeated_labels_are_printed_once(capsys):
+    _, out, _ = run(["Ad", "Ad"], capsys)
+    assert out.count("(Ad) ") == 1
+
+
+def test_unknown_label_is_bad_input_with_one_line(capsys):
+    code, out, err = run(["Ad", "no-such-label"], capsys)
+    assert code == ExitCode.BAD_INPUT
+    assert out == ""  # nothing half-written
+    assert err.strip().count("\n") == 0 and "LABEL" in err and "no-such-label" in err
+
+
+def test_markdown_and_latex_are_exclusive(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["derive", "--markdown", "--latex"])
+    assert exc.value.code == 2
+
+
+def test_a_failing_derivation_exits_1(monkeypatch, capsys):
+    good = get("dxid")
+    wrong = Derivation(good.label, good.title, good.assumptions, good.steps, good.lhs, good.result, good.paper + 1)
+    monkeypatch.setattr(derive, "select", lambda labels: [wrong])
+    code, out, err = run(["dxid"], capsys)
+    assert code == ExitCode.REFUTED
+    assert "FAILS" in out and "dxid" in err
+
+
+def test_render_flags_collapsed_steps():
+    d = Derivation("demo", "demo", ("none",), (Step("bad", sp.false),), sp.Symbol("x"), sp.Integer(0), sp.Integer(0))
+    doc, failing = derive.render([d], "text")
+    assert "display error" in doc and failing == []
+
+
+def test_console_script(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "certify", "derive", "--markdown", "Ad"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "## (Ad)" in out.stdout

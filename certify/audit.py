@@ -28,6 +28,12 @@ from certify.config import REPORTING_ITEMS, AuditConfig, decimal_text
 from certify.console import log
 from certify.errors import CertifyError
 
+#: The derivations Theorem 1 rests on, in the paper's order: the sampled timing,
+#: the student law in (e, w) coordinates, A_d of (Ad) and the convexity lemma.
+#: The audit re-derives these (about half a second of sympy); the rest of the
+#: registry is checked by ``certify derive`` and the test suite.
+THEOREM_CHAIN = ("x1d", "x2d", "dxid", "dreplace", "x2rfact", "factor", "qdelta", "wrho", "erec", "au", "wrec", "Ad", "convexity")
+
 # Figure file names, shared with certify.report.figures.
 FIG_FROZEN = "frozen_spectral_radius.png"
 FIG_MARGIN = "endpoint_margin.png"
@@ -113,24 +119,28 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
 
     # 1. timing convention and derivation consistency -------------------------
     def derivations():
-        from certify.derivations import all_derivations
+        from certify.derivations import get
 
-        results = [(d.label, d.holds()) for d in all_derivations()]
+        results, missing = [], []
+        for label in THEOREM_CHAIN:
+            try:
+                results.append((label, get(label).holds()))
+            except KeyError:
+                missing.append(label)
         bad = [label for label, ok in results if not ok]
-        labels = {label for label, _ in results}
-        needed = {"x1d", "x2d", "dxid", "Ad"}
-        missing = sorted(needed - labels)
         if bad:
             return Status.FAIL, f"derived form differs from the paper's for: {', '.join(bad)}"
         if missing:
             return Status.INCONCLUSIVE, f"derivations missing: {', '.join(missing)}"
-        return Status.PASS, f"{len(results)} derivations hold (incl. timing x1d, x2d, dxid and A_d of Ad): {', '.join(sorted(labels))}"
+        return Status.PASS, (f"{len(results)} derivations behind Theorem 1 hold in sympy: {', '.join(THEOREM_CHAIN)} "
+                             "(every other identity: `certify derive`)")
 
     checks.run("derivations", "timing convention (x1d, x2d, dxid) and derivation consistency of A_d (Ad)", True, None, derivations)
 
     # 2-4. endpoint LMI, exact re-verification, margins ------------------------
     lmi_mod, exact_mod = _engine("lmi"), _engine("exact")
     result = None
+    t_certify = time.perf_counter()
     if lmi_mod is not None:
         try:
             result = lmi_mod.certify_interval(system, lo, hi)
@@ -140,6 +150,7 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
             log(f"audit: certify_interval raised {type(exc).__name__}: {exc}")
             raw["certify_error"] = f"{type(exc).__name__}: {exc}"
     raw["certify_result"] = result
+    raw["certify_seconds"] = time.perf_counter() - t_certify
     lmi_sol = getattr(result, "lmi", None)
     certificate = getattr(result, "certificate", None)
 

@@ -32,6 +32,10 @@ def x1_update() -> Derivation:
         lhs=x1_k,
         result=result,
         paper=x1_km1 + Tc * (a_k * x2_km1 + d_k),
+        notes=(
+            "an assumption, not a consequence of zero-order hold: integrating the ramping x2(t) exactly would add"
+            " a_k Tc^2 u_{k-1}/2, and (dxid) would be off by a_k Tc u_{k-1}/2",
+        ),
     )
 
 

@@ -313,7 +313,7 @@ def _callable_inputs(ctrl: CallablePolicy, items, x1, x2, x1m_prev, hist, N1, N2
     dx1 = (x1m - x1m_prev[items]) / Tc if k > 0 else np.zeros_like(x1m)
     out = np.empty((len(items), N_FEATURES))
     for i, j in enumerate(DELAYS):
-        if j == 0:
+        if j == 0 or k == 0:  # the current sample is not in the ring yet
             cols = (e, x2m, dx1)
         else:
             s = max(k - j, 0) % HISTORY

@@ -1,0 +1,60 @@
+"""certify simulate: bad input (one line, exit 2), --json rows, oracle labelling."""
+import json
+
+import pytest
+
+from certify.cli import main
+from certify.errors import ParameterError
+from certify.sim.cases import Case
+from certify.sim.engine import PlantConfig
+from certify.sim.schedules import Constant, PiecewiseRandom, RateLimited, Step
+
+BAD = [
+    (["simulate", "nope"], "valid: canonical"),
+    (["simulate", "canonical", "--controllers", "expert,pid"], "valid: expert, observer, student"),
+    (["simulate", "canonical", "--Tc", "0"], "--Tc must be > 0"),
+    (["simulate", "canonical", "--Tc=-1e-4"], "--Tc must be > 0"),
+    (["simulate", "canonical", "--horizon", "0"], "--horizon must be > 0"),
+    (["simulate", "canonical", "--noise=-1e-3"], "--noise must be >= 0"),
+    (["simulate", "step", "--a", "0.5:0"], "--a must be > 0"),
+    (["simulate", "step", "--a=-1:0.5"], "--a must be > 0"),
+    (["simulate", "canonical", "--L", "0"], "L must be > 0"),
+    (["simulate", "canonical", "--student", "/no/such/dir"], "--student"),
+]
+
+
+@pytest.mark.parametrize("argv,needle", BAD)
+def test_bad_input_is_one_line_exit_2(argv, needle, capsys, tmp_path):
+    code = main(argv + ["--out", str(tmp_path / "o"), "--no-figures"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and needle in err and "\n" not in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()  # nothing half-written
+
+
+@pytest.mark.parametrize("make", [
+    lambda: Case("x", Constant(1.0), Constant(0.0), horizon=0.0),
+    lambda: Case("x", Constant(1.0), Constant(0.0), horizon=1.0, noise_x1=-1e-4),
+    lambda: Case("x", Constant(0.0), Constant(0.0), horizon=1.0),
+    lambda: Case("x", RateLimited(0.5, 0.5, -0.1, 100.0), Constant(0.0), horizon=1.0),
+    lambda: Case("x", Step(0.5, 1.0, 0.0), Constant(0.0), horizon=1.0),
+    lambda: Case("x", PiecewiseRandom(1.0, -0.5, 0.5, seed=1), Constant(0.0), horizon=5.0),
+    lambda: Case("x", Constant(1.0), Constant(0.0), horizon=1.0, window=(0.5, 2.0)),
+    lambda: PlantConfig(Tc=0.0),
+    lambda: PlantConfig(Tc=float("nan")),
+    lambda: PlantConfig(u_max=-1.0),
+])
+def test_library_rejects_bad_parameters(make):
+    with pytest.raises(ParameterError):
+        make()
+
+
+def test_json_rows_have_the_listed_keys_and_the_oracle_student_says_so(capsys, tmp_path):
+    code = main(["simulate", "canonical", "--json", "--out", str(tmp_path / "o"), "--no-figures"])
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0 and len(rows) == 18
+    for r in rows:
+        assert {"case", "controller", "rmse_e1", "max_abs_e1", "rms_x2", "rms_u", "max_abs_u", "failed", "diverged", "a", "d"} <= set(r)
+    assert {r["controller"] for r in rows} == {"expert", "observer", "student-oracle"}
+    assert {r["case"] for r in rows} == {"N", "D", "G", "LG", "MG", "HG"}
+    assert all(r["L"] == 19000 for r in rows if r["controller"] == "observer")
+    assert json.loads((tmp_path / "o" / "metrics.json").read_text()) == rows

@@ -1,0 +1,119 @@
+"""Each controller against a hand-computed first samples, the timing convention
+(x1d), (x2d) with held a_k, d_k, saturation, divergence detection."""
+from fractions import Fraction as Fr
+
+import numpy as np
+import pytest
+
+from certify.sim.cases import Case
+from certify.sim.controllers import Expert, Observer, Student
+from certify.sim.engine import REC_U, REC_X1, REC_X2, PlantConfig, simulate
+from certify.sim.estimators import ConstantEstimator, OracleEstimator
+from certify.sim.metrics import DIVERGENCE_E1
+from certify.sim.schedules import Constant, Step
+
+Tc, k1, k2 = Fr(1, 10000), 10, 100
+# a and d jump right after the first interval: a_0 = a_1 = 1/2, a_2 = 2 (held values, docs/simulation.md)
+A_SCHED = {0: Fr(1, 2), 1: Fr(1, 2), 2: Fr(2), 3: Fr(2)}
+D_SCHED = {0: Fr(3), 1: Fr(3), 2: Fr(-1), 3: Fr(-1)}
+
+
+def case():
+    return Case("hand", Step(1e-4, 0.5, 2.0), Step(1e-4, 3.0, -1.0), horizon=3e-4, window=(0.0, 3e-4))
+
+
+def run(ctrl, u_max=1e9):
+    res = simulate([case()], [ctrl], PlantConfig(u_max=u_max), record=True)
+    return res.records[0], res
+
+
+def plant(x1, x2, u, k):
+    """(x1d), (x2d) by hand: the state at k+1 from the state at k with a_{k+1}, d_{k+1}."""
+    return x1 + Tc * (A_SCHED[k + 1] * x2 + D_SCHED[k + 1]), x2 + Tc * u
+
+
+def assert_matches(rec, expected):
+    for k, (x1, x2, u) in enumerate(expected):
+        # float vs exact Fraction: a handful of roundings of O(1..1e5) numbers, 1e-9 relative is ample
+        np.testing.assert_allclose(rec[k, [REC_X1, REC_X2, REC_U]], [float(x1), float(x2), float(u)], rtol=1e-9, atol=1e-12)
+
+
+def test_expert_first_samples_use_the_held_a_and_d():
+    x1, x2, out = Fr(0), Fr(0), []
+    for k in range(3):
+        e = 1 - x1
+        u = k2 * ((k1 * e - D_SCHED[k]) / A_SCHED[k] - x2)  # (x2r), (up)
+        out.append((x1, x2, u))
+        x1, x2 = plant(x1, x2, u, k)
+    assert_matches(run(Expert())[0], out)
+
+
+def test_observer_first_samples():
+    L = Fr(19000)
+    x1, x2, out = Fr(0), Fr(0), []
+    p = x1  # p_0 = x1_0
+    x2_prev = dhat_prev = None
+    for k in range(3):
+        if k > 0:
+            p = p + Tc * (x2_prev + dhat_prev)  # forward-Euler integrator of (dob)
+        dhat = L * (x1 - p)
+        u = k2 * (k1 * (1 - x1) - dhat - x2)  # (dobcontrol)
+        out.append((x1, x2, u))
+        x2_prev, dhat_prev = x2, dhat
+        x1, x2 = plant(x1, x2, u, k)
+    assert_matches(run(Observer(19000))[0], out)
+
+
+@pytest.mark.parametrize("estimator", [OracleEstimator(), ConstantEstimator(0.8)])
+def test_student_first_samples(estimator):
+    x1, x2, out = Fr(0), Fr(0), []
+    x1_prev, x2_prev = x1, x2  # no sample before k = 0: dx1_0 = 0, Delta x2_0 = 0
+    for k in range(3):
+        alpha = 1 / A_SCHED[k] if isinstance(estimator, OracleEstimator) else Fr(4, 5)
+        dx1 = (x1 - x1_prev) / Tc
+        u = k2 * (alpha * (k1 * (1 - x1) - dx1) + x2_prev - x2)  # (studentlaw), unsaturated
+        out.append((x1, x2, u))
+        x1_prev, x2_prev = x1, x2
+        x1, x2 = plant(x1, x2, u, k)
+    assert_matches(run(Student(estimator))[0], out)
+
+
+def test_oracle_student_equals_expert_for_constant_regimes():
+    """(factor): with alpha = 1/a and a constant, the student's action is the expert's."""
+    cases = [Case(f"a{a}", Constant(a), Step(0.05, 0.0, d), 0.1) for a, d in [(0.1, 2.0), (0.7, -3.0), (2.0, 5.0)]]
+    res = simulate(cases, [Expert(), Student()], record=True)
+    for c in range(len(cases)):
+        ue, us = res.records[res.item(c, 0), :, REC_U], res.records[res.item(c, 1), :, REC_U]
+        # both are floating-point evaluations of the same exact identity; 1e-9 relative to max|u|
+        assert np.max(np.abs(ue[1:] - us[1:])) <= 1e-9 * np.max(np.abs(ue))
+
+
+def test_saturation_clips_every_controller():
+    for ctrl in (Expert(), Observer(100), Student()):
+        rec, res = run(ctrl, u_max=50.0)
+        assert np.all(np.abs(rec[:, REC_U]) <= 50.0)
+        assert rec[0, REC_U] == 50.0  # k2 k1 e_0 / a_0 = 2000 (or 1000) is clipped to +u_max
+        assert res.metrics[0].saturated_fraction > 0
+
+
+def test_divergence_detection_by_bound_and_by_saturation():
+    # student with alpha = 200 at a = 1: rho = 200, spectral radius of A_d(200) is 1.41 (certify.system) -> blows up
+    unstable = Case("unstable", Constant(1.0), Constant(0.0), 0.5, window=(0.25, 0.5))
+    stable = Case("stable", Constant(1.0), Constant(0.0), 0.5, window=(0.25, 0.5))
+    res = simulate([unstable, stable], [Student(ConstantEstimator(200.0)), Expert()], PlantConfig(u_max=1e12))
+    assert res.metrics[res.item(0, 0)].diverged and res.diverged_at[res.item(0, 0)] >= 0
+    assert not res.metrics[res.item(1, 1)].diverged
+    # the same unstable loop with the actuator limit: bounded by saturation, still diverged
+    res = simulate([unstable], [Student(ConstantEstimator(200.0))], record=True)
+    m = res.metrics[0]
+    assert m.diverged and m.failed
+    assert m.saturated_fraction >= 0.5 or res.diverged_at[0] >= 0
+
+
+def test_unstable_observer_is_caught_although_saturation_bounds_it():
+    # L = 20000, a = 0.8: spectral radius 1.002 (certify.observer_map); the loop ends in a
+    # +-u_max Nyquist oscillation with |e1| < DIVERGENCE_E1, so only the saturation rule catches it
+    res = simulate([Case("a0.8", Constant(0.8), Constant(0.0), 2.0, window=(1.0, 2.0))], [Observer(20000), Observer(19000)])
+    bad, good = res.metrics
+    assert bad.diverged and bad.max_abs_e1 < DIVERGENCE_E1 and bad.saturated_fraction == 1.0
+    assert not good.diverged and good.saturated_fraction == 0.0

@@ -1,0 +1,80 @@
+"""Maximal intervals (bisection with exact certificates) and soundness of the engine on random systems."""
+from fractions import Fraction
+
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from certify.exact import verify
+from certify.interval import frontier, max_upper, min_lower
+from certify.lmi import certify_interval
+from certify.necessary import frozen_interval, frozen_schur_exact, refute_switching
+from certify.system import SampledSystem
+
+F = Fraction
+
+
+def test_paper_rho_U_goes_far_beyond_4_and_stays_below_the_frozen_limit():
+    s = SampledSystem.paper()
+    search = max_upper(s, "0.1")
+    limit = frozen_interval(s).upper_float
+    assert search.certified and verify(search.certificate).valid
+    assert search.certificate.rho == (F(1, 10), search.rho_hi)
+    assert 10 * 4 < search.rho_hi < limit  # "far beyond 4"
+    good, bad = search.bracket
+    assert good == search.rho_hi < bad and (bad - good) / bad <= F(1, 10**4)
+    # the failed end of the bracket is really not certified by the same method
+    assert certify_interval(s, "0.1", bad).verdict != "certified"
+
+
+def test_min_lower_for_the_paper_rho_U():
+    s = SampledSystem.paper()
+    search = min_lower(s, "4", rel_width=1e-3)
+    assert search.certified and search.rho_lo < F(1, 10)
+    assert verify(search.certificate).valid and search.certificate.rho == (search.rho_lo, F(4))
+    good, bad = search.bracket
+    assert bad < good == search.rho_lo
+
+
+def test_frontier_trades_the_ends():
+    s = SampledSystem.paper()
+    curve = frontier(s, ["0.05", "0.1", "0.5"], rel_width=1e-3)
+    ends = [c.rho_hi for c in curve]
+    assert all(c.certified for c in curve)
+    # a larger rho_L leaves room for a larger rho_U (within the 1e-3 bracket resolution)
+    assert ends[0] <= ends[1] * F(1001, 1000) and ends[1] <= ends[2] * F(1001, 1000)
+
+
+def test_frozen_unstable_lower_end_gives_nothing():
+    s = SampledSystem("10", "100", "1e-2")
+    search = max_upper(s, "2")  # frozen limit 1.9
+    assert not search.certified and search.rho_hi is None and search.certificate is None
+
+
+gains = st.fractions(min_value=F(1, 2), max_value=200, max_denominator=20)
+periods = st.sampled_from([F(1, 10**6), F(1, 10**4), F(1, 10**3), F(1, 100)]) | st.fractions(
+    min_value=F(1, 10**6), max_value=F(1, 100), max_denominator=10**6)
+fractions_of_limit = st.sampled_from([F(1, 100), F(1, 2), F(99, 100), F(1), F(101, 100), F(3, 2)]) | st.fractions(
+    min_value=F(1, 1000), max_value=F(2), max_denominator=1000)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(gains, gains, periods, fractions_of_limit, fractions_of_limit)
+def test_soundness_on_random_systems(k1, k2, Tc, f_lo, f_hi):
+    s = SampledSystem(k1, k2, Tc)
+    limit = frozen_interval(s).upper_float
+    scale = F(repr(limit)) if limit is not None and limit < 1e9 else F(100)
+    lo, hi = sorted((f_lo * scale, f_hi * scale))
+    if lo == hi:
+        hi = lo * F(11, 10)
+    result = certify_interval(s, lo, hi)
+    frozen_ok = frozen_schur_exact(s, lo) and frozen_schur_exact(s, hi)
+    if not frozen_ok:
+        # whenever an endpoint is frozen-unstable, no certificate is ever issued
+        assert result.verdict == "refuted" and result.certificate is None
+    if result.verdict == "certified":
+        assert frozen_ok
+        # every issued certificate re-verifies exactly from its own JSON
+        from certify.certificate import Certificate
+
+        assert verify(Certificate.from_json(result.certificate.to_json())).valid
+        # and no switching witness can exist for a certified interval
+        assert refute_switching(s, lo, hi, max_length=6, max_block=200) is None

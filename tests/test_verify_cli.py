@@ -1,0 +1,86 @@
+"""The CLI contract of `certify verify` and `certify interval`: exit codes, JSON fields, one-line errors."""
+import json
+
+import pytest
+
+from certify.cli import main
+from certify.paper_audit import paper_certificate
+
+
+@pytest.fixture
+def paper_file(tmp_path):
+    path = tmp_path / "paper.json"
+    paper_certificate().dump(path)
+    return path
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_verify_valid_json(capsys, paper_file):
+    code, out, _ = _run(capsys, "verify", str(paper_file), "--json")
+    data = json.loads(out)
+    assert code == 0 and data["valid"] is True
+    assert len(data["endpoint_margins"]) == 2 and data["lambda_min_P"] > 0 and 0 < data["gamma"] < 1
+
+
+def test_verify_rejects_one_changed_entry(capsys, paper_file, tmp_path):
+    obj = json.loads(paper_file.read_text())
+    obj["P"][2][2] = str(int(obj["P"][2][2]) + 10**5)  # one entry, 0.7%: breaks an endpoint LMI
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(obj))
+    code, out, _ = _run(capsys, "verify", str(bad))
+    assert code == 1 and "INVALID" in out and "not positive definite at rho" in out
+
+
+@pytest.mark.parametrize(
+    "mutate",
+    [
+        lambda o: o.pop("P"),
+        lambda o: o["P"][0].__setitem__(1, "1"),
+        lambda o: o.__setitem__("rho", ["4", "0.1"]),
+        lambda o: o.__setitem__("rho", ["0", "4"]),
+        lambda o: o["P"][1].__setitem__(1, "nan"),
+        lambda o: o["P"].pop(),
+    ],
+    ids=["missing P", "non-symmetric", "reversed", "rho_L=0", "NaN", "non-square"],
+)
+def test_verify_malformed_exits_2_with_one_line(capsys, paper_file, tmp_path, mutate):
+    obj = json.loads(paper_file.read_text())
+    mutate(obj)
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(obj))
+    code, out, err = _run(capsys, "verify", str(bad))
+    assert code == 2 and out == "" and err.count("\n") == 1 and err.startswith("certify verify: error:")
+
+
+def test_interval_json_for_the_paper(capsys, tmp_path):
+    target = tmp_path / "cert.json"
+    code, out, _ = _run(capsys, "interval", "--json", "--out", str(target))
+    data = json.loads(out)
+    assert code == 0
+    for key in ("rho_L", "rho_U", "certificate", "frozen_interval", "refutation", "ranges"):
+        assert key in data
+    assert 4 < data["rho_U_float"] < data["frozen_interval"]["upper_float"]
+    assert data["refutation"]["kind"] == "switching"
+    # the refuted range starts above the certified one
+    assert data["rho_U_float"] < data["refutation"]["rho_U_float"]
+    code, _, _ = _run(capsys, "verify", str(target))
+    assert code == 0
+
+
+def test_interval_decides_a_refuted_interval(capsys):
+    code, out, _ = _run(capsys, "interval", "--rho-hi", "100.8")
+    assert code == 1 and "refuted" in out
+
+
+@pytest.mark.parametrize(
+    "argv,fragment",
+    [(["--rho-lo", "0"], "--rho-lo"), (["--Tc", "nan"], "Tc"), (["--rho-hi", "0.05"], "lower < upper"), (["--k1", "-1"], "k1")],
+)
+def test_interval_bad_input(capsys, argv, fragment):
+    code, out, err = _run(capsys, "interval", *argv)
+    assert code == 2 and fragment in err and err.count("\n") == 1

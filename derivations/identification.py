@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ._core import Derivation, Step, register
-from .factorization import expert_action, expert_action_factorization, q_k, structured_action
+from .factorization import disturbance_from_history, expert_action, expert_action_factorization, q_k, structured_action
 from .symbols import a, a_k, alpha, alpha_hat, d, d_k, dx1_k, e_k, k1, k2, x2_k, x2_km1
 from .timing import backward_difference
 
@@ -28,8 +28,6 @@ def latent_action_error() -> Derivation:
     """Implements (actionerr): u_k - u_{p,k} = k2 q_k (alphahat_k - alpha_k)."""
     student = structured_action(e=e_k, dx1=dx1_k, x2=x2_k, x2_prev=x2_km1, alpha_estimate=alpha_hat)
     # The expert acts on the privileged (a_k, d_k); write d_k through (dreplace) and a_k = 1/alpha.
-    from .factorization import disturbance_from_history
-
     expert = expert_action(e_k, x2_k, disturbance_from_history().result, a_k).subs(a_k, 1 / alpha)
     raw = sp.expand(student - expert)
     # e_k = (q_k + delta x_{1,k})/k1 eliminates e_k in favour of the task coordinate (qdelta).

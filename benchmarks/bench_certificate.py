@@ -1,0 +1,87 @@
+"""Timings of the certificate engine, each as a ratio to one plain cvxpy + Clarabel
+endpoint-LMI solve measured in the same run (build the problem from scratch, solve once).
+
+    .venv/bin/python benchmarks/bench_certificate.py [--repeat N]
+
+Prints seconds (median of N) and the ratio to the baseline for: one re-solve of the
+cached DPP endpoint LMI, one exact rational check of the resulting certificate, one
+exact check of the paper's P, one maximal-interval search (rho_L = 0.1, paper gains),
+one switching-refutation search, and best gamma.  Not a test: numbers depend on the
+machine and its load.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+
+def plain_solve(system, lo: float, hi: float) -> float:
+    """Baseline: P - A^T P A >= t Tc I at both ends, trace P = 1, max t, built from scratch each time."""
+    import cvxpy as cp
+    import numpy as np
+
+    start = time.perf_counter()
+    P = cp.Variable((3, 3), symmetric=True)
+    t = cp.Variable()
+    Tc = float(system.Tc)
+    cons = [cp.trace(P) == 1, P >> 0]
+    for r in (lo, hi):
+        F = system.F(r)
+        # (P - A^T P A)/Tc = -(F^T P + P F + Tc F^T P F) with A = I + Tc F
+        M = -(F.T @ P + P @ F + Tc * F.T @ P @ F)
+        cons.append((M + M.T) / 2 >> t * np.eye(3))
+    cp.Problem(cp.Maximize(t), cons).solve(solver=cp.CLARABEL)
+    return time.perf_counter() - start
+
+
+def timed(fn, repeat: int) -> float:
+    samples = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - start)
+    return statistics.median(samples)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    args = parser.parse_args()
+
+    from certify.contraction import best_gamma
+    from certify.exact import verify
+    from certify.interval import max_upper
+    from certify.lmi import candidate_certificate, solve_endpoint_lmi
+    from certify.necessary import refute_switching
+    from certify.paper_audit import paper_certificate
+    from certify.system import SampledSystem
+
+    system = SampledSystem.paper()
+    plain_solve(system, 0.1, 4.0)  # warm imports and Clarabel
+    baseline = statistics.median(plain_solve(system, 0.1, 4.0) for _ in range(args.repeat))
+    # first solve on a fresh system: build the problem and compile it (DPP) once
+    start = time.perf_counter()
+    solve_endpoint_lmi(SampledSystem("10", "100", "1.1e-4"), "0.1", "4")
+    build = time.perf_counter() - start
+    solution = solve_endpoint_lmi(system, "0.1", "4")
+    cert = candidate_certificate(system, solution)
+    paper = paper_certificate()
+    rows = [
+        ("plain cvxpy+Clarabel solve (baseline)", baseline),
+        ("first solve on a new system (build + DPP compile)", build),
+        ("one endpoint LMI re-solve (DPP, cached)", timed(lambda: solve_endpoint_lmi(system, "0.1", "4"), args.repeat)),
+        ("one exact check of an LMI certificate", timed(lambda: verify(cert), args.repeat)),
+        ("one exact check of the paper's P", timed(lambda: verify(paper), args.repeat)),
+        ("one max-interval search (rho_L = 0.1)", timed(lambda: max_upper(system, "0.1"), max(1, args.repeat // 2))),
+        ("one switching-refutation search [0.1, 100.8]", timed(lambda: refute_switching(system, "0.1", "100.8"), max(1, args.repeat // 2))),
+        ("best gamma on [0.1, 4] (bisection)", timed(lambda: best_gamma(system, ("0.1", "4")), 1)),
+    ]
+    width = max(len(name) for name, _ in rows)
+    print(f"{'what':<{width}}  {'seconds':>10}  {'x baseline':>10}")
+    for name, seconds in rows:
+        print(f"{name:<{width}}  {seconds:>10.4f}  {seconds / baseline:>10.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,105 @@
+"""Timings of the audit path, each next to one plain cvxpy + Clarabel endpoint-LMI solve
+measured in the same run (the baseline: build the problem from scratch and solve it once).
+
+    .venv/bin/python benchmarks/bench_audit.py [--workers N] [--skip-sweep]
+
+Prints seconds and the ratio to the baseline for: one audit of the paper
+config (cold: first in the process, and warm), one maximal-interval search
+(rho_L = 0.1, paper gains), and a sweep of the 100 configurations of
+audits/sweep-example.toml.  Not a test: numbers depend on the machine and load.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from importlib import resources
+
+
+def plain_endpoint_lmi_solve(system, lo: float, hi: float) -> float:
+    """One plain solve: P - A^T P A >= t Tc I at both endpoints, trace P = 1, max t (built from scratch)."""
+    import cvxpy as cp
+    import numpy as np
+
+    start = time.perf_counter()
+    P = cp.Variable((3, 3), symmetric=True)
+    t = cp.Variable()
+    Tc = float(system.Tc)
+    cons = [cp.trace(P) == 1, P >> 0]
+    for r in (lo, hi):
+        F = system.F(r)
+        # (P - A^T P A)/Tc = -(F^T P + P F + Tc F^T P F) with A = I + Tc F (Tc-scaled form)
+        M = -(F.T @ P + P @ F + Tc * F.T @ P @ F)
+        cons.append((M + M.T) / 2 >> t * np.eye(3))
+    cp.Problem(cp.Maximize(t), cons).solve(solver=cp.CLARABEL)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--skip-sweep", action="store_true")
+    args = parser.parse_args()
+
+    t_import = time.perf_counter()
+    import cvxpy  # noqa: F401 - imported before any timing so no row pays for it
+
+    from certify.audit import run_audit
+    from certify.config import load_audit_config, load_sweep_config
+    from certify.system import SampledSystem
+
+    t_import = time.perf_counter() - t_import
+    paper = SampledSystem.paper()
+    plain_endpoint_lmi_solve(paper, 0.1, 4.0)  # warm cvxpy's canonicalisation caches
+    baseline = statistics.median(plain_endpoint_lmi_solve(paper, 0.1, 4.0) for _ in range(7))
+
+    config = load_audit_config()
+    t0 = time.perf_counter()
+    first = run_audit(config)
+    audit_cold = time.perf_counter() - t0
+    warm = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        run_audit(config)
+        warm.append(time.perf_counter() - t0)
+    audit_warm = statistics.median(warm)
+
+    from certify import interval
+
+    fresh = SampledSystem("10", "100", "1e-4")  # equal to the paper's: the engine may reuse its problem
+    t0 = time.perf_counter()
+    search = interval.max_upper(fresh, "0.1")
+    search_time = time.perf_counter() - t0
+    other = SampledSystem("10", "150", "1e-4")  # a system not seen before in this process
+    t0 = time.perf_counter()
+    search_other = interval.max_upper(other, "0.1")
+    search_other_time = time.perf_counter() - t0
+
+    rows = [
+        ("plain cvxpy + Clarabel endpoint LMI (baseline)", baseline, ""),
+        ("paper audit, first in process (after import)", audit_cold, f"verdict {first.verdict.name.value}"),
+        ("paper audit, warm (median of 3)", audit_warm, ""),
+        ("max-interval search, paper gains, rho_L = 0.1", search_time,
+         f"rho_U* = {float(search.rho_hi):.6g}, {search.iterations} iterations"),
+        ("max-interval search, unseen system k2 = 150", search_other_time,
+         f"rho_U* = {float(search_other.rho_hi):.6g}, {search_other.iterations} iterations"),
+    ]
+    if not args.skip_sweep:
+        from certify.sweep import run_sweep
+
+        grid = load_sweep_config(str(resources.files("certify.audits") / "sweep-example.toml"))
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            res = run_sweep(grid, tmp, workers=args.workers, figures=True, show_progress=False)
+            sweep_time = time.perf_counter() - t0
+        counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
+        rows.append((f"sweep of {len(res.rows)} configurations, {args.workers} workers (+ heatmaps)", sweep_time, counts))
+    print(f"import of certify.audit + cvxpy: {t_import:.2f} s (not counted below)")
+    print(f"{'what':58s} {'seconds':>9s} {'x baseline':>11s}  notes")
+    for what, secs, note in rows:
+        print(f"{what:58s} {secs:9.3f} {secs / baseline:11.1f}  {note}")
+
+
+if __name__ == "__main__":
+    main()

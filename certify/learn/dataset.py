@@ -53,7 +53,7 @@ COLUMNS = {
 class DatasetConfig:
     n_trajectories: int = 160
     fractions: tuple[float, float, float] = (0.7, 0.15, 0.15)
-    stride: int = 10  #: keep every stride-th valid sample of a trajectory
+    stride: int = 5  #: keep every stride-th valid sample of a trajectory
     seed: int = 1
     chunk: int = 8  #: trajectories simulated (and featurised) at once: bounds memory
     domain: Domain = field(default_factory=Domain)

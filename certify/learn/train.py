@@ -19,7 +19,7 @@ from .network import build_mlp, weighted_loss
 
 @dataclass(frozen=True)
 class FitConfig:
-    epochs: int = 30
+    epochs: int = 60
     batch_size: int = 1024
     learning_rate: float = 1e-3
     l2: float = 1e-7  #: lambda of (loss); small: the data, not the prior, should set alpha

@@ -1,0 +1,39 @@
+"""``certify paper-check``: every numerical claim of the paper, reproduced or explained.
+
+Exit 0 when every claim is reproduced, explained or shown not reproducible
+from the paper alone; 1 when any claim differs without an explanation.
+"""
+from __future__ import annotations
+
+import json
+import sys
+
+from certify.errors import ExitCode
+
+NAME = "paper-check"
+HELP = "check every numerical claim of the paper (claims table, figures)"
+ORDER = 80
+
+
+def add_arguments(parser) -> None:
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--fast", dest="mode", action="store_const", const="fast", help="reduced horizons and the fast student (minutes)")
+    mode.add_argument("--full", dest="mode", action="store_const", const="full", help="the faithful run (default)")
+    parser.set_defaults(mode="full")
+    parser.add_argument("--student", metavar="DIR", help="a trained student folder (default: train one: --fast trains the fast student)")
+    parser.add_argument("--json", action="store_true", help="print one JSON list of claims on stdout")
+    parser.add_argument("--out", metavar="DIR", help="write claims.md, claims.html, claims.json and the figures here")
+
+
+def run(args) -> int:
+    from certify.paper_checks.runner import run_checks
+
+    outcomes, figures_dir, text = run_checks(mode=args.mode, student=args.student, out=args.out)
+    if args.json:
+        json.dump([o.as_json() for o in outcomes], sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(text)
+    from certify.paper_checks.verdicts import ACCEPTED
+
+    return int(ExitCode.CERTIFIED if all(o.verdict in ACCEPTED for o in outcomes) else ExitCode.REFUTED)

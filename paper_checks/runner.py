@@ -1,0 +1,41 @@
+"""Run every measurement, judge every claim, write the claims report."""
+from __future__ import annotations
+
+import json
+import shutil
+import tempfile
+from pathlib import Path
+
+from certify.atomic import atomic_dir
+from certify.console import log
+
+from .claims import CLAIMS
+from .render import html_page, markdown, terminal
+from .verdicts import Outcome, judge
+
+
+def run_checks(mode: str = "full", student: str | None = None, out: str | None = None) -> tuple[list[Outcome], Path | None, str]:
+    """Measure, judge and (with ``out``) write claims.md / claims.html / claims.json and the figures."""
+    from .measure import measure_all
+
+    if out is not None:  # fail on an unwritable --out before minutes of simulation, not after
+        from certify.atomic import _check_parent
+
+        _check_parent(Path(out), "--out")
+    with tempfile.TemporaryDirectory(prefix="certify-paper-check-") as scratch:
+        figdir = Path(scratch) / "figures"
+        figdir.mkdir()
+        measured = measure_all(mode=mode, student=student, figures=figdir if out else None)
+        outcomes = [judge(claim, measured) for claim in CLAIMS]
+        figures = sorted(figdir.glob("*.png"))
+        text = terminal(outcomes)
+        if out is not None:
+            with atomic_dir(out) as tmp:
+                for f in figures:
+                    shutil.copy2(f, tmp / f.name)
+                kept = [tmp / f.name for f in figures]
+                (tmp / "claims.md").write_text(markdown(outcomes, kept, mode), encoding="utf-8")
+                (tmp / "claims.html").write_text(html_page(outcomes, kept, mode), encoding="utf-8")
+                (tmp / "claims.json").write_text(json.dumps([o.as_json() for o in outcomes], indent=1), encoding="utf-8")
+            log(f"paper-check: wrote {out}/claims.md, claims.html, claims.json and {len(figures)} figures")
+        return outcomes, (Path(out) if out else None), text

@@ -1,0 +1,120 @@
+"""Compare a measured value with a claim and give the verdict.
+
+Verdicts:
+* ``reproduced`` -- ours agrees with the paper within the claim's tolerance;
+* ``explained`` -- ours differs and the claim carries a specific explanation
+  (filled in with the measured values, so it can be checked against this run);
+* ``not reproducible`` -- the paper alone does not determine the value; the
+  measurement says what is missing;
+* ``differs`` -- ours differs and nothing explains it.  Any such claim makes
+  ``certify paper-check`` exit 1.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from .claims import Claim
+
+REPRODUCED, EXPLAINED, NOT_REPRODUCIBLE, DIFFERS = "reproduced", "explained", "not reproducible", "differs"
+ACCEPTED = (REPRODUCED, EXPLAINED, NOT_REPRODUCIBLE)
+
+
+@dataclass(frozen=True)
+class NotReproducible:
+    """A measurement that cannot be made from the paper alone, and why."""
+
+    reason: str
+
+
+@dataclass(frozen=True)
+class Outcome:
+    claim: Claim
+    ours: Any
+    verdict: str
+    note: str
+
+    def as_json(self) -> dict:
+        return {
+            "id": self.claim.id, "where": self.claim.where, "claim": self.claim.text, "paper": _jsonable(self.claim.paper),
+            "ours": _jsonable(self.ours), "verdict": self.verdict, "tolerance": self.claim.tol, "kind": self.claim.kind,
+            "why_tolerance": self.claim.why_tol, "note": self.note, "learned": self.claim.learned,
+        }
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, NotReproducible):
+        return None
+    if isinstance(x, float) and not math.isfinite(x):
+        return str(x)
+    if hasattr(x, "item"):
+        return x.item()
+    return x
+
+
+def agrees(claim: Claim, ours: Any) -> bool:
+    paper = claim.paper
+    if claim.kind == "bool":
+        return bool(ours) == bool(paper)
+    if claim.kind == "text":
+        return str(ours) == str(paper)
+    if not isinstance(ours, (int, float)) or isinstance(ours, bool) or not math.isfinite(float(ours)):
+        return False
+    if claim.kind == "rel":
+        return abs(float(ours) - float(paper)) <= claim.tol * abs(float(paper))
+    if claim.kind == "abs":
+        return abs(float(ours) - float(paper)) <= claim.tol
+    if claim.kind == "le":
+        return float(ours) <= claim.tol
+    if claim.kind == "ge":
+        return float(ours) >= claim.tol
+    raise ValueError(claim.kind)
+
+
+class _Lenient(dict):
+    def __missing__(self, key):  # an explanation that quotes a missing measurement shows it as "?"
+        return _Missing()
+
+
+class _Missing:
+    def __format__(self, spec: str) -> str:
+        return "?"
+
+    def __getitem__(self, key):
+        return self
+
+
+def _explain(claim: Claim, measured: Mapping[str, Any]) -> str:
+    # Explanations quote measurements by key; keys like "obs_rmse[0.1,1,100]" are reached through their base name.
+    fields: dict[str, Any] = _Lenient()
+    for key, value in measured.items():
+        if "[" in key:
+            base, _, index = key.partition("[")
+            fields.setdefault(base, _Lenient())[index.rstrip("]")] = value
+        else:
+            fields[key] = value
+    try:
+        return claim.explain.format_map(fields)
+    except (ValueError, TypeError, KeyError, IndexError):
+        return claim.explain
+
+
+def judge(claim: Claim, measured: Mapping[str, Any]) -> Outcome:
+    if claim.measure not in measured:
+        return Outcome(claim, None, DIFFERS, f"not measured: no value named {claim.measure!r}")
+    ours = measured[claim.measure]
+    if isinstance(ours, NotReproducible):
+        return Outcome(claim, ours, NOT_REPRODUCIBLE, ours.reason)
+    if agrees(claim, ours):
+        return Outcome(claim, ours, REPRODUCED, "")
+    if claim.explain:
+        return Outcome(claim, ours, EXPLAINED, _explain(claim, measured))
+    return Outcome(claim, ours, DIFFERS, "no explanation recorded for this difference")
+
+
+def summary(outcomes: list[Outcome]) -> dict[str, int]:
+    counts = {v: 0 for v in (REPRODUCED, EXPLAINED, NOT_REPRODUCIBLE, DIFFERS)}
+    for o in outcomes:
+        counts[o.verdict] += 1
+    return counts

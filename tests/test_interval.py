@@ -1,7 +1,7 @@
 """Maximal intervals (bisection with exact certificates) and soundness of the engine on random systems."""
 from fractions import Fraction
 
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from certify.exact import verify
 from certify.interval import frontier, max_upper, min_lower
@@ -56,7 +56,7 @@ fractions_of_limit = st.sampled_from([F(1, 100), F(1, 2), F(99, 100), F(1), F(10
     min_value=F(1, 1000), max_value=F(2), max_denominator=1000)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(gains, gains, periods, fractions_of_limit, fractions_of_limit)
 def test_soundness_on_random_systems(k1, k2, Tc, f_lo, f_hi):
     s = SampledSystem(k1, k2, Tc)
@@ -66,6 +66,7 @@ def test_soundness_on_random_systems(k1, k2, Tc, f_lo, f_hi):
     if lo == hi:
         hi = lo * F(11, 10)
     result = certify_interval(s, lo, hi)
+    event(result.verdict)  # the strategy must reach all three verdicts (see --hypothesis-show-statistics)
     frozen_ok = frozen_schur_exact(s, lo) and frozen_schur_exact(s, hi)
     if not frozen_ok:
         # whenever an endpoint is frozen-unstable, no certificate is ever issued

@@ -110,8 +110,12 @@ class _Checks:
         self.items.append(CheckItem(item_id, title, status, detail, figure=figure, required=required, data=data))
 
 
-def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
-    """Run every checklist item on ``config``; see the module docstring."""
+def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = False) -> AuditResult:
+    """Run every checklist item on ``config``; see the module docstring.
+
+    ``extended`` (used for ``--out``) also searches the smallest rho_U at which a
+    switching witness exists for this rho_L (a few seconds), for the report's ranges.
+    """
     t0 = time.perf_counter()
     system, (lo, hi) = config.system, config.rho
     checks = _Checks()
@@ -213,7 +217,7 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
             return Status.SKIP, "no certificate"
         if contraction is not None and hasattr(contraction, "gamma_of"):
             g = contraction.gamma_of(system, config.rho, certificate.P)
-            value = float(getattr(g, "gamma", g))
+            value = None if g is None else float(getattr(g, "gamma", g))
             source = "certify.contraction.gamma_of"
         else:
             value = getattr(verification, "gamma", None)
@@ -233,10 +237,18 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
         if certificate is None or verification is None:
             return Status.SKIP, "no certificate"
         data: dict[str, Any] = {}
+        proved = None
+        if contraction is not None and hasattr(contraction, "proved_iss_constant"):
+            proved = contraction.proved_iss_constant(verification, certificate.P)
         if contraction is not None and hasattr(contraction, "iss_constant"):
             c = contraction.iss_constant(system, config.rho, certificate.P)
+            if c is None:
+                return Status.FAIL, "no ISS constant: gamma >= 1 or P not > 0 for this P"
             value = float(getattr(c, "constant", getattr(c, "value", c)))
             detail = f"ultimate-bound constant sqrt(B^T P B)/(sqrt(lambda_min P)(1 - gamma)) = {value:.6g} (iss), this P"
+            if proved is not None:
+                detail += f"; <= {float(proved):.6g} from the exactly proved lambda_min(P) and gamma bounds"
+                data["iss_constant_upper"] = float(proved)
         else:
             upper = getattr(verification, "gamma_upper", None)
             lam = getattr(verification, "lambda_min_P_lower", None)
@@ -250,9 +262,15 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
         if config.residuals is not None and contraction is not None and hasattr(contraction, "ultimate_bound"):
             r = config.residuals
             ub = contraction.ultimate_bound(system, config.rho, r.nu_bar, r.eps_u_bar, r.a_max)
-            ub_value = float(getattr(ub, "bound", getattr(ub, "value", ub)))
-            detail += f"; ultimate bound on |xi| for nu_bar={decimal_text(r.nu_bar)}, eps_u_bar={decimal_text(r.eps_u_bar)}, a_max={decimal_text(r.a_max)}: {ub_value:.6g}"
-            data["ultimate_bound"] = ub_value
+            where = f"nu_bar={decimal_text(r.nu_bar)}, eps_u_bar={decimal_text(r.eps_u_bar)}, a_max={decimal_text(r.a_max)}"
+            if ub is None:
+                detail += f"; no ultimate bound for {where} (no optimised ISS constant)"
+            else:
+                ub_value = float(getattr(ub, "bound", getattr(ub, "value", ub)))
+                g_bar = getattr(ub, "g_bar", None)
+                detail += (f"; limsup |xi|_2 <= {ub_value:.6g} for {where}"
+                           + (f" (g_bar = {_fmt(g_bar)} from (g), best ISS constant {_fmt(getattr(ub, 'constant', None))})" if g_bar is not None else ""))
+                data["ultimate_bound"] = ub_value
         ok = bool(np.isfinite(value) and value > 0)
         return (Status.PASS if ok else Status.FAIL), detail, data
 
@@ -323,9 +341,26 @@ def run_audit(config: AuditConfig, *, search_max: bool = True) -> AuditResult:
             detail += f"; below the configured rho_U = {decimal_text(hi)}"
         else:
             detail += f"; {float(rho_u / hi):.3g} x the configured rho_U"
-        return status, detail, {"rho_U_max": rho_u}
+        data: dict[str, Any] = {"rho_U_max": rho_u}
+        if hasattr(interval_mod, "min_lower"):
+            low = interval_mod.min_lower(system, hi)
+            raw["min_lower"] = low
+            if getattr(low, "rho_lo", None) is not None:
+                data["rho_L_min"] = Fraction(low.rho_lo)
+                detail += f"; in the other direction, rho_L* = {_fmt(low.rho_lo, 8)} for rho_U = {decimal_text(hi)}"
+        return status, detail, data
 
     checks.run("max-interval", f"maximal certifiable rho_U for rho_L = {decimal_text(lo)}", False, FIG_FRONTIER, max_interval)
+
+    if extended and necessary is not None and hasattr(necessary, "refutation_threshold"):
+        start = raw.get("max_upper")
+        start_hi = getattr(start, "rho_hi", None) or hi
+        try:
+            raw["refutation_threshold"] = necessary.refutation_threshold(system, lo, start_hi)
+        except CertifyError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - only the report's ranges use it
+            log(f"audit: refutation threshold search raised {type(exc).__name__}: {exc}")
 
     # 10. observer map ------------------------------------------------------------
     def observer():

@@ -60,7 +60,7 @@ def run(args) -> int:
 
         _check_parent(Path(args.out), "--out")  # fail fast (exit 2) before any work on an unwritable --out
     log(f"certify audit: {config.describe()}")
-    result = run_audit(config)
+    result = run_audit(config, extended=bool(args.out))
     cert_doc = certificate_document(result)
     if args.out:
         from certify.report.write import write_report

@@ -119,23 +119,30 @@ def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert
 
     # certified / unknown / refuted ranges
     ranges = []
-    try:
-        mx = result.item("max-interval").data.get("rho_U_max")
-    except KeyError:
-        mx = None
-    frozen = result.item("frozen").data.get("frozen") if any(i.id == "frozen" for i in result.items) else None
+    mx_data = result.item("max-interval").data if any(i.id == "max-interval" for i in result.items) else {}
+    mx, mn = mx_data.get("rho_U_max"), mx_data.get("rho_L_min")
+    frozen_data = result.item("frozen").data if any(i.id == "frozen" for i in result.items) else {}
+    pieces = frozen_data.get("pieces")
+    threshold = result.raw.get("refutation_threshold")
     if result.verdict.name.value == "certified":
-        ranges.append(f"configured interval [{decimal_text(lo)}, {decimal_text(hi)}]: certified (exact).")
+        ranges.append(f"certified: the configured interval [{decimal_text(lo)}, {decimal_text(hi)}] (exactly verified common quadratic P).")
     if mx is not None:
-        ranges.append(f"certified for rho_L = {decimal_text(lo)}: up to rho_U* = {_num(mx, 8)} (exactly verified common quadratic P).")
-    if frozen is not None:
-        f_lo, f_hi = frozen
+        ranges.append(f"certified: [{decimal_text(lo)}, {_num(mx, 8)}] for rho_L = {decimal_text(lo)} (maximal exactly verified rho_U*).")
+    if mn is not None:
+        ranges.append(f"certified: [{_num(mn, 8)}, {decimal_text(hi)}] for rho_U = {decimal_text(hi)} (minimal exactly verified rho_L*).")
+    if threshold is not None:
         ranges.append(
-            f"refuted (frozen rho unstable): rho <= {_num(f_lo)}" + (f" and rho >= {_num(f_hi)}" if f_hi is not None else "")
-            + "; any interval reaching there has no certificate of any kind."
+            f"refuted by switching: every [{decimal_text(lo)}, rho_U] with rho_U >= {_num(threshold.rho_hi, 8)} "
+            f"(an endpoint switching product with spectral radius {_num(threshold.witness.spectral_radius, 10)} > 1, proved exactly)."
         )
-        if mx is not None and f_hi is not None:
-            ranges.append(f"unknown: ({_num(mx, 8)}, {_num(f_hi)}): frozen-stable but beyond the common quadratic certificate.")
+    if pieces is not None:
+        stable = " U ".join(f"({_num(a)}, {_num(b)})" for a, b in pieces) or "nowhere"
+        ranges.append(f"refuted for frozen rho outside {stable}: A_d(rho) is not Schur stable there, so no interval reaching it has any certificate.")
+    if mx is not None:
+        upper_unknown = threshold.rho_hi if threshold is not None else (pieces[0][1] if pieces else None)
+        if upper_unknown is not None:
+            ranges.append(f"unknown: rho_U in ({_num(mx, 8)}, {_num(upper_unknown, 8)}) for rho_L = {decimal_text(lo)}: "
+                          "beyond the common quadratic certificate, not refuted by the search.")
     if ranges:
         sections.append(Section("Certified, unknown and refuted ranges of rho", (BulletList(tuple(ranges)),)))
 

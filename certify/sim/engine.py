@@ -115,8 +115,9 @@ def _kernel():
             kb = kind[b]
             for k in range(k_lo, min(k_hi, n)):
                 # 1. measurement and history
-                x1m = x1 + N1[c, k]
-                x2m = x2 + N2[c, k]
+                kn = k if N1.shape[1] > 1 else 0  # noise-free runs pass one zero column
+                x1m = x1 + N1[c, kn]
+                x2m = x2 + N2[c, kn]
                 e = r - x1m
                 if k > 0:
                     # delta x_{1,k} = (x_{1,k} - x_{1,k-1}) / Tc   (dxid)
@@ -305,8 +306,9 @@ def _pack_mlps(controllers: Sequence[Controller]):
 def _callable_inputs(ctrl: CallablePolicy, items, x1, x2, x1m_prev, hist, N1, N2, R, case_of, k, Tc):
     """Raw inputs of a callable policy at step k for its items (mirrors steps 1 of the loop)."""
     c = case_of[items]
-    x1m = x1[items] + N1[c, k]
-    x2m = x2[items] + N2[c, k]
+    kn = k if N1.shape[1] > 1 else 0
+    x1m = x1[items] + N1[c, kn]
+    x2m = x2[items] + N2[c, kn]
     if ctrl.inputs == "static":
         return np.stack([x1m, x2m, R[c]], axis=1)
     e = R[c] - x1m
@@ -352,7 +354,9 @@ def simulate(
     C, J = len(cases), len(controllers)
     nsteps = np.array([int(round(case.horizon / Tc)) + 1 for case in cases], dtype=np.int64)
     N = int(nsteps.max())
-    A = np.empty((C, N)); D = np.empty((C, N)); N1 = np.zeros((C, N)); N2 = np.zeros((C, N))
+    noisy = any(case.noise_x1 > 0 for case in cases)
+    A = np.empty((C, N)); D = np.empty((C, N))
+    N1 = np.zeros((C, N if noisy else 1)); N2 = np.zeros((C, N if noisy else 1))
     for c, case in enumerate(cases):
         A[c, : nsteps[c]] = held_values(case.a, int(nsteps[c]), Tc)
         D[c, : nsteps[c]] = held_values(case.d, int(nsteps[c]), Tc)

@@ -150,17 +150,34 @@ class PiecewiseRandom(Signal):
         times = np.asarray(times, dtype=float)
         n = int(np.floor(np.max(times, initial=0.0) / self.period)) + 2
         values = self.targets(n)
+        seg = np.clip(np.floor(times / self.period + 1e-9).astype(int), 0, n - 1)
         if math.isinf(self.rate):
-            return values[np.floor(times / self.period + 1e-9).astype(int)]
-        # rate limiter: after each switch time the output slews from the previous target
-        out = np.full(times.shape, values[0])
+            return values[seg]
+        # rate limiter: segment j starts from the limiter's output at t_j = j period
+        # (computed sequentially, so an unfinished ramp is continued correctly) and
+        # slews towards target j: start_j + sign(span) min(|span|, rate (t - t_j))
+        start = np.empty(n)
+        start[0] = values[0]
         for j in range(1, n):
-            t0 = j * self.period
-            seg = times >= t0 - 1e-12
-            span = values[j] - values[j - 1]
-            travelled = np.minimum(abs(span), self.rate * np.maximum(times[seg] - t0, 0.0))
-            out[seg] = values[j - 1] + math.copysign(1.0, span) * travelled
-        return out
+            prev_span = values[j - 1] - start[j - 1]
+            start[j] = start[j - 1] + math.copysign(min(abs(prev_span), self.rate * self.period), prev_span)
+        if np.all(np.diff(times) >= 0):
+            # sorted grid (the engine's case): per segment, a short ramp then a constant
+            out = np.empty(times.shape)
+            edges = np.searchsorted(seg, np.arange(n + 1))
+            for j in range(n):
+                lo, hi = edges[j], edges[j + 1]
+                if lo == hi:
+                    continue
+                span = values[j] - start[j]
+                ramp_end = lo + int(np.searchsorted(times[lo:hi], j * self.period + abs(span) / self.rate))
+                t = times[lo:ramp_end]
+                out[lo:ramp_end] = start[j] + math.copysign(1.0, span) * np.minimum(abs(span), self.rate * np.maximum(t - j * self.period, 0.0))
+                out[ramp_end:hi] = start[j] + span
+            return out
+        span = values[seg] - start[seg]
+        travelled = np.minimum(np.abs(span), self.rate * np.maximum(times - seg * self.period, 0.0))
+        return start[seg] + np.sign(span) * travelled
 
     def minimum(self, horizon):
         return float(np.min(self.targets(int(horizon / self.period) + 2)))

@@ -400,7 +400,8 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
         raw["coverage"] = res
         leaving = len(getattr(res, "leaving", ()) or ())
         detail = (f"{100 * frac:.4f}% of {getattr(res, 'n_valid', '?')} valid histories ({getattr(res, 'source', '?')}) have rho in "
-                  f"[{decimal_text(lo)}, {decimal_text(hi)}]; {leaving} trajectories leave it (evidence, not proof)")
+                  f"[{decimal_text(lo)}, {decimal_text(hi)}]; {leaving} trajectories leave it (evidence, not proof; "
+                  "meaningful only on data independent of the training set)")
         return (Status.PASS if frac >= 0.99 else Status.FAIL), detail, {"coverage": frac}
 
     checks.run("coverage", "empirical rho coverage of the trained student on its dataset", False, None, coverage)
@@ -413,7 +414,7 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
             checks.items.append(CheckItem(f"report.{key}", f"reporting: {what}", Status.PASS,
                                           f"rho in [{decimal_text(lo)}, {decimal_text(hi)}] from [certificate] rho", required=False))
             continue
-        if key == "empirical_fraction" and coverage_item.status is Status.PASS:
+        if key == "empirical_fraction" and "coverage" in coverage_item.data:  # measured: the answer, whatever its value
             checks.items.append(CheckItem(f"report.{key}", f"reporting: {what}", Status.PASS, f"measured: {coverage_item.detail}", required=False))
             continue
         if key in answers:

@@ -334,9 +334,21 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
 
 
 def load_audit_config(path: str | Path | None = None) -> AuditConfig:
-    """Load ``path`` or, when None, the embedded ``certify.audits/paper.toml``."""
+    """Load ``path`` or, when None, the embedded ``certify.audits/paper.toml``.
+
+    Relative ``[student]`` paths are taken relative to the config file's folder.
+    """
     doc, source = read_toml(path)
-    return audit_config_from_dict(doc, source)
+    config = audit_config_from_dict(doc, source)
+    if path is not None and (config.student.model or config.student.dataset):
+        base = Path(path).resolve().parent
+
+        def resolve(p: str | None) -> str | None:
+            return None if p is None or Path(p).is_absolute() else str(base / p)
+
+        config = replace(config, student=StudentConfig(model=resolve(config.student.model) or config.student.model,
+                                                       dataset=resolve(config.student.dataset) or config.student.dataset))
+    return config
 
 
 def _flag_number(raw: Any, flag: str) -> Fraction:

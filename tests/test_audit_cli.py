@@ -182,3 +182,36 @@ def test_exit_code_is_the_verdicts(capsys):
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified"
     assert code == {"refuted": ExitCode.REFUTED, "inconclusive": ExitCode.INCONCLUSIVE}[doc["verdict"]]
+
+
+def test_missing_student_model_is_bad_input_before_any_work(capsys, tmp_path):
+    cfg = tmp_path / "a.toml"
+    cfg.write_text('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n[student]\nmodel = "nope"\n')
+    code, stdout, stderr = run([str(cfg), "--out", str(tmp_path / "r")], capsys)
+    assert code == ExitCode.BAD_INPUT and "student.model" in stderr and len(stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "r").exists()
+
+
+@engine
+@pytest.mark.parametrize("fraction, status", [(0.999312, "pass"), (0.5, "fail")])
+def test_coverage_item_uses_the_measured_fraction(fraction, status, monkeypatch, capsys, tmp_path):
+    coverage = pytest.importorskip("certify.learn.coverage")
+    calls = []
+
+    def fake(model_dir, dataset=None, rho=None, **kw):
+        calls.append((model_dir, dataset, rho))
+        return SimpleNamespace(coverage=fraction, n_valid=1000, leaving=({"trajectory": 3},), source="fake")
+
+    monkeypatch.setattr(coverage, "measure_coverage", fake)
+    (tmp_path / "model").mkdir()
+    cfg = tmp_path / "a.toml"
+    cfg.write_text('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n[student]\nmodel = "model"\n')
+    code, stdout, _ = run([str(cfg), "--json"], capsys)
+    doc = json.loads(stdout)
+    checks = {c["id"]: c for c in doc["checks"]}
+    assert calls == [(str(tmp_path / "model"), None, (Fraction(1, 10), Fraction(4)))]
+    assert checks["coverage"]["status"] == status and f"{100 * fraction:.4f}%" in checks["coverage"]["detail"]
+    # coverage is evidence, not a required item: the verdict still comes from the exact certificate
+    assert doc["verdict"] == "certified" and code == ExitCode.CERTIFIED
+    measured = checks["report.empirical_fraction"]
+    assert measured["status"] == "pass" and measured["detail"].startswith("measured:")  # answered even when low

@@ -154,3 +154,13 @@ def test_sweep_grid_spacing_and_errors():
             sweep_config_from_dict(d)
     with pytest.raises(ConfigError, match="both as a base value"):
         sweep_config_from_dict({"system": {"k1": "10", "k2": "100", "Tc": "1e-4"}, "certificate": {"rho_L": "0.1"}, "grid": {"k2": ["5"]}})
+
+
+def test_student_paths_are_relative_to_the_config_file(tmp_path):
+    cfg_file = tmp_path / "sub" / "a.toml"
+    cfg_file.parent.mkdir()
+    cfg_file.write_text('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n'
+                        f'[student]\nmodel = "m"\ndataset = "{tmp_path / "d.npz"}"\n')
+    cfg = load_audit_config(cfg_file)
+    assert cfg.student.model == str(cfg_file.parent / "m")
+    assert cfg.student.dataset == str(tmp_path / "d.npz")  # absolute paths stay as given

@@ -55,9 +55,14 @@ def run(args) -> int:
     from certify.report.certificate_file import certificate_document
 
     config = apply_overrides(load_audit_config(args.config), k1=args.k1, k2=args.k2, Tc=args.Tc, rho=tuple(args.rho) if args.rho else None)
-    if args.out:
-        from pathlib import Path
+    from pathlib import Path
 
+    from certify.errors import ParameterError
+
+    for key, value in (("student.model", config.student.model), ("student.dataset", config.student.dataset)):
+        if value is not None and not Path(value).exists():
+            raise ParameterError(f"{key} {value}: no such file or folder")  # before any work
+    if args.out:
         _check_parent(Path(args.out), "--out")  # fail fast (exit 2) before any work on an unwritable --out
     log(f"certify audit: {config.describe()}")
     result = run_audit(config, extended=bool(args.out))

@@ -12,43 +12,51 @@ from certify.sim.estimators import ConstantEstimator, OracleEstimator
 from certify.sim.metrics import DIVERGENCE_E1
 from certify.sim.schedules import Constant, Step
 
-Tc, k1, k2 = Fr(1, 10000), 10, 100
+k1, k2 = 10, 100
 # a and d jump right after the first interval: a_0 = a_1 = 1/2, a_2 = 2 (held values, docs/simulation.md)
 A_SCHED = {0: Fr(1, 2), 1: Fr(1, 2), 2: Fr(2), 3: Fr(2)}
 D_SCHED = {0: Fr(3), 1: Fr(3), 2: Fr(-1), 3: Fr(-1)}
+PERIODS = [Fr(1, 10**6), Fr(1, 10**4), Fr(1, 100)]  # the certificate's Tc range and the paper's value
 
 
-def case():
-    return Case("hand", Step(1e-4, 0.5, 2.0), Step(1e-4, 3.0, -1.0), horizon=3e-4, window=(0.0, 3e-4))
+@pytest.fixture(params=PERIODS, ids=lambda T: f"Tc={float(T):g}")
+def Tc(request):
+    return request.param
 
 
-def run(ctrl, u_max=1e9):
-    res = simulate([case()], [ctrl], PlantConfig(u_max=u_max), record=True)
+def case(Tc):
+    T = float(Tc)
+    return Case("hand", Step(T, 0.5, 2.0), Step(T, 3.0, -1.0), horizon=3 * T, window=(0.0, 3 * T))
+
+
+def run(ctrl, Tc, u_max=1e9):
+    res = simulate([case(Tc)], [ctrl], PlantConfig(Tc=float(Tc), u_max=u_max), record=True)
     return res.records[0], res
 
 
-def plant(x1, x2, u, k):
+def plant(x1, x2, u, k, Tc):
     """(x1d), (x2d) by hand: the state at k+1 from the state at k with a_{k+1}, d_{k+1}."""
     return x1 + Tc * (A_SCHED[k + 1] * x2 + D_SCHED[k + 1]), x2 + Tc * u
 
 
 def assert_matches(rec, expected):
     for k, (x1, x2, u) in enumerate(expected):
-        # float vs exact Fraction: a handful of roundings of O(1..1e5) numbers, 1e-9 relative is ample
-        np.testing.assert_allclose(rec[k, [REC_X1, REC_X2, REC_U]], [float(x1), float(x2), float(u)], rtol=1e-9, atol=1e-12)
+        # float vs exact Fraction: a handful of roundings of O(1..1e5) numbers, 1e-9 relative is ample;
+        # atol 1e-15 only covers the exact zeros of x1_0, x2_0
+        np.testing.assert_allclose(rec[k, [REC_X1, REC_X2, REC_U]], [float(x1), float(x2), float(u)], rtol=1e-9, atol=1e-15)
 
 
-def test_expert_first_samples_use_the_held_a_and_d():
+def test_expert_first_samples_use_the_held_a_and_d(Tc):
     x1, x2, out = Fr(0), Fr(0), []
     for k in range(3):
         e = 1 - x1
         u = k2 * ((k1 * e - D_SCHED[k]) / A_SCHED[k] - x2)  # (x2r), (up)
         out.append((x1, x2, u))
-        x1, x2 = plant(x1, x2, u, k)
-    assert_matches(run(Expert())[0], out)
+        x1, x2 = plant(x1, x2, u, k, Tc)
+    assert_matches(run(Expert(), Tc)[0], out)
 
 
-def test_observer_first_samples():
+def test_observer_first_samples(Tc):
     L = Fr(19000)
     x1, x2, out = Fr(0), Fr(0), []
     p = x1  # p_0 = x1_0
@@ -60,12 +68,12 @@ def test_observer_first_samples():
         u = k2 * (k1 * (1 - x1) - dhat - x2)  # (dobcontrol)
         out.append((x1, x2, u))
         x2_prev, dhat_prev = x2, dhat
-        x1, x2 = plant(x1, x2, u, k)
-    assert_matches(run(Observer(19000))[0], out)
+        x1, x2 = plant(x1, x2, u, k, Tc)
+    assert_matches(run(Observer(19000), Tc)[0], out)
 
 
 @pytest.mark.parametrize("estimator", [OracleEstimator(), ConstantEstimator(0.8)])
-def test_student_first_samples(estimator):
+def test_student_first_samples(estimator, Tc):
     x1, x2, out = Fr(0), Fr(0), []
     x1_prev, x2_prev = x1, x2  # no sample before k = 0: dx1_0 = 0, Delta x2_0 = 0
     for k in range(3):
@@ -74,8 +82,8 @@ def test_student_first_samples(estimator):
         u = k2 * (alpha * (k1 * (1 - x1) - dx1) + x2_prev - x2)  # (studentlaw), unsaturated
         out.append((x1, x2, u))
         x1_prev, x2_prev = x1, x2
-        x1, x2 = plant(x1, x2, u, k)
-    assert_matches(run(Student(estimator))[0], out)
+        x1, x2 = plant(x1, x2, u, k, Tc)
+    assert_matches(run(Student(estimator), Tc)[0], out)
 
 
 def test_oracle_student_equals_expert_for_constant_regimes():
@@ -90,7 +98,7 @@ def test_oracle_student_equals_expert_for_constant_regimes():
 
 def test_saturation_clips_every_controller():
     for ctrl in (Expert(), Observer(100), Student()):
-        rec, res = run(ctrl, u_max=50.0)
+        rec, res = run(ctrl, Fr(1, 10000), u_max=50.0)
         assert np.all(np.abs(rec[:, REC_U]) <= 50.0)
         assert rec[0, REC_U] == 50.0  # k2 k1 e_0 / a_0 = 2000 (or 1000) is clipped to +u_max
         assert res.metrics[0].saturated_fraction > 0

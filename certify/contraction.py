@@ -208,7 +208,7 @@ class IssProblem:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)
-                self.problem.solve(solver=cp.CLARABEL, tol_gap_abs=LMI_SOLVER_EPS, tol_gap_rel=LMI_SOLVER_EPS, tol_feas=LMI_SOLVER_EPS, max_iter=200)
+                self.problem.solve(solver=cp.CLARABEL, tol_gap_abs=LMI_SOLVER_EPS, tol_gap_rel=LMI_SOLVER_EPS, tol_feas=LMI_SOLVER_EPS, max_iter=200, warm_start=False)
         except cp.error.SolverError:
             return None
         if self.problem.status not in ("optimal", "optimal_inaccurate") or t.P.value is None:

@@ -104,19 +104,25 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
     if cap <= float(lo):
         return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
     good, bad, best, iterations = None, Fraction(cap), None, 0
-    # first certified point: just above rho_lo, moving up if needed
-    for step in (1e-3, 1e-2, 1e-1):
-        hi = _round(float(lo) + step * (cap - float(lo)), RHO_DIGITS + 2)
+    # bracket from the fixed end outwards: the certifiable range may be very short (small rho_lo)
+    steps = [float(lo) * 1e-6, float(lo) * 1e-4, float(lo) * 1e-2, float(lo) * 0.3]
+    steps += [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
+    for step in sorted(steps):
+        hi = _round(float(lo) + step, RHO_DIGITS + 4)
+        if not lo < hi < bad:
+            continue
         iterations += 1
-        if hi > lo and (result := _attempt(system, lo, hi)) is not None:
-            good, best = hi, result
-        elif hi > lo:
-            bad = min(bad, hi)
+        result = _attempt(system, lo, hi)
+        if result is None:
+            bad = hi
             break
+        good, best = hi, result
     if good is None:
         return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
     while (bad - good) > width * bad and iterations < 80:
-        mid = _round(float(good + bad) / 2, RHO_DIGITS)
+        # geometric midpoint while the bracket spans more than a factor 2, then arithmetic
+        mid_float = math.sqrt(float(good) * float(bad)) if bad > 2 * good else float(good + bad) / 2
+        mid = _round(mid_float, RHO_DIGITS)
         if not good < mid < bad:
             mid = (good + bad) / 2
         iterations += 1
@@ -143,19 +149,24 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
     limit = 0.0  # rho = 0 is always on the frozen boundary (p(1) = Tc^2 k1 k2 rho)
     if not frozen_schur_exact(system, hi) or fl >= hi:
         return IntervalSearch("lower", None, hi, None, None, None, 0, limit, time.perf_counter() - start)
-    iterations, good, best = 0, None, None
-    for frac in (Fraction(999, 1000), Fraction(99, 100), Fraction(9, 10)):
-        cand = _round(float(hi * frac), RHO_DIGITS + 2)
+    iterations, good, best, bad = 0, None, None, fl
+    # bracket from the fixed end outwards (nearest first), stop at the first failure
+    for frac in (Fraction(1) - Fraction(1, 10**6), Fraction(1) - Fraction(1, 10**4), Fraction(99, 100), Fraction(9, 10), Fraction(1, 2)):
+        cand = _round(float(hi * frac), RHO_DIGITS + 4)
+        if not cand < hi:
+            continue
         iterations += 1
-        if (result := _attempt(system, cand, hi)) is not None:
-            good, best = cand, result
+        result = _attempt(system, cand, hi)
+        if result is None:
+            bad = cand
             break
+        good, best = cand, result
     if good is None:
         return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start)
-    iterations += 1
-    if (result := _attempt(system, fl, hi)) is not None:
-        return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
-    bad = fl
+    if bad == fl:  # every bracketing point was certified: try the floor itself
+        iterations += 1
+        if (result := _attempt(system, fl, hi)) is not None:
+            return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
     while (good - bad) > width * good and iterations < 80:
         mid = _round(math.sqrt(float(good) * float(bad)), RHO_DIGITS)
         if not bad < mid < good:

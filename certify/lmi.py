@@ -145,7 +145,8 @@ class EndpointProblem:
             with warnings.catch_warnings():  # "solution may be inaccurate": the status says so, the exact check decides
                 warnings.simplefilter("ignore", UserWarning)
                 self.problem.solve(
-                    solver=cp.CLARABEL, tol_gap_abs=SOLVER_EPS, tol_gap_rel=SOLVER_EPS, tol_feas=SOLVER_EPS, max_iter=200
+                    solver=cp.CLARABEL, tol_gap_abs=SOLVER_EPS, tol_gap_rel=SOLVER_EPS, tol_feas=SOLVER_EPS, max_iter=200,
+                    warm_start=False,  # a reused Clarabel solver made results depend on the solve history
                 )
             status = str(self.problem.status)
         except cp.error.SolverError as exc:

@@ -79,3 +79,11 @@ def test_soundness_on_random_systems(k1, k2, Tc, f_lo, f_hi):
         assert verify(Certificate.from_json(result.certificate.to_json())).valid
         # and no switching witness can exist for a certified interval
         assert refute_switching(s, lo, hi, max_length=6, max_block=200) is None
+
+
+def test_bisection_does_not_depend_on_the_solve_history():
+    # a reused (warm-started) Clarabel solver once moved rho_U* by ~1% depending on earlier solves
+    s = SampledSystem.paper()
+    first = max_upper(s, "1", rel_width=1e-3).rho_hi
+    max_upper(s, "10", rel_width=1e-3)
+    assert max_upper(s, "1", rel_width=1e-3).rho_hi == first

@@ -34,7 +34,10 @@ def atomic_dir(target: str | os.PathLike, flag: str = "--out") -> Iterator[Path]
     """Yield a temporary folder; on success it replaces ``target`` whole."""
     target = Path(target)
     parent = _check_parent(target, flag)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
+    try:
+        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
+    except OSError as exc:
+        raise ParameterError(f"{flag} {target} is not writable: {exc.strerror}") from None
     try:
         yield tmp
     except BaseException:
@@ -53,7 +56,10 @@ def atomic_write_text(path: str | os.PathLike, text: str, flag: str = "--out") -
     """Write ``text`` to ``path`` through a temporary file and an atomic rename."""
     path = Path(path)
     parent = _check_parent(path, flag) if not path.parent.exists() else path.resolve().parent
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=parent)
+    except OSError as exc:
+        raise ParameterError(f"{flag} {path} is not writable: {exc.strerror}") from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)

@@ -1,0 +1,52 @@
+"""Atomic output: a failure leaves the old output or none, never a torn folder."""
+import pytest
+
+from certify.atomic import atomic_dir, atomic_write_text
+from certify.errors import ParameterError
+
+
+def test_atomic_dir_replaces_whole_target(tmp_path):
+    target = tmp_path / "report"
+    target.mkdir()
+    (target / "old.txt").write_text("old")
+    with atomic_dir(target) as tmp:
+        (tmp / "new.txt").write_text("new")
+        assert not (target / "new.txt").exists()  # nothing visible until complete
+    assert (target / "new.txt").read_text() == "new"
+    assert not (target / "old.txt").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]  # no temp siblings left
+
+
+def test_atomic_dir_error_keeps_old_output_and_leaves_no_temp(tmp_path):
+    target = tmp_path / "report"
+    target.mkdir()
+    (target / "old.txt").write_text("old")
+    with pytest.raises(RuntimeError):
+        with atomic_dir(target) as tmp:
+            (tmp / "half.txt").write_text("half")
+            raise RuntimeError("boom")
+    assert sorted(p.name for p in target.iterdir()) == ["old.txt"]
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]
+
+
+@pytest.mark.parametrize("where", ["/proc/certify-out", "/dev/null/out"])
+def test_unwritable_target_is_a_parameter_error_naming_the_flag(where):
+    with pytest.raises(ParameterError, match="--out"):
+        with atomic_dir(where):
+            pass
+
+
+def test_target_that_is_a_file_is_refused(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(ParameterError, match="not a directory"):
+        with atomic_dir(f):
+            pass
+
+
+def test_atomic_write_text(tmp_path):
+    p = tmp_path / "a.csv"
+    atomic_write_text(p, "x,y\n")
+    assert p.read_text() == "x,y\n"
+    with pytest.raises(ParameterError):
+        atomic_write_text("/proc/certify.csv", "x")

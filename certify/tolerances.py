@@ -33,3 +33,17 @@ BISECTION_REL_WIDTH = 1e-4
 #: Significant digits of a bisection point rho written into a certificate: short,
 #: readable exact decimals ("73.4512") while below the bracket resolution above.
 RHO_DIGITS = 6
+
+#: Metric windows [t0, t1) select samples with t0 <= k Tc < t1; k = ceil(t/Tc - SIM_WINDOW_EDGE).
+#: 1e-9 (in units of samples) absorbs the float error of t/Tc (e.g. 2.0/1e-4 = 19999.999999999996)
+#: and is far below the one-sample spacing, so a window edge on a sample instant includes that sample.
+SIM_WINDOW_EDGE = 1e-9
+
+#: |e1| beyond which a simulated run counts as diverged (certify.sim.metrics): ten times the
+#: unit reference step; the worst stable run of the paper's scenarios has |e1| <= 1 (its start).
+SIM_DIVERGENCE_E1 = 10.0
+
+#: Fraction of window samples at the actuator limit from which a run counts as diverged: an
+#: unstable sampled loop bounded only by saturation (L = 20000, a < 1) sits at the limit on 100%
+#: of its window; every stable run of the observer scan on 0%.  Half is far from both.
+SIM_DIVERGENCE_SATURATION = 0.5

@@ -33,6 +33,7 @@ from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstima
 from certify.sim.features import DELAYS, HISTORY, N_FEATURES
 from certify.sim.metrics import DIVERGENCE_E1, DIVERGENCE_SATURATION, WindowMetrics
 from certify.sim.schedules import held_values
+from certify.tolerances import SIM_WINDOW_EDGE
 
 # controller kinds in the compiled loop
 K_EXPERT, K_OBSERVER, K_STUDENT, K_MLP, K_CALLABLE = 0, 1, 2, 3, 4
@@ -370,9 +371,9 @@ def simulate(
     if not np.all(A > 0):
         raise ParameterError("a must be > 0 at every sample")
     R = np.array([case.r for case in cases])
-    # window [t0, t1): samples with t0 <= k Tc < t1 (1e-9 guards k Tc rounding)
-    win_lo = np.array([math.ceil(case.window[0] / Tc - 1e-9) for case in cases], dtype=np.int64)
-    win_hi = np.array([math.ceil(case.window[1] / Tc - 1e-9) for case in cases], dtype=np.int64)
+    # window [t0, t1): samples with t0 <= k Tc < t1 (SIM_WINDOW_EDGE guards t/Tc rounding)
+    win_lo = np.array([math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
+    win_hi = np.array([math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
     B = C * J
     case_of = np.repeat(np.arange(C), J)
     controller_of = np.tile(np.arange(J), C)

@@ -31,10 +31,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: |e1| beyond which a run counts as diverged (see module docstring).
-DIVERGENCE_E1 = 10.0
-#: Fraction of window samples at the actuator limit from which a run counts as diverged.
-DIVERGENCE_SATURATION = 0.5
+# the divergence thresholds are named tolerances (reasons in certify.tolerances)
+from certify.tolerances import SIM_DIVERGENCE_E1 as DIVERGENCE_E1
+from certify.tolerances import SIM_DIVERGENCE_SATURATION as DIVERGENCE_SATURATION
+
 #: Window RMSE(e1) beyond which a run is a task failure (see module docstring).
 FAILURE_RMSE = 0.1
 

@@ -15,6 +15,7 @@ from certify.sim.controllers import Expert, Observer, Student
 from certify.sim.engine import PlantConfig
 from certify.sim.estimators import ConstantEstimator, OracleEstimator
 from certify.sim.schedules import held_values
+from certify.tolerances import SIM_WINDOW_EDGE
 
 
 def reference_run(case: Case, controller, config: PlantConfig = PlantConfig()) -> dict:
@@ -28,8 +29,8 @@ def reference_run(case: Case, controller, config: PlantConfig = PlantConfig()) -
     n = int(round(case.horizon / Tc)) + 1
     A = held_values(case.a, n, Tc).tolist()
     D = held_values(case.d, n, Tc).tolist()
-    lo = math.ceil(case.window[0] / Tc - 1e-9)
-    hi = math.ceil(case.window[1] / Tc - 1e-9)
+    lo = math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE)
+    hi = math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE)
     x1 = x2 = 0.0
     x1_prev = x2_prev = 0.0
     p = dhat = 0.0

@@ -162,7 +162,8 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
         if lmi_mod is None:
             return Status.INCONCLUSIVE, "certify.lmi is not available"
         if lmi_sol is None:
-            return Status.INCONCLUSIVE, f"no LMI solution ({raw.get('certify_error', 'solver returned nothing')})"
+            why = getattr(result, "reason", "") or raw.get("certify_error", "") or "solver returned nothing"
+            return Status.INCONCLUSIVE, f"no LMI solved ({why})"
         margin = float(getattr(lmi_sol, "margin", float("nan")))
         status = str(getattr(lmi_sol, "status", "?"))
         detail = (

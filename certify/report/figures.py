@@ -101,8 +101,9 @@ def frozen_spectral_radius(result, path: Path) -> str:
     return "Frozen-rho spectral radius of A_d(rho), as (radius - 1)/Tc in 1/s (negative: Schur stable); shaded: certified, unknown and refuted ranges of rho."
 
 
-def endpoint_margin(result, path: Path) -> str:
-    """lambda_min(P - A_d(rho)^T P A_d(rho)) / (Tc trace P) vs rho for the certificate's P."""
+def endpoint_margin(result, path: Path, n_solves: int = 16) -> str:
+    """Left: lambda_min(P - A_d(rho)^T P A_d(rho)) / (Tc tr P) along rho for the certificate's P.
+    Right: the maximised normalised endpoint-LMI margin on [rho_L, rho_U] as rho_U varies."""
     cert = result.certificate
     if cert is None:
         raise FigureUnavailable("no certificate for the configured interval")
@@ -115,22 +116,48 @@ def endpoint_margin(result, path: Path) -> str:
     rhos = np.geomspace(lo / 3, hi * 3, 300)
     # margin(rho) = lambda_min(P - A^T P A) / (Tc tr P): concave in rho by the convexity lemma
     margins = np.array([np.linalg.eigvalsh(P - cfg.system.A(r).T @ P @ cfg.system.A(r)).min() for r in rhos]) / scale
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.2))
     ax.plot(rhos, margins, color="k", lw=1.4, label="certificate P")
     ax.axhline(0, color="#888", lw=0.8)
     ax.axvspan(lo, hi, color="tab:green", alpha=0.15, label="certified interval")
     ends = getattr(result.verification, "endpoint_margin_lower", None)
     if ends:
         ax.plot([lo, hi], [float(e) / scale for e in ends], "o", color="tab:green", label="exact lower bounds at the endpoints")
+    top_margin = float(np.nanmax(margins))
+    if top_margin > 0:  # zoom on the positive part: outside the interval the margin falls steeply
+        ax.set_ylim(-2.0 * top_margin, 1.6 * top_margin)
     ax.set_xscale("log")
     ax.set_xlabel("rho [-]")
     ax.set_ylabel("lambda_min(P - A_d^T P A_d) / (Tc tr P) [1/s]")
-    ax.set_title("Endpoint LMI margin of the certified P along rho")
-    ax.legend(fontsize=7.5)
+    ax.set_title("Margin of the certified P along rho", fontsize=10)
+    ax.legend(fontsize=7)
+    from certify.audit import _engine
+
+    lmi_mod = _engine("lmi")
+    rho_max = result.item("max-interval").data.get("rho_U_max") if any(i.id == "max-interval" for i in result.items) else None
+    if lmi_mod is not None:
+        top = max(hi, float(rho_max or hi)) * 1.5
+        upper = np.geomspace(lo * 1.05, top, n_solves)
+        solved = [lmi_mod.solve_endpoint_lmi(cfg.system, cfg.rho[0], f"{u:.6g}") for u in upper]
+        ax2.plot(upper, [s.margin if s.ok else np.nan for s in solved], "o-", color="k", ms=3, label="maximised margin (cvxpy + Clarabel)")
+        ax2.axhline(0, color="#888", lw=0.8)
+        ax2.axvline(hi, color="tab:blue", ls="--", lw=1, label=f"configured rho_U = {decimal_text(cfg.rho[1])}")
+        if rho_max is not None:
+            ax2.axvline(float(rho_max), color="tab:green", ls="--", lw=1, label=f"exactly verified rho_U* = {float(rho_max):.4g}")
+        ax2.set_xscale("log")
+        ax2.set_xlabel(f"rho_U [-] (rho_L = {decimal_text(cfg.rho[0])})")
+        ax2.set_ylabel("max t: (P - A^T P A)/Tc >= t I, tr P = 1 [1/s]")
+        ax2.set_title("Endpoint-LMI margin vs rho_U (a solver hint)", fontsize=10)
+        ax2.legend(fontsize=7)
+    else:
+        ax2.set_axis_off()
+        ax2.text(0.5, 0.5, "certify.lmi not available", ha="center", transform=ax2.transAxes)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     _stamp(fig, result)
     _save(fig, path)
-    return "Margin lambda_min(P - A_d(rho)^T P A_d(rho)), normalised by Tc trace P (1/s), of the certificate's P along rho; the two endpoint checks cover the interval by the matrix-convexity lemma."
+    return ("Left: margin lambda_min(P - A_d(rho)^T P A_d(rho)), normalised by Tc trace P (1/s), of the certificate's P along rho; "
+            "the two endpoint checks cover the interval by the matrix-convexity lemma. Right: the solver's maximised "
+            "normalised endpoint-LMI margin for [rho_L, rho_U] as rho_U grows (a hint; only the exact check certifies).")
 
 
 def frontier(result, path: Path, n_points: int = 8) -> str:

@@ -52,3 +52,19 @@ def test_matches_printed():
     assert matches_printed(0.99983294665749, "0.99983295")
     assert not matches_printed(352157.4, "3.5215e5")  # rounds to 3.5216e5
     assert matches_printed(200.8241, "200.82")
+
+
+def test_a_P_inside_the_printing_rounding_reproduces_every_printed_digit():
+    """The printed numbers are consistent with (Pnum): some P that prints as (Pnum) gives all four."""
+    from fractions import Fraction
+
+    cert = paper_certificate()
+    example = [[Fraction(x) for x in row] for row in cert.meta["P_consistent_example"]["P"]]
+    assert all(abs(example[i][j] - cert.P[i][j]) < 50 for i in range(3) for j in range(3))  # prints as (Pnum)
+    audit = audit_matrix(cert.system, cert.rho, example)
+    claims = paper_claims()
+    assert audit.valid
+    assert matches_printed(audit.lambda_min_P, claims["lambda_min_P"])
+    assert matches_printed(audit.endpoint_min_eigs[0], claims["endpoint_min_eig_rho_L"])
+    assert matches_printed(audit.endpoint_min_eigs[1], claims["endpoint_min_eig_rho_U"])
+    assert matches_printed(audit.gamma, claims["gamma"])

@@ -49,6 +49,36 @@ def _functions():
     return to_function(tuple(M), args, "observer_M"), to_function(tuple(coeffs[1:]), args, "observer_charpoly")
 
 
+@lru_cache(maxsize=None)
+def boundary_expression():
+    """The root in L of p(-1) = 0 (a real eigenvalue crossing at z = -1), derived by sympy:
+
+    L_-1(a) = 2 (Tc^2 a k1 k2 - 2 Tc k2 + 4) / (Tc (Tc^2 a k1 k2 - 2 Tc a k2 + 4)),
+
+    which is 2/Tc at a = 1 and about 2/Tc + k2 (a - 1) at the paper's gains.  Whether
+    stability is actually lost there is checked by :func:`boundary` (exact Jury
+    bisection), not assumed.
+    """
+    import sympy as sp
+
+    from certify.derivations import observer_sampled as obs
+
+    M = obs.closed_loop_matrix()
+    z = sp.Symbol("z")
+    p_minus_1 = sp.expand((z * sp.eye(3) - M).det().subs(z, -1))
+    (root,) = sp.solve(p_minus_1, obs.L)
+    return sp.simplify(root)
+
+
+def boundary_closed_form(a, k1="10", k2="100", Tc="1e-4") -> Fraction:
+    """L_-1(a) of :func:`boundary_expression`, exactly."""
+    from certify.codegen import to_function
+    from certify.derivations.symbols import Tc as Tc_s, a as a_s, k1 as k1_s, k2 as k2_s
+
+    fn = to_function(boundary_expression(), (a_s, k1_s, k2_s, Tc_s), "L_minus_1")
+    return Fraction(fn(*(positive(v, n) for v, n in ((a, "a"), (k1, "k1"), (k2, "k2"), (Tc, "Tc")))))
+
+
 def matrix(a, L, k1=10.0, k2=100.0, Tc=1e-4) -> np.ndarray:
     """M(a, L) in floating point (3x3)."""
     return np.array(_functions()[0](float(a), float(L), float(k1), float(k2), float(Tc)), dtype=float).reshape(3, 3)

@@ -38,6 +38,7 @@ def test_matrix_is_the_simulator_step():
 def test_a_equal_1_boundary_is_exactly_2_over_Tc():
     # with a = 1 the mode x1 - p has eigenvalue 1 - Tc L: marginal exactly at L = 2/Tc = 20000
     assert om.jury(1, 20000) == (False, True)
+    assert om.boundary_closed_form(1) == 20000
     assert om.jury(1, Fraction(39999, 2))[0]
     assert not any(om.jury(1, Fraction(40001, 2)))
     M = om.matrix_exact(1, 20000)
@@ -56,6 +57,8 @@ def test_boundary_brackets_the_loss_of_stability():
     for a in ("0.1", "0.5", "2"):
         lo, hi = om.boundary(a, L_hi="1e5", tol="1")
         assert hi - lo <= 1 and om.jury(a, lo)[0] and not om.jury(a, hi)[0]
+        # stability is lost where an eigenvalue crosses -1: the derived closed form lies in the bracket
+        assert lo <= om.boundary_closed_form(a) <= hi
         # the float spectral radius agrees on both sides (away from the boundary by the bracket)
         assert om.spectral_radius(float(a), float(lo)) < 1 < om.spectral_radius(float(a), float(hi)) + 1e-12
 

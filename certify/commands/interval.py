@@ -131,7 +131,8 @@ def _print_text(out: dict) -> None:
     else:
         print("certificate      none")
     pieces = " U ".join(f"({a}, {b})" for a, b in fi["pieces"]) or "empty"
-    print(f"frozen_interval  {pieces}  (A_d(rho) Schur, Jury conditions; ~{fi['upper_float']})")
+    approx = f"; ~{fi['upper_float']:.10g}" if fi["upper_float"] is not None else ""
+    print(f"frozen_interval  {pieces}  (A_d(rho) Schur, Jury conditions{approx})")
     ref = out.get("refutation")
     if ref is None:
         print("refutation       none found")

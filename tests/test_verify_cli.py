@@ -84,3 +84,43 @@ def test_interval_decides_a_refuted_interval(capsys):
 def test_interval_bad_input(capsys, argv, fragment):
     code, out, err = _run(capsys, "interval", *argv)
     assert code == 2 and fragment in err and err.count("\n") == 1
+
+
+from fractions import Fraction  # noqa: E402
+
+from hypothesis import HealthCheck, assume, given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(
+    st.sampled_from(["1e-6", "1e-5", "1e-4", "1e-3"]),
+    st.fractions(min_value=Fraction(1, 20), max_value=Fraction(1, 2), max_denominator=100),
+    st.sampled_from([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]),
+)
+def test_perturbed_issued_certificates_are_rejected_by_verify(tmp_path, capsys, Tc, fraction_of_limit, entry):
+    from certify.exact import check_matrix
+    from certify.lmi import certify_interval
+    from certify.necessary import frozen_interval
+    from certify.system import SampledSystem
+
+    s = SampledSystem("10", "100", Tc)
+    hi = Fraction(repr(frozen_interval(s).upper_float)) * fraction_of_limit
+    result = certify_interval(s, "0.1", hi)
+    assume(result.verdict == "certified")
+    obj = result.certificate.to_json()
+    i, j = entry
+    P = [[Fraction(x) for x in row] for row in obj["P"]]
+    # grow a perturbation of one symmetric entry pair until the exact check fails
+    delta = abs(P[i][j]) * Fraction(1, 10**6) or Fraction(1, 10**12)
+    while True:
+        Q = [row[:] for row in P]
+        Q[i][j] += delta
+        Q[j][i] = Q[i][j]
+        if not check_matrix(s, result.certificate.rho, Q).valid:
+            break
+        delta *= 2
+    for label, matrix, expected in (("ok", P, 0), ("bad", Q, 1)):
+        path = tmp_path / f"{label}.json"
+        path.write_text(json.dumps({**obj, "P": [[str(x) for x in row] for row in matrix]}))
+        code, out, _ = _run(capsys, "verify", str(path), "--json")
+        assert code == expected and json.loads(out)["valid"] is (expected == 0)

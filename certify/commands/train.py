@@ -73,7 +73,10 @@ def run(args) -> int:
         print(f"model written to {args.out} (variant {args.variant})")
         print(f"  trajectories train/validation/test: {metrics['n_trajectories']}")
         print(f"  labelled samples train/validation: {metrics['n_train']}/{metrics['n_validation']}, test samples {metrics['n_test']}")
-        print(f"  best epoch {metrics['best_epoch']} of {len(metrics['epochs'])}, validation loss {metrics['best_validation_loss']:.4g}")
+        print(f"  lowest validation loss at epoch {metrics['best_epoch']} of {len(metrics['epochs'])}: {metrics['best_validation_loss']:.4g}")
+        sel = metrics["selection"]
+        extra = f", closed-loop validation RMSE {sel['validation_rmse']:.5f}" if "validation_rmse" in sel else ""
+        print(f"  selected checkpoint: epoch {sel['epoch']} by {sel['by']}{extra}")
         print(f"  test action NRMSE {metrics['action_nrmse']:.4f}")
         if "log_alpha_rmse" in metrics:
             print(f"  test log-alpha RMSE vs 1/a {metrics['log_alpha_rmse']:.4f}; rho = a alpha_hat in [{metrics['rho_range'][0]:.4g}, {metrics['rho_range'][1]:.4g}]")

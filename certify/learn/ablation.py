@@ -42,7 +42,9 @@ class AblationRow:
     trial_rmse: tuple[float, ...]
 
     def as_dict(self) -> dict:
-        return dict(self.__dict__, trial_rmse=list(self.trial_rmse))
+        # JSON has no NaN: a diverged trial's RMSE is null
+        finite = lambda x: x if np.isfinite(x) else None  # noqa: E731
+        return dict(self.__dict__, mean_rmse=finite(self.mean_rmse), trial_rmse=[finite(x) for x in self.trial_rmse])
 
     @property
     def result(self) -> str:

@@ -106,3 +106,37 @@ def grid_figure(result: dict, path: str | os.PathLike) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+#: Seed offset of the closed-loop validation trajectories (independent of the
+#: training data, the coverage data and every evaluation scenario).
+VALIDATION_SEED_OFFSET = 500_009
+
+
+def closed_loop_validation(model, n_trajectories: int = 8, seed: int | None = None) -> dict:
+    """Student vs expert on fresh validation trajectories drawn from the model's own domain.
+
+    This is the "closed-loop validation" of Section 5.4, used to compare training
+    configurations without touching the Section 7 evaluation scenarios.
+    """
+    from certify.sim.controllers import Expert, Student
+    from certify.sim.engine import PlantConfig, simulate
+
+    from .dataset import domain_cases
+    from .domain import Domain
+    from .model import load_model, to_estimator
+
+    model = load_model(model) if isinstance(model, (str, os.PathLike)) else model
+    domain = Domain.from_dict(model.domain)
+    train_seed = int(((model.config or {}).get("data") or {}).get("seed", 0))
+    cases = domain_cases(domain, n_trajectories, train_seed + VALIDATION_SEED_OFFSET if seed is None else seed)
+    res = simulate(cases, [Expert(), Student(to_estimator(model))], PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max))
+    expert = [res.metrics[2 * c].rmse_e1 for c in range(len(cases))]
+    student = [res.metrics[2 * c + 1].rmse_e1 for c in range(len(cases))]
+    return {
+        "expert_mean_rmse": float(np.mean(expert)),
+        "student_mean_rmse": float(np.mean(student)),
+        "ratio": float(np.mean(student) / np.mean(expert)),
+        "student_failures": int(sum(res.metrics[2 * c + 1].failed for c in range(len(cases)))),
+        "n": len(cases),
+    }

@@ -52,15 +52,24 @@ class TrainingConfig:
     """Everything a training run depends on (its hash goes into the sidecar)."""
 
     data: DatasetConfig = field(default_factory=DatasetConfig)
-    fit: FitConfig = field(default_factory=FitConfig)
+    fit: FitConfig = field(default_factory=lambda: FitConfig(snapshot_every=5))
     q_min: float = Q_MIN
+    #: closed-loop checkpoint selection (Section 5.4: "closed-loop validation remains
+    #: mandatory"): the structured student's candidate checkpoints (best validation
+    #: loss plus every ``fit.snapshot_every``-th epoch) are each run in closed loop on
+    #: this many of the validation split's own trajectories; the lowest mean RMSE(e1)
+    #: wins.  0 selects by the validation loss alone.
+    closed_loop_trajectories: int = 8
 
     def __post_init__(self) -> None:
         if not self.q_min > 0:
             raise ParameterError(f"q_min must be > 0, got {self.q_min!r}")
+        if self.closed_loop_trajectories < 0:
+            raise ParameterError(f"closed_loop_trajectories must be >= 0, got {self.closed_loop_trajectories!r}")
 
     def as_dict(self) -> dict:
-        return {"data": self.data.as_dict(), "fit": self.fit.as_dict(), "q_min": self.q_min}
+        return {"data": self.data.as_dict(), "fit": self.fit.as_dict(), "q_min": self.q_min,
+                "closed_loop_trajectories": self.closed_loop_trajectories}
 
     @classmethod
     def full(cls) -> "TrainingConfig":
@@ -70,7 +79,8 @@ class TrainingConfig:
     def fast(cls) -> "TrainingConfig":
         """Small data, few epochs: a smoke run under a minute (used by the tests)."""
         domain = Domain(duration=2.0, a_period=1.0, d_period=0.5)
-        return cls(data=DatasetConfig(n_trajectories=10, stride=20, chunk=10, domain=domain), fit=FitConfig(epochs=4, batch_size=512))
+        return cls(data=DatasetConfig(n_trajectories=10, stride=20, chunk=10, domain=domain),
+                   fit=FitConfig(epochs=4, batch_size=512, snapshot_every=2), closed_loop_trajectories=2)
 
 
 def _inputs(split: dict, inputs: str) -> np.ndarray:
@@ -118,8 +128,13 @@ def train_variant(dataset: Dataset, variant: str = MAIN_VARIANT, config: Trainin
     result = fit(*fitted["train"], *fitted["validation"], config=config.fit, desc=f"train {variant}", show=show)
     from .network import to_arrays
 
+    selection = {"by": "validation loss", "epoch": result.best_epoch}
+    arrays = to_arrays(result.net)
+    if kind == "log-alpha" and config.closed_loop_trajectories and result.snapshots:
+        arrays, selection = _closed_loop_select(result, arrays, scaler, dataset, config, show)
+
     model = TrainedModel(
-        arrays=to_arrays(result.net),
+        arrays=arrays,
         scaler=scaler,
         kind=kind,
         inputs=inputs,
@@ -132,6 +147,7 @@ def train_variant(dataset: Dataset, variant: str = MAIN_VARIANT, config: Trainin
     )
     metrics = offline_metrics(model, test, domain)
     metrics.update(
+        selection=selection,
         best_epoch=result.best_epoch,
         best_validation_loss=result.best_validation_loss,
         epochs=[dict(h) for h in result.history],
@@ -141,6 +157,45 @@ def train_variant(dataset: Dataset, variant: str = MAIN_VARIANT, config: Trainin
         n_trajectories={s: int(np.sum(dataset.traj_split == i)) for i, s in enumerate(("train", "validation", "test"))},
     )
     return TrainedModel(**{**model.__dict__, "metrics": metrics})
+
+
+def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: TrainingConfig, show: bool):
+    """Pick, among the best-validation-loss weights and the snapshots, the one with the
+    lowest mean closed-loop RMSE(e1) on validation-split trajectories."""
+    from certify.console import log
+    from certify.sim.controllers import Student
+    from certify.sim.engine import PlantConfig, simulate
+
+    from .dataset import domain_cases
+    from .model import to_estimator
+    from .network import to_arrays
+
+    domain = dataset.domain
+    data_cfg = dataset.meta["config"]
+    cases = domain_cases(domain, int(data_cfg["n_trajectories"]), int(data_cfg["seed"]))
+    val_ids = np.flatnonzero(dataset.traj_split == 1)[: config.closed_loop_trajectories]
+    val_cases = [cases[i] for i in val_ids]
+    candidates = [("best-loss", result.best_epoch, best_arrays)]
+    for epoch, state in result.snapshots:
+        result.net.load_state_dict(state)
+        candidates.append(("snapshot", epoch, to_arrays(result.net)))
+    controllers = []
+    for _, _, arrays in candidates:
+        m = TrainedModel(arrays=arrays, scaler=scaler, delays=tuple(domain.delays))
+        controllers.append(Student(to_estimator(m)))
+    res = simulate(val_cases, controllers, PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max))
+    J = len(controllers)
+    scores = []
+    for j in range(J):
+        rm = [res.metrics[c * J + j].rmse_e1 for c in range(len(val_cases))]
+        # a failed or diverged run scores infinity: it can never be selected
+        scores.append(float(np.mean(rm)) if all(np.isfinite(rm)) and not any(res.metrics[c * J + j].failed for c in range(len(val_cases))) else float("inf"))
+    j = int(np.argmin(scores))
+    label, epoch, arrays = candidates[j]
+    if show:
+        log(f"closed-loop selection on {len(val_cases)} validation trajectories: epoch {epoch} ({label}), mean RMSE {scores[j]:.5f}")
+    return arrays, {"by": "closed-loop validation RMSE", "epoch": epoch, "candidate": label,
+                    "validation_rmse": scores[j], "scores": {f"{c[0]}@{c[1]}": s for c, s in zip(candidates, scores)}}
 
 
 def predicted_action(model: TrainedModel, split: dict, domain: Domain) -> np.ndarray:

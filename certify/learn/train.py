@@ -24,6 +24,7 @@ class FitConfig:
     learning_rate: float = 1e-3
     l2: float = 1e-7  #: lambda of (loss); small: the data, not the prior, should set alpha
     seed: int = 0
+    snapshot_every: int = 0  #: keep the weights every this many epochs (0: none) for closed-loop selection
 
     def __post_init__(self) -> None:
         for name in ("epochs", "batch_size"):
@@ -32,6 +33,8 @@ class FitConfig:
                 raise ParameterError(f"{name} must be a positive integer, got {v!r}")
         if not (self.learning_rate > 0):
             raise ParameterError(f"learning_rate must be > 0, got {self.learning_rate!r}")
+        if isinstance(self.snapshot_every, bool) or not isinstance(self.snapshot_every, int) or self.snapshot_every < 0:
+            raise ParameterError(f"snapshot_every must be a non-negative integer, got {self.snapshot_every!r}")
         if not (self.l2 >= 0):
             raise ParameterError(f"l2 must be >= 0, got {self.l2!r}")
 
@@ -44,6 +47,7 @@ class FitResult:
     net: object  #: the torch module with the selected (best-validation) weights
     best_epoch: int
     history: tuple[dict, ...]  #: per epoch: train and validation weighted loss
+    snapshots: tuple = ()  #: (epoch, state_dict) every ``snapshot_every`` epochs
 
     @property
     def best_validation_loss(self) -> float:
@@ -71,6 +75,7 @@ def fit(z_train, y_train, w_train, z_val, y_val, w_val, config: FitConfig = FitC
     n = zt.shape[0]
     best_state, best_epoch, best_val = None, 0, float("inf")
     history = []
+    snapshots = []
     for epoch in progress(range(1, config.epochs + 1), total=config.epochs, desc=desc, enabled=show):
         order = torch.randperm(n, generator=generator)
         total = 0.0
@@ -88,5 +93,7 @@ def fit(z_train, y_train, w_train, z_val, y_val, w_val, config: FitConfig = FitC
         if val < best_val:
             best_val, best_epoch = val, epoch
             best_state = {k: v.detach().clone() for k, v in net.state_dict().items()}
+        if config.snapshot_every and epoch % config.snapshot_every == 0:
+            snapshots.append((epoch, {k: v.detach().clone() for k, v in net.state_dict().items()}))
     net.load_state_dict(best_state)
-    return FitResult(net, best_epoch, tuple(history))
+    return FitResult(net, best_epoch, tuple(history), tuple(snapshots))

@@ -211,6 +211,31 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
 
     checks.run("margins", "lambda_min(P) and endpoint margins (rigorous lower bounds)", True, FIG_ELLIPSOID, margins)
 
+    def supplied():
+        if config.supplied_P is None:
+            return Status.SKIP, "no supplied P ([certificate] P)"
+        from certify.certificate import load
+
+        cert = load(config.supplied_P)  # CertificateFormatError -> exit 2
+        raw["supplied_certificate"] = cert
+        if cert.system.as_dict() != system.as_dict():
+            return Status.FAIL, f"the supplied certificate is for {cert.system!r}, not the configured system"
+        pa = _engine("paper_audit")
+        # the appendix audit: symmetry, lambda_min(P), endpoint minima, gamma; validity from certify.exact only
+        audit = pa.audit_matrix(system, config.rho, cert.P) if pa is not None and hasattr(pa, "audit_matrix") else None
+        ver = exact_mod.verify(Certificate_for(cert, config.rho)) if exact_mod is not None else None
+        if ver is None:
+            return Status.INCONCLUSIVE, "certify.exact is not available"
+        ok = getattr(ver, "valid", None) is True
+        detail = f"{config.supplied_P}: " + ("exactly valid on the configured interval" if ok else "NOT valid: " + "; ".join(ver.reasons))
+        if audit is not None:
+            ends = audit.endpoint_min_eigs
+            detail += (f"; symmetric {audit.symmetric}, lambda_min(P) = {audit.lambda_min_P:.5g}, endpoint minima of P - A^T P A "
+                       f"{ends[0]:.5g} and {ends[1]:.5g}, gamma = {_fmt(audit.gamma, 8)} (appendix 'Numerical certificate audit')")
+        return (Status.PASS if ok else Status.FAIL), detail, {"valid": ok}
+
+    checks.run("supplied-P", "audit of a supplied P file (appendix, 'Numerical certificate audit')", False, None, supplied)
+
     contraction = _engine("contraction")
 
     def gamma():
@@ -434,6 +459,13 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
         seconds=time.perf_counter() - t0,
         raw=raw,
     )
+
+
+def Certificate_for(cert: Any, rho: tuple[Fraction, Fraction]) -> Any:
+    """The supplied P on the configured interval (the file's own interval may differ)."""
+    from certify.certificate import Certificate
+
+    return Certificate(system=cert.system, rho=rho, P=cert.P, meta=getattr(cert, "meta", {}))
 
 
 def _fmt_bracket(bracket: Any) -> str:

@@ -206,6 +206,7 @@ class AuditConfig:
     residuals: ResidualBounds | None = None
     student: StudentConfig = field(default_factory=StudentConfig)
     reporting: tuple[tuple[str, str], ...] = ()
+    supplied_P: str | None = None
     title: str = "audit"
     source: str = "<flags>"
     overrides: tuple[str, ...] = ()
@@ -231,6 +232,8 @@ class AuditConfig:
             "system": self.system.as_dict(),
             "certificate": {"rho": [format_exact(self.rho[0]), format_exact(self.rho[1])]},
         }
+        if self.supplied_P is not None:
+            out["certificate"]["P"] = self.supplied_P
         if self.u_max is not None:
             out["actuator"] = {"u_max": format_exact(self.u_max)}
         if self.observer is not None:
@@ -271,7 +274,8 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
     k2 = _positive(sys_t["k2"], "system.k2", source)
     Tc = _positive(sys_t["Tc"], "system.Tc", source)
 
-    cert_t = _table(doc, "certificate", ("rho",), source)
+    cert_t = _table(doc, "certificate", ("rho", "P"), source)
+    supplied_P = _text(cert_t["P"], "certificate.P", source) if "P" in cert_t else None
     if "rho" not in cert_t:
         raise ConfigError(f"{_where(source, 'certificate.rho')}: missing (required, e.g. rho = [\"0.1\", \"4\"])")
     rho_raw = _list(cert_t["rho"], "certificate.rho", source, 2)
@@ -328,6 +332,7 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
         residuals=residuals,
         student=student,
         reporting=reporting,
+        supplied_P=supplied_P,
         title=title,
         source=source or "<dict>",
     )
@@ -336,18 +341,22 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
 def load_audit_config(path: str | Path | None = None) -> AuditConfig:
     """Load ``path`` or, when None, the embedded ``certify.audits/paper.toml``.
 
-    Relative ``[student]`` paths are taken relative to the config file's folder.
+    Relative paths (``[student]``, ``[certificate] P``) are taken relative to the
+    config file's folder (for the embedded default: the ``certify.audits`` package).
     """
     doc, source = read_toml(path)
     config = audit_config_from_dict(doc, source)
-    if path is not None and (config.student.model or config.student.dataset):
-        base = Path(path).resolve().parent
+    base = Path(path).resolve().parent if path is not None else Path(str(resources.files("certify.audits")))
 
-        def resolve(p: str | None) -> str | None:
-            return None if p is None or Path(p).is_absolute() else str(base / p)
+    def resolve(p: str | None) -> str | None:
+        return p if p is None or Path(p).is_absolute() else str(base / p)
 
-        config = replace(config, student=StudentConfig(model=resolve(config.student.model) or config.student.model,
-                                                       dataset=resolve(config.student.dataset) or config.student.dataset))
+    if config.student.model or config.student.dataset or config.supplied_P:
+        config = replace(
+            config,
+            student=StudentConfig(model=resolve(config.student.model), dataset=resolve(config.student.dataset)),
+            supplied_P=resolve(config.supplied_P),
+        )
     return config
 
 

@@ -215,3 +215,30 @@ def test_coverage_item_uses_the_measured_fraction(fraction, status, monkeypatch,
     assert doc["verdict"] == "certified" and code == ExitCode.CERTIFIED
     measured = checks["report.empirical_fraction"]
     assert measured["status"] == "pass" and measured["detail"].startswith("measured:")  # answered even when low
+
+
+@engine
+def test_supplied_P_is_checked_exactly(capsys, tmp_path):
+    from importlib import resources
+
+    paper_P = json.loads((resources.files("certify.audits") / "paper_P.json").read_text())
+    tampered = json.loads(json.dumps(paper_P))
+    tampered["P"][1][1] = "14.0e6"  # w-w entry lowered: P - A^T P A is no longer > 0 at an endpoint
+    (tmp_path / "bad_P.json").write_text(json.dumps(tampered))
+    (tmp_path / "good_P.json").write_text(json.dumps(paper_P))
+    (tmp_path / "broken_P.json").write_text('{"schema": "certify.certificate/1"}')
+    base = '[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n'
+    statuses = {}
+    for name in ("good_P.json", "bad_P.json"):
+        cfg = tmp_path / f"{name}.toml"
+        cfg.write_text(base + f'P = "{name}"\n')
+        code, stdout, _ = run([str(cfg), "--json"], capsys)
+        doc = json.loads(stdout)
+        statuses[name] = {c["id"]: c for c in doc["checks"]}["supplied-P"]
+        assert doc["verdict"] == "certified"  # the verdict rests on the audit's own exactly verified P
+    assert statuses["good_P.json"]["status"] == "pass"
+    assert statuses["bad_P.json"]["status"] == "fail" and "NOT valid" in statuses["bad_P.json"]["detail"]
+    cfg = tmp_path / "broken.toml"
+    cfg.write_text(base + 'P = "broken_P.json"\n')
+    code, stdout, stderr = run([str(cfg)], capsys)
+    assert code == ExitCode.BAD_INPUT and "missing field" in stderr and len(stderr.strip().splitlines()) == 1

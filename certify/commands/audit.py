@@ -59,9 +59,18 @@ def run(args) -> int:
 
     from certify.errors import ParameterError
 
-    for key, value in (("student.model", config.student.model), ("student.dataset", config.student.dataset)):
+    for key, value in (("student.model", config.student.model), ("student.dataset", config.student.dataset),
+                       ("certificate.P", config.supplied_P)):
         if value is not None and not Path(value).exists():
             raise ParameterError(f"{key} {value}: no such file or folder")  # before any work
+    if config.supplied_P is not None:
+        from certify.certificate import load
+        from certify.errors import CertificateFormatError
+
+        try:
+            load(config.supplied_P)  # a malformed file is bad input, reported before any work
+        except CertificateFormatError as exc:
+            raise CertificateFormatError(f"certificate.P {config.supplied_P}: {exc}") from None
     if args.out:
         _check_parent(Path(args.out), "--out")  # fail fast (exit 2) before any work on an unwritable --out
     log(f"certify audit: {config.describe()}")

@@ -58,3 +58,23 @@ def test_json_rows_have_the_listed_keys_and_the_oracle_student_says_so(capsys, t
     assert {r["case"] for r in rows} == {"N", "D", "G", "LG", "MG", "HG"}
     assert all(r["L"] == 19000 for r in rows if r["controller"] == "observer")
     assert json.loads((tmp_path / "o" / "metrics.json").read_text()) == rows
+
+
+def test_student_dir_goes_through_the_learn_loader(monkeypatch, capsys, tmp_path):
+    """--student DIR calls certify.learn.model.load_student(DIR) and the rows say "student"."""
+    import numpy as np
+
+    import certify.learn.model as model
+    from certify.sim.estimators import MLPEstimator
+    from certify.sim.features import N_FEATURES
+
+    rng = np.random.default_rng(0)
+    est = MLPEstimator(W1=rng.normal(0, 0.1, (N_FEATURES, 8)), b1=np.zeros(8), W2=rng.normal(0, 0.1, (8, 4)), b2=np.zeros(4),
+                       W3=rng.normal(0, 0.1, (4, 1)), b3=np.zeros(1), center=np.zeros(N_FEATURES), halfwidth=np.ones(N_FEATURES))
+    seen = []
+    monkeypatch.setattr(model, "load_student", lambda d: seen.append(d) or est)
+    (tmp_path / "m").mkdir()
+    code = main(["simulate", "hard", "--controllers", "student", "--student", str(tmp_path / "m"), "--json",
+                 "--out", str(tmp_path / "o"), "--no-figures"])
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0 and seen == [str(tmp_path / "m")] and [r["controller"] for r in rows] == ["student"]

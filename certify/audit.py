@@ -319,7 +319,9 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
             bad = [decimal_text(r) for r, ok in zip((lo, hi), ends_ok) if not ok]
             return Status.FAIL, f"{text}; A_d is not Schur stable at rho = {', '.join(bad)} (exact Jury test), so no certificate can exist", data
         one_piece = any(a < float(lo) and float(hi) < b for a, b in pieces)
-        near = any(abs(e - float(r)) <= 1e-9 * max(1.0, abs(float(r))) for p in pieces for e in p for r in (lo, hi) if math.isfinite(e))
+        from certify.tolerances import AUDIT_FROZEN_NEAR
+
+        near = any(abs(e - float(r)) <= AUDIT_FROZEN_NEAR * max(1.0, abs(float(r))) for p in pieces for e in p for r in (lo, hi) if math.isfinite(e))
         if one_piece:
             return Status.PASS, f"{text}; contains [{decimal_text(lo)}, {decimal_text(hi)}]", data
         if near:
@@ -428,7 +430,9 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
         detail = (f"{100 * frac:.4f}% of {getattr(res, 'n_valid', '?')} valid histories ({getattr(res, 'source', '?')}) have rho in "
                   f"[{decimal_text(lo)}, {decimal_text(hi)}]; {leaving} trajectories leave it (evidence, not proof; "
                   "meaningful only on data independent of the training set)")
-        return (Status.PASS if frac >= 0.99 else Status.FAIL), detail, {"coverage": frac}
+        from certify.tolerances import AUDIT_MIN_COVERAGE
+
+        return (Status.PASS if frac >= AUDIT_MIN_COVERAGE else Status.FAIL), detail, {"coverage": frac}
 
     checks.run("coverage", "empirical rho coverage of the trained student on its dataset", False, None, coverage)
 

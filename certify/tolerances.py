@@ -47,3 +47,13 @@ SIM_DIVERGENCE_E1 = 10.0
 #: unstable sampled loop bounded only by saturation (L = 20000, a < 1) sits at the limit on 100%
 #: of its window; every stable run of the observer scan on 0%.  Half is far from both.
 SIM_DIVERGENCE_SATURATION = 0.5
+
+#: Empirical rho coverage from which the audit's coverage item passes: 99% is the project's aim
+#: (the same default as ``certify coverage --min-coverage``); the paper reports 99.9312% on [0.1, 4].
+#: Coverage is evidence, never part of the verdict.
+AUDIT_MIN_COVERAGE = 0.99
+
+#: Relative distance below which a float end of a frozen-stable piece is "at" a configured interval
+#: end: the pieces' float ends carry ~1e-15 relative error, so within 1e-9 the audit does not decide
+#: containment from floats and reports inconclusive (the interval ends themselves are tested exactly).
+AUDIT_FROZEN_NEAR = 1e-9

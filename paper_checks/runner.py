@@ -14,7 +14,8 @@ from .render import html_page, markdown, terminal
 from .verdicts import Outcome, judge
 
 
-def run_checks(mode: str = "full", student: str | None = None, out: str | None = None) -> tuple[list[Outcome], Path | None, str]:
+def run_checks(mode: str = "full", student: str | None = None, out: str | None = None,
+               progress: bool = True) -> tuple[list[Outcome], Path | None, str]:
     """Measure, judge and (with ``out``) write claims.md / claims.html / claims.json and the figures."""
     from .measure import measure_all
 
@@ -22,11 +23,15 @@ def run_checks(mode: str = "full", student: str | None = None, out: str | None =
         from certify.atomic import _check_parent
 
         _check_parent(Path(out), "--out")
+    if student is not None:  # a bad --student folder is bad input: say so now (ModelError, exit 2)
+        from certify.learn.model import load_student
+
+        load_student(student)
     with tempfile.TemporaryDirectory(prefix="certify-paper-check-") as scratch:
         figdir = Path(scratch) / "figures"
         figdir.mkdir()
-        measured = measure_all(mode=mode, student=student, figures=figdir if out else None)
-        outcomes = [judge(claim, measured) for claim in CLAIMS]
+        measured, reduced = measure_all(mode=mode, student=student, figures=figdir if out else None, progress=progress)
+        outcomes = [judge(claim, measured, reduced) for claim in CLAIMS]
         figures = sorted(figdir.glob("*.png"))
         text = terminal(outcomes)
         if out is not None:

@@ -12,8 +12,11 @@ Verdicts:
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Any, Mapping
+
+import numpy as np
 
 from .claims import Claim
 
@@ -59,7 +62,7 @@ def agrees(claim: Claim, ours: Any) -> bool:
         return bool(ours) == bool(paper)
     if claim.kind == "text":
         return str(ours) == str(paper)
-    if not isinstance(ours, (int, float)) or isinstance(ours, bool) or not math.isfinite(float(ours)):
+    if isinstance(ours, (bool, np.bool_)) or not isinstance(ours, numbers.Real) or not math.isfinite(float(ours)):
         return False
     if claim.kind == "rel":
         return abs(float(ours) - float(paper)) <= claim.tol * abs(float(paper))
@@ -100,16 +103,52 @@ def _explain(claim: Claim, measured: Mapping[str, Any]) -> str:
         return claim.explain
 
 
-def judge(claim: Claim, measured: Mapping[str, Any]) -> Outcome:
+def evidence_holds(claim: Claim, measured: Mapping[str, Any]) -> tuple[bool, str]:
+    """Does the run confirm the claim's explanation?
+
+    No ``evidence`` key: the explanation stands on its own (it names what the
+    paper does not print).  A boolean evidence value must be True; a numeric one
+    is an alternative computation that must itself agree with the paper within
+    the claim's tolerance (e.g. the control RMS under the paper's apparent
+    normalisation).
+    """
+    if not claim.evidence:
+        return True, ""
+    if claim.evidence not in measured:
+        return False, f"explanation not confirmed: its evidence {claim.evidence!r} was not measured"
+    value = measured[claim.evidence]
+    if isinstance(value, bool) or isinstance(value, np.bool_):
+        return bool(value), "" if value else f"explanation not confirmed on this run: {claim.evidence} is false"
+    ok = agrees(claim, value)
+    return ok, "" if ok else f"explanation not confirmed on this run: the alternative {claim.evidence} = {value!r} does not match the paper either"
+
+
+def judge(claim: Claim, measured: Mapping[str, Any], reduced: Mapping[str, str] | None = None) -> Outcome:
+    """The verdict of one claim.
+
+    ``reduced`` maps measure keys of a ``--fast`` run to the reason they are not
+    the faithful experiment (shorter horizon, fast student).  A reduced value
+    that differs is ``explained`` by that reason (never silently reproduced); a
+    reduced value that agrees is ``reproduced`` with the reason in the note.
+    """
+    reduced = reduced or {}
     if claim.measure not in measured:
         return Outcome(claim, None, DIFFERS, f"not measured: no value named {claim.measure!r}")
     ours = measured[claim.measure]
     if isinstance(ours, NotReproducible):
         return Outcome(claim, ours, NOT_REPRODUCIBLE, ours.reason)
+    fast = reduced.get(claim.measure, "")
     if agrees(claim, ours):
-        return Outcome(claim, ours, REPRODUCED, "")
+        return Outcome(claim, ours, REPRODUCED, fast)
+    if fast:
+        detail = _explain(claim, measured) if claim.explain else ""
+        return Outcome(claim, ours, EXPLAINED, fast + (f"; {detail}" if detail else ""))
     if claim.explain:
-        return Outcome(claim, ours, EXPLAINED, _explain(claim, measured))
+        ok, why_not = evidence_holds(claim, measured)
+        text = _explain(claim, measured)
+        if ok:
+            return Outcome(claim, ours, EXPLAINED, text)
+        return Outcome(claim, ours, DIFFERS, f"{why_not} (proposed: {text})")
     return Outcome(claim, ours, DIFFERS, "no explanation recorded for this difference")
 
 

@@ -125,3 +125,46 @@ def test_unstable_observer_is_caught_although_saturation_bounds_it():
     bad, good = res.metrics
     assert bad.diverged and bad.max_abs_e1 < DIVERGENCE_E1 and bad.saturated_fraction == 1.0
     assert not good.diverged and good.saturated_fraction == 0.0
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from certify.system import SampledSystem  # noqa: E402
+
+a_values = st.sampled_from([0.1, 0.1000001, 4.0]) | st.floats(0.1, 4.0)
+rho_values = st.sampled_from([0.1, 0.1000001, 3.9999999, 4.0]) | st.floats(0.1, 4.0)
+periods = st.sampled_from([1e-6, 1e-5, 1e-4, 1e-3])
+
+
+@settings(max_examples=30, deadline=None)
+@given(a_values, rho_values, st.floats(-8.0, 8.0), periods)
+def test_unsaturated_student_follows_the_certified_recursion(a, rho, d, Tc):
+    """With a, d constant the simulated student obeys xi_{k+1} = A_d(rho) xi_k of (Ad),
+    xi = [e, w, w_prev], w = a x2 + d, rho = a alpha: the simulator and the certificate's
+    matrix describe the same loop."""
+    alpha = rho / a
+    n = 200
+    case = Case("c", Constant(a), Constant(d), horizon=n * Tc, window=(0.0, n * Tc))
+    res = simulate([case], [Student(ConstantEstimator(alpha))], PlantConfig(Tc=Tc, u_max=1e300), record=True)
+    rec = res.records[0]
+    e = 1.0 - rec[:, REC_X1]
+    w = a * rec[:, REC_X2] + d
+    w_prev = np.concatenate([[w[0]], w[:-1]])  # x2_{-1} := x2_0 at the start (docs/simulation.md)
+    xi = np.stack([e, w, w_prev], axis=1)
+    A = SampledSystem(10, 100, Tc).A(rho)
+    # from k = 1 on (dx1_0 = 0 has no sample before it, so k = 0 is not (wrho)'s delta x1_0 = w_{-1})
+    resid = (xi[1:] - xi[:-1] @ A.T)[1:]
+    scale = np.max(np.abs(xi)) + 1.0
+    # float evaluation of an exact identity: 1e-9 relative to the state size covers the
+    # roundings of |u| up to k2 k1 / a Tc-scaled terms over 200 steps
+    assert np.max(np.abs(resid)) <= 1e-9 * scale
+
+
+@settings(max_examples=20, deadline=None)
+@given(a_values, st.floats(-8.0, 8.0), periods)
+def test_oracle_student_equals_expert_property(a, d, Tc):
+    # d_0 = 0: at k = 0 the student has no history (dx1_0 = 0), which equals a x2_{-1} + d_0 only if d_0 = 0
+    case = Case("c", Constant(a), Step(Tc, 0.0, d), horizon=100 * Tc, window=(0.0, 100 * Tc))
+    res = simulate([case], [Expert(), Student()], PlantConfig(Tc=Tc, u_max=1e300), record=True)
+    ue, us = res.records[0, :, REC_U], res.records[1, :, REC_U]
+    assert np.max(np.abs(ue - us)) <= 1e-9 * (np.max(np.abs(ue)) + 1.0)  # same identity (factor), float rounding

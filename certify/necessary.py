@@ -249,7 +249,7 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
 
     Searched: each frozen endpoint; every binary word up to ``max_length``; and
     two-block words A_hi^m A_lo^n with m, n up to ``max_block`` (default
-    ~ 20/(Tc k2), the slow time scale).  A None result refutes nothing.
+    max(20/(Tc k2), 2/(1 - slowest endpoint spectral radius)), at most 20000).  A None result refutes nothing.
     """
     lo, hi = interval(rho_lo, rho_hi, "rho")
     A = {lo: system.A(float(lo)), hi: system.A(float(hi))}
@@ -282,7 +282,10 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
         words = grown
     # two-block words: powers by repeated multiplication over a geometric grid
     if max_block is None:
-        max_block = int(min(20000, max(50, 20 / float(system.Tc * system.k2))))
+        # the slowest endpoint mode sets how long a block may need to be (e.g. rho_L = 0.01:
+        # A(0.01)^4268 A(4)^93 is a witness); capped so the exact confirmation stays cheap
+        slow = max(1e-12, min(1 - min(1.0, spectral_radius(system, float(r))) for r in (lo, hi)))
+        max_block = int(min(20000, max(50, 20 / float(system.Tc * system.k2), 2 / slow)))
     lengths = _block_lengths(max_block)
     powers = {}
     for r in (lo, hi):
@@ -360,7 +363,35 @@ def refutation_threshold(system: SampledSystem, rho_lo: Any, start: Any, stop: A
     return RefutationThreshold(rho_lo=lo, rho_hi=bad, witness=witness, bracket=(good, bad), iterations=n)
 
 
+def refutation_threshold_lower(system: SampledSystem, rho_hi: Any, start: Any, stop: Any, rel_width: float = 1e-3) -> RefutationThreshold | None:
+    """Bisection (in log rho) on rho_L in [stop, start) for the largest rho_L with a proved witness on [rho_L, rho_hi].
+
+    ``start``: no witness assumed (e.g. a certified rho_L); ``stop``: a smaller rho_L to try.
+    The returned ``rho_lo`` is the witness's lower end, ``bracket`` = (no witness found, witness found).
+    """
+    hi = positive(rho_hi, "rho_hi")
+    good = positive(start, "start")
+    bad = positive(stop, "stop")
+    if not bad < good < hi:
+        return None
+    witness = refute_switching(system, bad, hi)
+    if witness is None:
+        return None
+    n = 0
+    while good - bad > rel_width * good and n < 60:
+        mid = Fraction(f"{math.sqrt(float(good) * float(bad)):.6e}")
+        if not bad < mid < good:
+            mid = (good + bad) / 2
+        n += 1
+        w = refute_switching(system, mid, hi)
+        if w is not None:
+            bad, witness = mid, w
+        else:
+            good = mid
+    return RefutationThreshold(rho_lo=bad, rho_hi=hi, witness=witness, bracket=(good, bad), iterations=n)
+
+
 __all__ = [
-    "RefutationThreshold", "refutation_threshold", "FrozenInterval", "SwitchingWitness", "frozen_interval", "frozen_schur_exact", "spectral_radius",
+    "refutation_threshold_lower", "RefutationThreshold", "refutation_threshold", "FrozenInterval", "SwitchingWitness", "frozen_interval", "frozen_schur_exact", "spectral_radius",
     "refute_switching", "confirm_witness", "exact_product", "has_root_outside", "charpoly_coefficients",
 ]

@@ -96,3 +96,11 @@ def test_no_witness_is_invented_inside_the_certified_interval():
     assert refute_switching(s, "0.1", "4") is None
     # a candidate whose float radius is below 1 is never confirmed
     assert confirm_witness(s, (F(1, 10), F(4)), [(F(1, 10), 3), (F(4), 2)], 0.9999) is None
+
+
+def test_long_block_witness_for_a_small_lower_end():
+    # the slow e-mode of A(0.01) needs blocks of thousands of samples: A(4)^m A(0.01)^n with n ~ 4000
+    s = SampledSystem.paper()
+    w = refute_switching(s, "0.01", "4")
+    assert w is not None and w.length > 1000 and w.radius > 1
+    assert has_root_outside(exact_product(s, w.blocks), w.radius)

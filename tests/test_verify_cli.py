@@ -124,3 +124,12 @@ def test_perturbed_issued_certificates_are_rejected_by_verify(tmp_path, capsys, 
         path.write_text(json.dumps({**obj, "P": [[str(x) for x in row] for row in matrix]}))
         code, out, _ = _run(capsys, "verify", str(path), "--json")
         assert code == expected and json.loads(out)["valid"] is (expected == 0)
+
+
+def test_interval_lower_direction(capsys):
+    code, out, _ = _run(capsys, "interval", "--lower", "--rho-hi", "4", "--no-refute", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["mode"] == "lower" and 0 < data["rho_L_float"] < 0.1
+    assert data["certificate"]["rho"][1] == "4"
+    code, _, err = _run(capsys, "interval", "--lower")
+    assert code == 2 and "--lower needs --rho-hi" in err

@@ -25,6 +25,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--Tc", default="1e-4", help="sample period Tc in s (default 1e-4)")
     parser.add_argument("--rho-lo", default="0.1", help="lower interval end rho_L (default 0.1)")
     parser.add_argument("--rho-hi", default=None, help="decide [rho_L, rho_U] for this rho_U instead of searching the largest one")
+    parser.add_argument("--lower", action="store_true", help="with --rho-hi: search the smallest certified rho_L instead (the other direction)")
     parser.add_argument("--no-refute", action="store_true", help="skip the switching-refutation search")
     parser.add_argument("--out", default=None, metavar="CERT.json", help="write the exactly verified certificate here (atomic)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
@@ -51,7 +52,13 @@ def run(args) -> int:
     rho_lo = positive(args.rho_lo, "--rho-lo")
     frozen = frozen_interval(system)
     out: dict = {"system": system.as_dict(), "rho_L": format_exact(rho_lo), "frozen_interval": frozen.to_json()}
-    if args.rho_hi is not None:
+    if args.lower:
+        if args.rho_hi is None:
+            from certify.errors import ParameterError
+
+            raise ParameterError("--lower needs --rho-hi (the fixed upper end)")
+        code, cert, check = _lower(system, positive(args.rho_hi, "--rho-hi"), args, out)
+    elif args.rho_hi is not None:
         from certify.lmi import certify_interval
         from certify.numbers import interval as exact_interval
 
@@ -113,6 +120,40 @@ def run(args) -> int:
     return int(code)
 
 
+def _lower(system, rho_hi, args, out):
+    """Smallest certified rho_L for fixed rho_U, and the largest rho_L with a proved switching witness."""
+    from certify.console import log
+    from certify.interval import min_lower
+    from certify.necessary import refutation_threshold_lower
+    from certify.numbers import format_exact
+
+    log(f"certify interval: bisection on rho_L for rho_U = {format_exact(rho_hi)}")
+    search = min_lower(system, rho_hi)
+    refutation = None
+    if not args.no_refute and search.rho_lo is not None:
+        log("certify interval: searching switching witnesses below rho_L* (long blocks: this can take a minute)")
+        refutation = refutation_threshold_lower(system, rho_hi, search.rho_lo, search.rho_lo / 100, rel_width=1e-2)
+    f = lambda x: None if x is None else format_exact(x)  # noqa: E731
+    out.update({
+        "mode": "lower",
+        "rho_L": f(search.rho_lo),
+        "rho_L_float": None if search.rho_lo is None else float(search.rho_lo),
+        "rho_U": format_exact(rho_hi),
+        "verdict": "certified" if search.certified else "inconclusive",
+        "bracket": search.to_json()["bracket"],
+        "iterations": search.iterations,
+        "seconds": search.seconds,
+        "refutation": None if refutation is None else {"kind": "switching", **refutation.to_json()},
+        "ranges_rho_L": {
+            "certified_from": f(search.rho_lo),
+            "unknown": [f(refutation.rho_lo) if refutation else "0", f(search.rho_lo)],
+            "refuted_up_to": f(refutation.rho_lo) if refutation else None,
+        },
+    })
+    code = ExitCode.CERTIFIED if search.certified else ExitCode.INCONCLUSIVE
+    return code, search.certificate, search.verification
+
+
 def _print_text(out: dict) -> None:
     fi = out["frozen_interval"]
     print(f"system           k1={out['system']['k1']} k2={out['system']['k2']} Tc={out['system']['Tc']}")
@@ -141,8 +182,12 @@ def _print_text(out: dict) -> None:
     else:
         w = ref if "blocks" in ref else ref["witness"]
         seq = " ".join(f"A({r})^{n}" for r, n in reversed(w["blocks"]))
-        at = ref.get("rho_U", w["rho"][1])
-        print(f"refutation       from rho_U = {at}: {seq} has spectral radius {w['spectral_radius']:.10g} > 1 (proved >= {w['proved_radius_at_least']})")
+        at = f"rho_L = {w['rho'][0]}" if out.get("mode") == "lower" else f"rho_U = {ref.get('rho_U', w['rho'][1])}"
+        print(f"refutation       from {at}: {seq} has spectral radius {w['spectral_radius']:.10g} > 1 (proved >= {w['proved_radius_at_least']})")
+    if out.get("ranges_rho_L"):
+        r = out["ranges_rho_L"]
+        print(f"ranges (rho_L)   certified from {r['certified_from']}; unknown ({r['unknown'][0]}, {r['unknown'][1]}); "
+              f"refuted up to {r['refuted_up_to'] or 'nothing found'}")
     if out.get("ranges"):
         r = out["ranges"]
         cert = f"[{r['certified'][0]}, {r['certified'][1]}]" if r["certified"] else "none"

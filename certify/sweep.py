@@ -194,33 +194,31 @@ def run_sweep(
     t0 = time.perf_counter()
     out = Path(out)
     _check_parent(out, "--out")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ParameterError(f"--out {out} cannot be created: {exc.strerror}") from None
-    if not os.access(out, os.W_OK):
-        raise ParameterError(f"--out {out} is not writable")
     csv_path = out / CSV_NAME
     done: dict[tuple[str, ...], dict[str, str]] = {}
     if csv_path.exists():
         for row in read_rows(csv_path):
             done[point_key(row)] = row
-        # rewrite without a possibly torn last line before appending
-        atomic_write_text(csv_path, _csv_text(done.values()))
     points = config.points()
     keys = [point_key(p) for p in points]
     todo = [p for p, k in zip(points, keys) if k not in done]
     resumed = len(points) - len(todo)
     if resumed:
         log(f"sweep: resuming, {resumed} of {len(points)} points already in {csv_path}")
-    new_file = not csv_path.exists()
+    # connect (or start workers) before anything is written: a bad --scheduler leaves no folder behind
+    executor, close = make_executor(workers, scheduler) if todo else (None, lambda: None)
     computed = 0
-    if todo:
-        executor, close = make_executor(workers, scheduler)
+    try:
         try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ParameterError(f"--out {out} cannot be created: {exc.strerror}") from None
+        if not os.access(out, os.W_OK):
+            raise ParameterError(f"--out {out} is not writable")
+        # rewrite without a possibly torn last line, then append rows as they finish
+        atomic_write_text(csv_path, _csv_text(done.values()))
+        if todo:
             with open(csv_path, "a", encoding="utf-8", newline="") as fh:
-                if new_file:
-                    fh.write(_csv_text([], header=True))
                 futures = [executor.submit(evaluate_point, {n: format_exact(p[n]) for n in SWEEP_AXES}) for p in todo]
                 for fut in progress(cf.as_completed(futures), total=len(futures), desc="sweep", enabled=show_progress):
                     row = fut.result()
@@ -228,8 +226,8 @@ def run_sweep(
                     fh.write(_csv_text([row], header=False))
                     fh.flush()
                     computed += 1
-        finally:
-            close()
+    finally:
+        close()
     rows = tuple(done[k] for k in keys)
     atomic_write_text(csv_path, _csv_text(rows))
     figs: tuple[Path, ...] = ()

@@ -98,8 +98,8 @@ def observer_closed_loop() -> Derivation:
         title="Exact sampled closed-loop matrix of the nominal DOB controller",
         assumptions=("a, d, r constant", "(x1d), (x2d)", "(dobsampled)", "dhat_k = L(x_{1,k} - p_k) used at sample k"),
         steps=(
-            Step("stack x1, x2, p at k+1", sp.Eq(sp.Matrix([x1_next, x2_next, p_next]), nxt)),
-            Step("Jacobian in s_k = [x1_k, x2_k, p_k]", sp.Eq(sp.Symbol("M"), M)),
+            Step("stack x1, x2, p at k+1", sp.Eq(sp.Matrix([x1_next, x2_next, p_next]), nxt, evaluate=False)),
+            Step("Jacobian in s_k = [x1_k, x2_k, p_k]", sp.Eq(sp.Symbol("M"), M, evaluate=False)),
             Step("affine part", offset),
             Step("(M - I)/Tc", generator),
         ),

@@ -150,9 +150,8 @@ class PiecewiseRandom(Signal):
         times = np.asarray(times, dtype=float)
         n = int(np.floor(np.max(times, initial=0.0) / self.period)) + 2
         values = self.targets(n)
-        seg = np.clip(np.floor(times / self.period + 1e-9).astype(int), 0, n - 1)
         if math.isinf(self.rate):
-            return values[seg]
+            return values[np.clip(np.floor(times / self.period + 1e-9).astype(int), 0, n - 1)]
         # rate limiter: segment j starts from the limiter's output at t_j = j period
         # (computed sequentially, so an unfinished ramp is continued correctly) and
         # slews towards target j: start_j + sign(span) min(|span|, rate (t - t_j))
@@ -161,10 +160,13 @@ class PiecewiseRandom(Signal):
         for j in range(1, n):
             prev_span = values[j - 1] - start[j - 1]
             start[j] = start[j - 1] + math.copysign(min(abs(prev_span), self.rate * self.period), prev_span)
-        if np.all(np.diff(times) >= 0):
-            # sorted grid (the engine's case): per segment, a short ramp then a constant
+        if times.ndim == 1 and (times.size < 2 or np.all(times[1:] >= times[:-1])):
+            # sorted grid (the engine's case): per segment, a short ramp then a constant;
+            # segment j holds the samples with t / period + 1e-9 >= j (same rule as `seg`)
             out = np.empty(times.shape)
-            edges = np.searchsorted(seg, np.arange(n + 1))
+            edges = np.searchsorted(times, (np.arange(n + 1) - 1e-9) * self.period, side="left")
+            edges[0] = 0
+            edges[-1] = times.size
             for j in range(n):
                 lo, hi = edges[j], edges[j + 1]
                 if lo == hi:
@@ -175,6 +177,7 @@ class PiecewiseRandom(Signal):
                 out[lo:ramp_end] = start[j] + math.copysign(1.0, span) * np.minimum(abs(span), self.rate * np.maximum(t - j * self.period, 0.0))
                 out[ramp_end:hi] = start[j] + span
             return out
+        seg = np.clip(np.floor(times / self.period + 1e-9).astype(int), 0, n - 1)
         span = values[seg] - start[seg]
         travelled = np.minimum(np.abs(span), self.rate * np.maximum(times - seg * self.period, 0.0))
         return start[seg] + np.sign(span) * travelled

@@ -147,6 +147,25 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
 
 
 # ISS ---------------------------------------------------------------------------------
+@lru_cache(maxsize=None)
+def _iss_gain_squared():
+    """K^2 = B^T P B / (lambda_min(P) (1 - gamma)^2) compiled from the (iss) derivation.
+
+    Arguments: the six upper-triangle entries p11, p12, p13, p22, p23, p33, then
+    lambda_min(P), then gamma.  Field arithmetic only, so it is exact on Fractions.
+    """
+    from certify.codegen import to_function
+    from certify.derivations.iss import gamma, iss_gain_squared, lambda_min, symmetric_P
+
+    P = symmetric_P()
+    args = tuple(P[i, j] for i in range(3) for j in range(i, 3)) + (lambda_min, gamma)
+    return to_function(iss_gain_squared(), args, "iss_gain_squared")
+
+
+def _upper(P) -> tuple:
+    return tuple(P[i][j] for i in range(3) for j in range(i, 3))
+
+
 def iss_constant(system: SampledSystem, rho_interval: Any, P: Any) -> float | None:
     """sqrt(B^T P B) / (sqrt(lambda_min P) (1 - gamma)) of (iss) for this P (None if gamma >= 1 or P not > 0)."""
     from certify.certificate import Certificate
@@ -157,22 +176,23 @@ def iss_constant(system: SampledSystem, rho_interval: Any, P: Any) -> float | No
     lam = min_eig_estimate(cert.P)
     if gamma is None or not gamma < 1 or not lam > 0:
         return None
-    BPB = float(quadratic_form(cert.P, forcing_vector()))
-    return math.sqrt(BPB) / (math.sqrt(lam) * (1 - gamma))
+    return math.sqrt(_iss_gain_squared()(*(float(x) for x in _upper(cert.P)), lam, gamma))
 
 
 def proved_iss_constant(verification, P) -> float | None:
-    """An upper bound on the (iss) constant of P from the exact bounds (lambda_min lower, gamma upper)."""
+    """An upper bound on the (iss) constant of P from the exact bounds (lambda_min lower, gamma upper).
+
+    K^2 of (iss) grows with gamma and falls with lambda_min, so evaluating it exactly
+    at (lambda_min lower bound, gamma upper bound) bounds it from above.
+    """
     if verification.gamma_squared_upper is None or verification.lambda_min_P_lower <= 0:
         return None
     gamma_up = verification.gamma_upper
     if not gamma_up < 1:
         return None
-    BPB = quadratic_form(P, forcing_vector())
-    # round the numerator up and the denominator down by a few ulps: the bound stays an upper bound
-    num = math.nextafter(math.sqrt(float(BPB)), math.inf)
-    den = math.nextafter(math.sqrt(float(verification.lambda_min_P_lower)) * math.nextafter(1 - gamma_up, 0), 0)
-    return math.nextafter(num / den, math.inf)
+    K2 = _iss_gain_squared()(*_upper(P), verification.lambda_min_P_lower, Fraction(gamma_up))
+    # float() rounds to nearest: two ulps up on the square root keep it an upper bound
+    return math.nextafter(math.nextafter(math.sqrt(float(K2)), math.inf), math.inf)
 
 
 class IssProblem:

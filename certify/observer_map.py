@@ -167,3 +167,34 @@ def check_paper_claim(a_values: Sequence = ("0.1", "0.2", "0.4", "0.5", "0.6", "
         + (f" (marginal, spectral radius exactly 1, at a = {', '.join(marg)})" if marg else "")
     )
     return ClaimCheck(tuple(a_values), s19, s20, m20, r20, holds, summary)
+
+
+def figure(path, a_range=(0.05, 2.5), L_range=(15000.0, 22000.0), n_a=60, n_L=80, tested=None) -> None:
+    """Spectral radius of M(a, L) as a heat map near the boundary, with the closed-form boundary
+    L*(a) and, optionally, the tested (a, L) points marked stable/unstable."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a_vals = np.linspace(*a_range, n_a)
+    L_vals = np.linspace(*L_range, n_L)
+    radius = radius_grid(a_vals, L_vals)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    mesh = ax.pcolormesh(a_vals, L_vals, np.log10(radius.T), shading="auto", cmap="coolwarm", vmin=-0.004, vmax=0.004)
+    fig.colorbar(mesh, ax=ax, label="log10 spectral radius of M(a, L)")
+    fine = np.linspace(*a_range, 200)
+    ax.plot(fine, [float(boundary_closed_form(Fraction(repr(float(a))))) for a in fine], "k-", lw=1, label="L*(a): eigenvalue at -1")
+    if tested:
+        for a, L in tested:
+            if not L_range[0] <= L <= L_range[1]:
+                continue
+            ok = jury(Fraction(repr(float(a))), Fraction(repr(float(L))))
+            ax.plot(a, L, "o" if ok[0] else ("s" if ok[1] else "x"), color="k", ms=4)
+    ax.set_xlabel("a")
+    ax.set_ylabel("observer gain L")
+    ax.set_title("sampled DOB loop (Tc = 1e-4): o stable, x unstable, s marginal")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

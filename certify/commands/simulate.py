@@ -168,8 +168,11 @@ def run(args) -> int:
             if small:
                 fig.signal_figures(result.result, tmp)
             if scenario.name == "observer-scan":
+                from certify import observer_map
+
                 unit = [r for r in rows if r.get("d") == 1.0]
                 fig.scan_figure(unit, tmp, "a", "L", "observer scan, d: 0 -> 1", "observer_scan")
+                observer_map.figure(tmp / "observer_map.png", tested=sorted({(r["a"], r["L"]) for r in rows}))
             elif scenario.name == "gain-scan":
                 fig.scan_figure(rows, tmp, "L", "controller", "observer gain scan, four tuning seeds", "gain_scan")
             elif scenario.name == "grid":

@@ -399,20 +399,26 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, extended: bool = 
             return Status.SKIP, "certify.observer_map is not available"
         a_vals, L_vals = config.observer.a, config.observer.L
         if hasattr(omap, "jury"):
-            # exact Jury test of the sampled DOB loop at exact (a, L, k1, k2, Tc)
-            stable = [[bool(omap.jury(a, L, system.k1, system.k2, system.Tc)[0]) for L in L_vals] for a in a_vals]
+            # exact Jury test of the sampled DOB loop at exact (a, L, k1, k2, Tc): (strictly stable, marginal)
+            verdicts = [[omap.jury(a, L, system.k1, system.k2, system.Tc) for L in L_vals] for a in a_vals]
+            state = [["stable" if v[0] else "marginal" if v[1] else "unstable" for v in row] for row in verdicts]
             how = "exact Jury test"
         else:
-            stable = [[float(omap.spectral_radius(float(a), float(L), float(system.k1), float(system.k2), float(system.Tc))) < 1 for L in L_vals] for a in a_vals]
+            state = [["stable" if float(omap.spectral_radius(float(a), float(L), float(system.k1), float(system.k2), float(system.Tc))) < 1
+                      else "unstable" for L in L_vals] for a in a_vals]
             how = "float spectral radius"
-        raw["observer_stable"] = (a_vals, L_vals, stable)
+        raw["observer_state"] = (a_vals, L_vals, state)
         parts = []
         for j, L in enumerate(L_vals):
-            bad = [a for i, a in enumerate(a_vals) if not stable[i][j]]
-            parts.append(f"L={decimal_text(L)}: " + ("stable for every a" if not bad else f"unstable for a in {{{', '.join(decimal_text(a) for a in bad)}}}"))
-        any_bad = any(not ok for row in stable for ok in row)
-        detail = "; ".join(parts) + f" (sampled nominal DOB of (dobcontrol)-(dob), constant a, d; {how})"
-        return (Status.FAIL if any_bad else Status.PASS), detail, {"stable": stable}
+            text = []
+            for kind in ("unstable", "marginal"):
+                hit = [a for i, a in enumerate(a_vals) if state[i][j] == kind]
+                if hit:
+                    text.append(f"{kind} for a in {{{', '.join(decimal_text(a) for a in hit)}}}")
+            parts.append(f"L={decimal_text(L)}: " + ("stable for every a" if not text else ", ".join(text)))
+        any_bad = any(v != "stable" for row in state for v in row)
+        detail = "; ".join(parts) + f" (sampled nominal DOB of (dobcontrol)-(dob), constant a, d; {how}; marginal: a root on the unit circle)"
+        return (Status.FAIL if any_bad else Status.PASS), detail, {"state": state}
 
     checks.run("observer", "observer (DOB) stability for the configured L over the a grid", False, FIG_OBSERVER, observer)
 

@@ -97,6 +97,10 @@ def test_paper_audit_json_is_one_document_and_certified(paper_json):
             "observer", "coverage", "report.certificate_interval", "report.empirical_fraction"} <= ids
     status = {c["id"]: c["status"] for c in doc["checks"]}
     assert status["coverage"] == "skip"  # no trained student in the paper config
+    observer = {c["id"]: c for c in doc["checks"]}["observer"]["detail"]
+    # the paper's claim (Section 7): L = 19000 stable for every tested a, L = 20000 diverges for every a < 1
+    assert "L=19000: stable for every a" in observer
+    assert "L=20000: unstable for a in {0.1, 0.2, 0.4, 0.5, 0.6, 0.8}" in observer
     from certify.certificate import Certificate
     from certify.exact import verify
 

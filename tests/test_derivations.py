@@ -41,14 +41,7 @@ def test_derivation_matches_the_paper(label):
     assert d.assumptions
 
 
-# Known display bug in a module another engineer owns (derivations/observer_sampled.py, step
-# "Jacobian in s_k": sp.Eq(sp.Symbol("M"), M) needs evaluate=False).  Not strict: passes once fixed.
-KNOWN_COLLAPSED = {"dobloop"}
-
-
-@pytest.mark.parametrize(
-    "label", [pytest.param(lb, marks=pytest.mark.xfail(reason="step built with sp.Eq(symbol, matrix)", strict=False)) if lb in KNOWN_COLLAPSED else lb for lb in LABELS]
-)
+@pytest.mark.parametrize("label", LABELS)
 def test_no_step_collapsed_to_a_boolean(label):
     # sp.Eq(symbol, matrix) evaluates to False silently; `certify derive` would print "False"
     bad = [s.text for s in get(label).steps if s.collapsed()]

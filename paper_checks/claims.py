@@ -35,10 +35,13 @@ class Claim:
     explain: str = ""  # why ours may differ: specific and checkable; {name} fields are filled from measurements
     learned: bool = False  # depends on the paper's trained network / unreleased data
     evidence: str = ""  # measure key that confirms ``explain`` on this run (see paper_checks.verdicts.judge)
+    spread: str = ""  # kind "sem": measure key of the standard error of our mean (tolerance = tol standard errors)
 
     def __post_init__(self) -> None:
-        if self.kind not in {"rel", "abs", "bool", "le", "ge", "text"}:
+        if self.kind not in {"rel", "abs", "bool", "le", "ge", "text", "sem"}:
             raise ValueError(f"claim {self.id}: unknown kind {self.kind!r}")
+        if (self.kind == "sem") != bool(self.spread):
+            raise ValueError(f"claim {self.id}: kind 'sem' needs a spread key, and only it")
 
 
 def printed(value: float, decimals: int | None = None, sig: int | None = None) -> float:
@@ -53,6 +56,11 @@ def printed(value: float, decimals: int | None = None, sig: int | None = None) -
 
 
 SIM = 0.02
+#: Means over random trials whose draws the paper does not print: agreement within SEM_K standard errors of our
+#: mean (measured across our trials on the same run).  2 standard errors: a 95% band for the same experiment.
+SEM_K = 2.0
+SEM_WHY = ("mean over {n} random trials whose draws the paper does not print: within 2 standard errors of our mean, "
+           "the SE measured across our trials")
 SIM_WHY = ("independent re-implementation of the paper's sampled Simulink model; the rate-limiter slopes "
            "(d 1000/s, a 100/s, certify.sim.schedules) are certify's, the paper does not print them")
 STUDENT_NOTE = (
@@ -240,8 +248,9 @@ def _section7_claims() -> tuple[Claim, ...]:
                 learned=(ctrl == "student"))
           for ctrl, paper in (("expert", 0.01745), ("student", 0.01821), ("observer", 0.15741))),
         # ---------------- observer gain scan ----------------
-        *(Claim(f"gainscan.mean_L{L}", "Sec. 7.6", f"mean observer RMSE over four seeds at L={L}", paper, f"gainscan_mean[{L}]", tol=SIM, why_tol=SIM_WHY,
-                explain=draws.format(seeds="101-104") + "; the shape is reproduced: mean(L=1000)/mean(L=19000) is "
+        *(Claim(f"gainscan.mean_L{L}", "Sec. 7.6", f"mean observer RMSE over four seeds at L={L}", paper, f"gainscan_mean[{L}]",
+                kind="sem", tol=SEM_K, spread=f"gainscan_se[{L}]", why_tol=SEM_WHY.format(n="four tuning"),
+                explain=draws.format(seeds="101-104") + "; ours has standard error {gainscan_se[" + str(L) + "]:.3g}; the shape is reproduced: mean(L=1000)/mean(L=19000) is "
                 "{gainscan_ratio:.4f} here and 0.04548/0.04153 = 1.0951 in the paper",
                 evidence="gainscan_shape_matches")
           for L, paper in ((1000, 0.04548), (19000, 0.04153))),
@@ -254,21 +263,21 @@ def _section7_claims() -> tuple[Claim, ...]:
               kind="abs", tol=0, why_tol="a tested gain"),
         Claim("gainscan.diverge_from_20000", "Sec. 7.6", "all four runs diverge at L=20000 and every higher tested gain", True, "gainscan_diverge_from_20000", kind="bool"),
         # ---------------- 60-s trials ----------------
-        Claim("trials60.mean_expert", "Sec. 7.7", "eight 60-s trials: mean RMSE, expert", 0.00720, "trials60_mean[expert]", tol=0.15,
-              why_tol="other random draws of the same kind of trial: 15%", explain=draws.format(seeds="1-8") + expert_ok,
+        Claim("trials60.mean_expert", "Sec. 7.7", "eight 60-s trials: mean RMSE, expert", 0.00720, "trials60_mean[expert]", kind="sem", tol=SEM_K, spread="trials60_mean_se[expert]",
+              why_tol=SEM_WHY.format(n="eight"), explain=draws.format(seeds="1-8") + expert_ok,
               evidence="expert_reproduced"),
-        Claim("trials60.mean_observer", "Sec. 7.7", "eight 60-s trials: mean RMSE, observer", 0.02587, "trials60_mean[observer]", tol=0.15,
-              why_tol="other random draws of the same kind of trial: 15%", explain=draws.format(seeds="1-8") + observer_ok,
+        Claim("trials60.mean_observer", "Sec. 7.7", "eight 60-s trials: mean RMSE, observer", 0.02587, "trials60_mean[observer]", kind="sem", tol=SEM_K, spread="trials60_mean_se[observer]",
+              why_tol=SEM_WHY.format(n="eight"), explain=draws.format(seeds="1-8") + observer_ok,
               evidence="observer_reproduced"),
-        Claim("trials60.mean_student", "Sec. 7.7", "eight 60-s trials: mean RMSE, student", 0.00802, "trials60_mean[student]", tol=0.25,
-              why_tol="learned student on other random draws: 25%",
+        Claim("trials60.mean_student", "Sec. 7.7", "eight 60-s trials: mean RMSE, student", 0.00802, "trials60_mean[student]", kind="sem", tol=SEM_K, spread="trials60_mean_se[student]",
+              why_tol=SEM_WHY.format(n="eight"),
               explain=STUDENT_NOTE + "; " + draws.format(seeds="1-8") + "; ours is {trials60_mean[student]:.5f}, the expert's on the same trials {trials60_mean[expert]:.5f}", learned=True),
-        Claim("trials60.rms_u_expert", "Sec. 7.7", "eight 60-s trials: control RMS, expert", 80.30, "trials60_rms_u[expert]", tol=0.25,
-              why_tol="other random draws: 25%", explain=draws.format(seeds="1-8") + expert_ok, evidence="expert_reproduced"),
-        Claim("trials60.rms_u_observer", "Sec. 7.7", "eight 60-s trials: control RMS, observer", 45.00, "trials60_rms_u[observer]", tol=0.25,
-              why_tol="other random draws: 25%", explain=draws.format(seeds="1-8") + observer_ok, evidence="observer_reproduced"),
-        Claim("trials60.rms_u_student", "Sec. 7.7", "eight 60-s trials: control RMS, student", 76.54, "trials60_rms_u[student]", tol=0.25,
-              why_tol="learned student on other random draws: 25%",
+        Claim("trials60.rms_u_expert", "Sec. 7.7", "eight 60-s trials: control RMS, expert", 80.30, "trials60_rms_u[expert]", kind="sem", tol=SEM_K, spread="trials60_rms_u_se[expert]",
+              why_tol=SEM_WHY.format(n="eight"), explain=draws.format(seeds="1-8") + expert_ok, evidence="expert_reproduced"),
+        Claim("trials60.rms_u_observer", "Sec. 7.7", "eight 60-s trials: control RMS, observer", 45.00, "trials60_rms_u[observer]", kind="sem", tol=SEM_K, spread="trials60_rms_u_se[observer]",
+              why_tol=SEM_WHY.format(n="eight"), explain=draws.format(seeds="1-8") + observer_ok, evidence="observer_reproduced"),
+        Claim("trials60.rms_u_student", "Sec. 7.7", "eight 60-s trials: control RMS, student", 76.54, "trials60_rms_u[student]", kind="sem", tol=SEM_K, spread="trials60_rms_u_se[student]",
+              why_tol=SEM_WHY.format(n="eight"),
               explain=STUDENT_NOTE + "; " + draws.format(seeds="1-8") + "; ours is {trials60_rms_u[student]:.2f}, the expert's {trials60_rms_u[expert]:.2f}",
               learned=True),
         Claim("trials60.reduction", "Abstract, Sec. 7.7", "student reduces RMSE by about 69% relative to the tuned observer", 0.69,

@@ -50,6 +50,14 @@ def _k(*parts: Any) -> str:
     return ",".join(f"{p:g}" if isinstance(p, (int, float)) and not isinstance(p, bool) else str(p) for p in parts)
 
 
+def _standard_error(values) -> float:
+    """Standard error of the mean across trials, std(ddof=1)/sqrt(n); nan for fewer than two or non-finite values."""
+    v = np.asarray([np.nan if x is None else x for x in values], dtype=float)
+    if v.size < 2 or not np.all(np.isfinite(v)):
+        return float("nan")
+    return float(np.std(v, ddof=1) / np.sqrt(v.size))
+
+
 def _paper(claim_id: str):
     return next(c.paper for c in CLAIMS if c.id == claim_id)
 
@@ -189,6 +197,7 @@ def gain_scan_group(ctx: "Context") -> dict:
         mine = [r for r in rows if r["L"] == L]
         means[L] = float("inf") if any(r["diverged"] for r in mine) else float(np.mean([r["rmse_e1"] for r in mine]))
         out[f"gainscan_mean[{L:g}]"] = means[L]
+        out[f"gainscan_se[{L:g}]"] = _standard_error([r["rmse_e1"] for r in mine]) if math.isfinite(means[L]) else float("nan")
     ok = [L for L in gains if not any(r["failed"] for r in rows if r["L"] == L)]
     out["gainscan_best_nonfailing"] = min(ok, key=lambda L: means[L]) if ok else float("nan")
     out["gainscan_improvement"] = means[15000.0] - means[19000.0]
@@ -210,6 +219,8 @@ def trials60_group(ctx: "Context") -> dict:
         mine = [r for r in rows if r["controller"] == ctrl]
         out[f"trials60_mean[{ctrl}]"] = float(np.mean([r["rmse_e1"] for r in mine]))
         out[f"trials60_rms_u[{ctrl}]"] = float(np.mean([r["rms_u"] for r in mine]))
+        out[f"trials60_mean_se[{ctrl}]"] = _standard_error([r["rmse_e1"] for r in mine])
+        out[f"trials60_rms_u_se[{ctrl}]"] = _standard_error([r["rms_u"] for r in mine])
     out["trials60_reduction"] = 1 - out["trials60_mean[student]"] / out["trials60_mean[observer]"]
     out["trials60_no_divergence"] = not any(r["diverged"] for r in rows)
     out["trials60_student_over_expert"] = out["trials60_mean[student]"] / out["trials60_mean[expert]"]
@@ -283,12 +294,12 @@ def derived_evidence(measured: dict) -> dict:
     """Evidence that needs other claims' verdicts: the expert and the observer reproduce the deterministic experiments."""
     def reproduced(prefixes) -> bool:
         chosen = [c for c in CLAIMS if c.id.startswith(prefixes)]
-        return bool(chosen) and all(c.measure in measured and agrees(c, measured[c.measure]) for c in chosen)
+        return bool(chosen) and all(c.measure in measured and agrees(c, measured[c.measure], measured) for c in chosen)
 
     return {
         "observer_reproduced": reproduced(("tab_observer.", "grid.mean_observer", "hard.observer")),
         "expert_reproduced": reproduced(("grid.mean_expert", "hard.expert")) and all(
-            agrees(c, measured.get(c.measure)) for c in CLAIMS if c.id.startswith("tab_canonical.") and ".P." in c.id),
+            agrees(c, measured.get(c.measure), measured) for c in CLAIMS if c.id.startswith("tab_canonical.") and ".P." in c.id),
     }
 
 

@@ -56,7 +56,13 @@ def _jsonable(x: Any) -> Any:
     return x
 
 
-def agrees(claim: Claim, ours: Any) -> bool:
+def agrees(claim: Claim, ours: Any, measured: Mapping[str, Any] | None = None) -> bool:
+    """Is ``ours`` the paper's value within the claim's tolerance?
+
+    ``sem``: |ours - paper| <= tol * SE, SE the standard error of our mean measured
+    on the same run (``measured[claim.spread]``): for means over random trials whose
+    draws the paper does not print, "the same experiment" means "within tol standard errors".
+    """
     paper = claim.paper
     if claim.kind == "bool":
         return bool(ours) == bool(paper)
@@ -72,17 +78,27 @@ def agrees(claim: Claim, ours: Any) -> bool:
         return float(ours) <= claim.tol
     if claim.kind == "ge":
         return float(ours) >= claim.tol
+    if claim.kind == "sem":
+        se = (measured or {}).get(claim.spread)
+        if not isinstance(se, numbers.Real) or not math.isfinite(float(se)) or se < 0:
+            return False
+        return abs(float(ours) - float(paper)) <= claim.tol * float(se)
     raise ValueError(claim.kind)
 
 
+UNMEASURED = "<unmeasured>"  # what an explanation shows for a quoted measurement the run did not make
+
+
 class _Lenient(dict):
-    def __missing__(self, key):  # an explanation that quotes a missing measurement shows it as "?"
+    def __missing__(self, key):  # an explanation that quotes a missing measurement shows UNMEASURED
+        if not isinstance(key, str) and str(key) in self:  # str.format turns "[1000]" into the integer 1000
+            return self[str(key)]
         return _Missing()
 
 
 class _Missing:
     def __format__(self, spec: str) -> str:
-        return "?"
+        return UNMEASURED
 
     def __getitem__(self, key):
         return self
@@ -119,7 +135,7 @@ def evidence_holds(claim: Claim, measured: Mapping[str, Any]) -> tuple[bool, str
     value = measured[claim.evidence]
     if isinstance(value, bool) or isinstance(value, np.bool_):
         return bool(value), "" if value else f"explanation not confirmed on this run: {claim.evidence} is false"
-    ok = agrees(claim, value)
+    ok = agrees(claim, value, measured)
     return ok, "" if ok else f"explanation not confirmed on this run: the alternative {claim.evidence} = {value!r} does not match the paper either"
 
 
@@ -138,7 +154,7 @@ def judge(claim: Claim, measured: Mapping[str, Any], reduced: Mapping[str, str] 
     if isinstance(ours, NotReproducible):
         return Outcome(claim, ours, NOT_REPRODUCIBLE, ours.reason)
     fast = reduced.get(claim.measure, "")
-    if agrees(claim, ours):
+    if agrees(claim, ours, measured):
         return Outcome(claim, ours, REPRODUCED, fast)
     if fast:
         detail = _explain(claim, measured) if claim.explain else ""

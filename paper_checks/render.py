@@ -18,12 +18,23 @@ def fmt(x: Any) -> str:
     if isinstance(x, float):
         if not math.isfinite(x):
             return str(x)
-        if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5):
+        if x != 0 and abs(x) < 1e-3:
             return f"{x:.4g}"
-        return f"{x:.6g}"
+        return f"{x:.6g}"  # 352157 stays distinguishable from the printed 3.5215e5
     if hasattr(x, "reason"):
         return "n/a"
     return str(x)
+
+
+def tolerance_text(c) -> str:
+    """The tolerance as a reader checks it: "rel 2%", "abs 3", "2 SE", "<= 1.2", "exact"."""
+    if c.kind in ("bool", "text"):
+        return "exact"
+    if c.kind == "rel":
+        return f"rel {100 * c.tol:.3g}%"
+    if c.kind == "sem":
+        return f"{c.tol:g} SE"
+    return {"abs": "abs ", "le": "<= ", "ge": ">= "}[c.kind] + fmt(c.tol)
 
 
 def summary_line(outcomes: list[Outcome]) -> str:
@@ -49,7 +60,7 @@ def markdown(outcomes: list[Outcome], figures: list[Path], mode: str) -> str:
            "| id | where | claim | paper | ours | tolerance | verdict | note |", "|---|---|---|---|---|---|---|---|"]
     for o in outcomes:
         c = o.claim
-        tol = f"{c.kind} {fmt(c.tol)}" + (f" ({c.why_tol})" if c.why_tol else "")
+        tol = tolerance_text(c) + (f" ({c.why_tol})" if c.why_tol else "")
         out.append("| " + " | ".join(_md_cell(s) for s in (c.id, c.where, c.text, fmt(c.paper), fmt(o.ours), tol, o.verdict, o.note)) + " |")
     if figures:
         out += ["", "## Regenerated figures of Section 7", ""]
@@ -62,7 +73,7 @@ def html_page(outcomes: list[Outcome], figures: list[Path], mode: str) -> str:
     rows = []
     for o in outcomes:
         c = o.claim
-        cells = (c.id, c.where, c.text, fmt(c.paper), fmt(o.ours), f"{c.kind} {fmt(c.tol)}", o.verdict, o.note)
+        cells = (c.id, c.where, c.text, fmt(c.paper), fmt(o.ours), tolerance_text(c), o.verdict, o.note)
         rows.append(f'<tr style="background:{colours[o.verdict]}">' + "".join(f"<td>{html.escape(s)}</td>" for s in cells) + "</tr>")
     imgs = []
     for f in figures:

@@ -1,7 +1,8 @@
 """``certify paper-check``: every numerical claim of the paper, reproduced or explained.
 
-Exit 0 when every claim is reproduced, explained or shown not reproducible
-from the paper alone; 1 when any claim differs without an explanation.
+Exit 0 when every claim is reproduced, explained (with an explanation confirmed on
+the run where it can be) or shown not reproducible from the paper alone; 1 when any
+claim differs; 2 on bad input (checked before any simulation).  See docs/paper_checks.md.
 """
 from __future__ import annotations
 
@@ -13,6 +14,12 @@ from certify.errors import ExitCode
 NAME = "paper-check"
 HELP = "check every numerical claim of the paper (claims table, figures)"
 ORDER = 80
+DESCRIPTION = (
+    "Measure every numerical claim of the paper with certify (certificate, observer scan, canonical table, "
+    "ablation, grid, gain scan, 60-s trials, noise, coverage) and judge it: reproduced, explained, not "
+    "reproducible from the paper alone, or differs.  --fast shortens the random trials and trains the fast "
+    "student, and says so in every affected verdict."
+)
 
 
 def add_arguments(parser) -> None:

@@ -60,16 +60,31 @@ class TrainingConfig:
     #: this many of the validation split's own trajectories; the lowest mean RMSE(e1)
     #: wins.  0 selects by the validation loss alone.
     closed_loop_trajectories: int = 8
+    #: the certified interval (certinterval): a candidate whose closed-loop
+    #: rho = a alpha_hat leaves it too often on the validation trajectories is not selectable.
+    #: Without this, RMSE alone rewards an over-estimating (rho > 1, more aggressive)
+    #: estimator that beats the expert's RMSE but leaves the certificate (measured:
+    #: closed-loop rho up to 7.19, coverage 99.41%).
+    rho_interval: tuple[float, float] = (0.1, 4.0)
+    #: fraction of the validation runs' valid histories that must have rho inside.
+    #: Not 1: right after a switch of a, rho = a_new * alpha_hat(old history) ~ a_new / a_old
+    #: (0.11 to 9 over Omega) until the history reveals the new gain; that post-switch
+    #: lag is the dwell-time part of Section 6.6, not the within-regime certificate.
+    #: 0.999 sits at the paper's own reported coverage (99.9312%).
+    min_rho_coverage: float = 0.999
 
     def __post_init__(self) -> None:
         if not self.q_min > 0:
             raise ParameterError(f"q_min must be > 0, got {self.q_min!r}")
+        if not 0 <= self.min_rho_coverage <= 1:
+            raise ParameterError(f"min_rho_coverage must be in [0, 1], got {self.min_rho_coverage!r}")
         if self.closed_loop_trajectories < 0:
             raise ParameterError(f"closed_loop_trajectories must be >= 0, got {self.closed_loop_trajectories!r}")
 
     def as_dict(self) -> dict:
         return {"data": self.data.as_dict(), "fit": self.fit.as_dict(), "q_min": self.q_min,
-                "closed_loop_trajectories": self.closed_loop_trajectories}
+                "closed_loop_trajectories": self.closed_loop_trajectories, "rho_interval": list(self.rho_interval),
+                "min_rho_coverage": self.min_rho_coverage}
 
     @classmethod
     def full(cls) -> "TrainingConfig":
@@ -183,19 +198,36 @@ def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: T
     for _, _, arrays in candidates:
         m = TrainedModel(arrays=arrays, scaler=scaler, delays=tuple(domain.delays))
         controllers.append(Student(to_estimator(m)))
-    res = simulate(val_cases, controllers, PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max))
+    res = simulate(val_cases, controllers, PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max), record=True)
     J = len(controllers)
-    scores = []
+    lo, hi = config.rho_interval
+    first = domain.history_samples + 1
+    scores, coverages = [], []
     for j in range(J):
-        rm = [res.metrics[c * J + j].rmse_e1 for c in range(len(val_cases))]
-        # a failed or diverged run scores infinity: it can never be selected
-        scores.append(float(np.mean(rm)) if all(np.isfinite(rm)) and not any(res.metrics[c * J + j].failed for c in range(len(val_cases))) else float("inf"))
-    j = int(np.argmin(scores))
+        items = [c * J + j for c in range(len(val_cases))]
+        rm = [res.metrics[b].rmse_e1 for b in items]
+        # closed-loop rho_k = a_k alpha_hat_k over the valid histories of the student's own run
+        rho = np.concatenate([res.a[c, first : res.records.shape[1]] * res.records[b, first:, 5] for c, b in enumerate(items)])
+        inside = float(np.mean((rho >= lo) & (rho <= hi))) if np.all(np.isfinite(rho)) else 0.0
+        coverages.append(inside)
+        ok = all(np.isfinite(rm)) and not any(res.metrics[b].failed for b in items)
+        # a failed run, or one leaving the certified interval, is never selected
+        scores.append(float(np.mean(rm)) if ok and inside >= config.min_rho_coverage else float("inf"))
+    if not np.isfinite(min(scores)):
+        # no candidate keeps rho inside: take the one that leaves it least (reported as such)
+        j = int(np.argmax(coverages))
+        rule = "highest closed-loop rho coverage (no candidate reached min_rho_coverage)"
+    else:
+        j = int(np.argmin(scores))
+        rule = f"closed-loop validation RMSE with rho coverage >= {config.min_rho_coverage:g}"
     label, epoch, arrays = candidates[j]
     if show:
-        log(f"closed-loop selection on {len(val_cases)} validation trajectories: epoch {epoch} ({label}), mean RMSE {scores[j]:.5f}")
-    return arrays, {"by": "closed-loop validation RMSE", "epoch": epoch, "candidate": label,
-                    "validation_rmse": scores[j], "scores": {f"{c[0]}@{c[1]}": s for c, s in zip(candidates, scores)}}
+        log(f"closed-loop selection on {len(val_cases)} validation trajectories: epoch {epoch} ({label}), "
+            f"mean RMSE {scores[j]:.5f}, closed-loop rho coverage {coverages[j]:.6f}")
+    return arrays, {"by": rule, "epoch": epoch, "candidate": label,
+                    "validation_rmse": scores[j], "validation_rho_coverage": coverages[j],
+                    "scores": {f"{c[0]}@{c[1]}": s for c, s in zip(candidates, scores)},
+                    "rho_coverage": {f"{c[0]}@{c[1]}": v for c, v in zip(candidates, coverages)}}
 
 
 def predicted_action(model: TrainedModel, split: dict, domain: Domain) -> np.ndarray:

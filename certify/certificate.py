@@ -13,8 +13,11 @@ Schema ``certify.certificate/1`` (JSON)::
      "meta": {...free-form: solver, status, float margins, versions...}}
 
 Every number of ``system``, ``rho`` and ``P`` is an exact rational written as a
-string that ``fractions.Fraction`` parses ("1e-4", "1/10000", "0.1"); JSON
-integers are accepted too.  ``meta`` is informative only and never read by the
+string that ``fractions.Fraction`` parses ("1e-4", "1/10000", "0.1"); bare JSON
+numbers are accepted too and read exactly from their decimal text (``0.1`` is
+1/10, ``0.1000000000000000000001`` is not rounded to the float 0.1).  Files with
+duplicate keys, ``NaN``/``Infinity`` or numbers beyond :data:`MAX_DIGITS` digits
+(numerator, denominator or decimal exponent) are malformed.  ``meta`` is informative only and never read by the
 verifier.  :meth:`Certificate.canonical_json` and :meth:`Certificate.sha256`
 cover the mathematical content (schema, system, rho, P) and not ``meta``, so
 re-solving with another solver version that yields the same P gives the same hash.
@@ -25,6 +28,7 @@ import hashlib
 import json
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -36,6 +40,30 @@ from certify.system import ExactMatrix, SampledSystem
 
 SCHEMA = "certify.certificate/1"
 DIMENSION = 3
+# Bound on the size of every exact number (digits of numerator and denominator, |decimal exponent|).
+# Without it "1e999999999" makes Fraction build a 10^9-digit integer (a hang), and numbers past ~4300
+# digits cannot even be printed back (Python's int-to-str limit).  400 digits is far beyond any solver
+# output (14 significant digits) and keeps every exact product of the check printable.
+MAX_DIGITS = 400
+_EXPONENT = re.compile(r"[eE]\s*([+-]?\d+)")
+
+
+def _check_size(value: Any, where: str) -> None:
+    """Reject oversized numbers before they are parsed (see MAX_DIGITS)."""
+    if isinstance(value, str):
+        text = value.strip()
+        if len(text) > 4 * MAX_DIGITS:
+            raise CertificateFormatError(f"{where} has {len(text)} characters; at most {4 * MAX_DIGITS} are supported")
+        match = _EXPONENT.search(text)
+        if match and abs(int(match.group(1))) > MAX_DIGITS:
+            raise CertificateFormatError(f"{where} has decimal exponent {match.group(1)}; |exponent| <= {MAX_DIGITS} is supported")
+
+
+def _check_parsed_size(x: Fraction, where: str) -> Fraction:
+    limit = 10**MAX_DIGITS
+    if abs(x.numerator) >= limit or x.denominator >= limit:
+        raise CertificateFormatError(f"{where} has more than {MAX_DIGITS} digits in its numerator or denominator")
+    return x
 
 
 def _exact_field(value: Any, where: str) -> Fraction:
@@ -43,11 +71,12 @@ def _exact_field(value: Any, where: str) -> Fraction:
     if isinstance(value, float) and not math.isfinite(value):
         raise CertificateFormatError(f"{where} must be finite, got {value!r}")
     if isinstance(value, Fraction):
-        return value
+        return _check_parsed_size(value, where)
     if not isinstance(value, (str, int, float)) or isinstance(value, bool):
         raise CertificateFormatError(f"{where} must be an exact rational string such as '1/10000', got {value!r}")
+    _check_size(value, where)
     try:
-        return parse_exact(value, where)
+        return _check_parsed_size(parse_exact(value, where), where)
     except CertifyError as exc:
         raise CertificateFormatError(str(exc)) from None
 
@@ -175,11 +204,41 @@ def load(path: str | os.PathLike) -> Certificate:
         raise CertificateFormatError(f"cannot read {path}: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
         raise CertificateFormatError(f"{path} is not UTF-8 text") from None
+    return Certificate.from_json(decode(text, str(path)))
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
+    obj: dict = {}
+    for key, value in pairs:
+        if key in obj:
+            raise CertificateFormatError(f"duplicate key {key!r} (which one counts would be ambiguous)")
+        obj[key] = value
+    return obj
+
+
+def _json_number(text: str) -> Fraction:
+    """A bare JSON number, read exactly from its decimal text (no float round trip)."""
+    _check_size(text, f"JSON number {text[:40]}")
+    if len(text.lstrip("-").split(".")[0].split("e")[0].split("E")[0]) > MAX_DIGITS:
+        raise CertificateFormatError(f"JSON number {text[:40]}... has more than {MAX_DIGITS} digits")
+    return Fraction(text)
+
+
+def _no_constant(name: str) -> Any:
+    raise CertificateFormatError(f"{name} is not a number a certificate may contain (every number must be finite)")
+
+
+def decode(text: str, source: str = "certificate") -> Any:
+    """Strict JSON decoding of a certificate file: exact numbers, no duplicate keys, no NaN/Infinity."""
     try:
-        obj = json.loads(text)
+        return json.loads(
+            text, object_pairs_hook=_unique_keys, parse_float=_json_number, parse_int=_json_number,
+            parse_constant=_no_constant,
+        )
     except json.JSONDecodeError as exc:
-        raise CertificateFormatError(f"{path} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
-    return Certificate.from_json(obj)
+        raise CertificateFormatError(f"{source} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise CertificateFormatError(f"{source} is nested too deeply") from None
 
 
 def dump(cert: Certificate, path: str | os.PathLike) -> None:
@@ -220,4 +279,4 @@ def _jsonable(value: Any) -> Any:
     return x if math.isfinite(x) else str(x)
 
 
-__all__ = ["SCHEMA", "Certificate", "load", "dump", "rationalize", "rationalize_symmetric"]
+__all__ = ["SCHEMA", "MAX_DIGITS", "Certificate", "load", "decode", "dump", "rationalize", "rationalize_symmetric"]

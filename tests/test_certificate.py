@@ -114,3 +114,38 @@ def test_constructor_validates_too():
     s = SampledSystem.paper()
     with pytest.raises(CertificateFormatError, match="symmetric"):
         Certificate(s, ("0.1", "4"), [[1, 2, 0], [0, 1, 0], [0, 0, 1]])
+
+
+def _load_text(tmp_path, text):
+    path = tmp_path / "c.json"
+    path.write_text(text)
+    return load(path)
+
+
+def test_bare_json_numbers_are_read_exactly_from_their_decimal_text(tmp_path):
+    text = json.dumps(GOOD).replace('"0.1"', "0.1000000000000000000000001").replace('"1e-4"', "1e-4")
+    cert = _load_text(tmp_path, text)
+    # a float round trip would give exactly 1/10 for rho_L (0.1000000000000000000000001 rounds to the float 0.1)
+    assert cert.rho[0] == Fraction(1, 10) + Fraction(1, 10**25)
+    assert cert.system.Tc == Fraction(1, 10000)
+
+
+@pytest.mark.parametrize(
+    "text,fragment",
+    [
+        (json.dumps(GOOD)[:-1] + ', "rho": ["0.1", "200"]}', "duplicate key 'rho'"),
+        (json.dumps(GOOD).replace('"1e-4"', '{"a": 1, "a": 2}'), "duplicate key 'a'"),
+        (json.dumps(GOOD).replace('"197.4643e6"', "NaN"), "NaN"),
+        (json.dumps(GOOD).replace('"197.4643e6"', "-Infinity"), "Infinity"),
+        (json.dumps(GOOD).replace('"197.4643e6"', '"1e999999999"'), "exponent"),  # would build a 10^9-digit int
+        (json.dumps(GOOD).replace('"1e-4"', '"1e-9999"'), "exponent"),
+        (json.dumps(GOOD).replace('"197.4643e6"', "1" + "0" * 5000), "characters"),  # past int->str limit
+        (json.dumps(GOOD).replace('"197.4643e6"', '"' + "7" * 401 + '"'), "digits"),
+    ],
+    ids=["duplicate top-level", "duplicate nested", "NaN", "Infinity", "giant exponent", "tiny exponent",
+         "5000-digit int", "401 digits"],
+)
+def test_strict_decoding_rejects_ambiguous_or_oversized_files(tmp_path, text, fragment):
+    with pytest.raises(CertificateFormatError) as info:
+        _load_text(tmp_path, text)
+    assert fragment in str(info.value) and "\n" not in str(info.value)

@@ -87,27 +87,65 @@ def is_positive_definite(M: Matrix) -> bool:
 
 
 def to_float(M: Matrix) -> np.ndarray:
+    """M rounded to floats entrywise (raises OverflowError beyond the float range; see :func:`scaled_float`)."""
     return np.array([[float(x) for x in row] for row in M], dtype=float)
 
 
+def safe_float(x: Fraction) -> float:
+    """float(x), or +-inf when |x| is beyond the float range (for printing estimates and bounds)."""
+    try:
+        return float(x)
+    except OverflowError:
+        return math.inf if x > 0 else -math.inf
+
+
+def scaled_float(M: Matrix) -> tuple[np.ndarray, int]:
+    """(M 2^-e as floats, e) with max |entry| of M 2^-e in [1/2, 2]: no overflow for any rational M.
+
+    Scaling by a power of two is exact, so eigenvalue estimates of M are
+    2^e times those of the returned matrix; entries far below the largest
+    underflow to 0, which only costs accuracy relative to |M|.
+    """
+    biggest = max(abs(Fraction(x)) for row in M for x in row)
+    if biggest == 0:
+        return np.zeros((len(M), len(M[0]))), 0
+    e = biggest.numerator.bit_length() - biggest.denominator.bit_length()
+    factor = Fraction(1, 2**e) if e >= 0 else Fraction(2 ** (-e))
+    return to_float([[Fraction(x) * factor for x in row] for row in M]), e
+
+
+def _ldexp(x: float, e: int) -> float:
+    try:
+        return math.ldexp(x, e)
+    except OverflowError:
+        return math.copysign(math.inf, x)
+
+
+def _scaled_min_eig(M: Matrix) -> tuple[float, int]:
+    Ms, e = scaled_float(M)
+    return float(np.linalg.eigvalsh(Ms)[0]), e
+
+
 def min_eig_estimate(M: Matrix) -> float:
-    """lambda_min of the exact symmetric M, rounded to float once (an estimate, not a proof)."""
-    return float(np.linalg.eigvalsh(to_float(M))[0])
+    """lambda_min of the exact symmetric M as a float (an estimate, not a proof; +-inf beyond the float range)."""
+    lam, e = _scaled_min_eig(M)
+    return _ldexp(lam, e)
 
 
-def min_eig_lower_bound(M: Matrix, estimate: float | None = None, digits: int = 12) -> Fraction:
+def min_eig_lower_bound(M: Matrix, digits: int = 12) -> Fraction:
     """A t with M - t I > 0 proved exactly, so lambda_min(M) > t.
 
     Tries t just below the float estimate first (relative backoffs 1e-9 .. 1),
-    so the bound is tight when the estimate is good and rigorous always.
+    so the bound is tight when the estimate is good and rigorous always.  The
+    search runs on M 2^-e (:func:`scaled_float`), so huge or tiny M neither
+    overflow nor lose the bound; t = t_s 2^e is exact.
     """
-    if estimate is None:
-        estimate = min_eig_estimate(M)
-    scale = max(abs(float(x)) for row in M for x in row) or 1.0
+    estimate, e = _scaled_min_eig(M)
+    power = Fraction(2) ** e
     for backoff in (1e-9, 1e-6, 1e-3, 1e-1, 1.0):
-        # step below the estimate; at least a 1e-12 fraction of |M| so a zero estimate still moves
-        delta = max(abs(estimate), scale * 1e-12) * backoff
-        t = Fraction(f"{estimate - delta:.{digits - 1}e}")
+        # step below the estimate; at least a 1e-12 fraction of |M| (= 1 after scaling) so a zero estimate still moves
+        delta = max(abs(estimate), 1e-12) * backoff
+        t = Fraction(f"{estimate - delta:.{digits - 1}e}") * power
         if is_positive_definite(shift(M, t)):
             return t
     # Gershgorin: lambda_min >= min_i (m_ii - sum_j |m_ij|); minus 1 so the inequality is strict.
@@ -152,8 +190,9 @@ class ExactVerification:
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),
-            "lambda_min_P": self.lambda_min_P,
-            "endpoint_margins": list(self.endpoint_margins),
+            # estimates beyond the float range (huge P) are null: JSON has no infinity
+            "lambda_min_P": _finite_or_none(self.lambda_min_P),
+            "endpoint_margins": [_finite_or_none(m) for m in self.endpoint_margins],
             "gamma": self.gamma,
             "lambda_min_P_lower": format_exact(self.lambda_min_P_lower),
             "endpoint_margin_lower": [format_exact(t) for t in self.endpoint_margin_lower],
@@ -163,6 +202,10 @@ class ExactVerification:
         }
 
 
+def _finite_or_none(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
 def gamma_estimate(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> float | None:
     """Smallest gamma with A_i^T P A_i <= gamma^2 P at both endpoints (float; None if P is not > 0).
 
@@ -170,12 +213,18 @@ def gamma_estimate(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Mat
     """
     from scipy.linalg import eigh
 
-    Pf = to_float(P)
+    # the generalised eigenvalues are invariant under a common scaling: scale both by P's power of two
+    Pf, e = scaled_float(P)
+    factor = Fraction(2) ** -e
     try:
-        g2 = max(float(eigh(to_float(congruence(system.A_exact(r), P)), Pf, eigvals_only=True)[-1]) for r in rho)
-    except np.linalg.LinAlgError:
+        g2 = max(
+            float(eigh(to_float([[x * factor for x in row] for row in congruence(system.A_exact(r), P)]), Pf,
+                       eigvals_only=True)[-1])
+            for r in rho
+        )
+    except (np.linalg.LinAlgError, ValueError, OverflowError):
         return None
-    return math.sqrt(g2) if g2 >= 0 else None
+    return math.sqrt(g2) if math.isfinite(g2) and g2 >= 0 else None
 
 
 def gamma_squared_upper_bound(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix, estimate: float) -> Fraction | None:
@@ -198,7 +247,7 @@ def check_matrix(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matri
     if not symmetric:
         reasons.append("P is not symmetric")
     lam_P = min_eig_estimate(P)
-    lam_P_lower = min_eig_lower_bound(P, lam_P)
+    lam_P_lower = min_eig_lower_bound(P)
     P_pd = symmetric and is_positive_definite(P)
     if not P_pd:
         reasons.append("P is not positive definite (an LDL^T pivot is <= 0)")
@@ -206,7 +255,7 @@ def check_matrix(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matri
     for r, M in zip(rho, endpoint_matrices(system, rho, P)):
         est = min_eig_estimate(M)
         margins.append(est)
-        margins_lower.append(min_eig_lower_bound(M, est))
+        margins_lower.append(min_eig_lower_bound(M))
         if not is_positive_definite(M):
             reasons.append(f"P - A_d(rho)^T P A_d(rho) is not positive definite at rho = {format_exact(r)} (lambda_min ~ {est:.6g})")
     valid = not reasons

@@ -96,3 +96,20 @@ def test_non_positive_definite_P_is_rejected():
     negative = ((F(-1), 0, 0), (0, F(-1), 0), (0, 0, F(-1)))
     result = check_matrix(s, (F(1, 10), F(4)), negative)
     assert not result.valid and any("P is not positive definite" in r for r in result.reasons)
+
+
+@pytest.mark.parametrize("exponent", [-300, -60, 60, 300])
+def test_scale_invariance_of_the_verdict_and_rigorous_bounds_beyond_the_float_range(exponent):
+    # P > 0 and P - A^T P A > 0 are invariant under P -> s P, s > 0; s = 10^300 puts A^T P A past the
+    # float range (1.8e308) and s = 10^-300 below it, where a float round trip overflows or flushes to 0.
+    cert = paper_certificate()
+    s = F(10) ** exponent
+    P = tuple(tuple(s * x for x in row) for row in cert.P)
+    base, scaled = verify(cert), check_matrix(cert.system, cert.rho, P)
+    assert scaled.valid and scaled.reasons == ()
+    assert is_positive_definite([[P[i][j] - (scaled.lambda_min_P_lower if i == j else 0) for j in range(3)] for i in range(3)])
+    for M, low, low_base in zip(endpoint_matrices(cert.system, cert.rho, P), scaled.endpoint_margin_lower,
+                                base.endpoint_margin_lower):
+        assert is_positive_definite([[M[i][j] - (low if i == j else 0) for j in range(3)] for i in range(3)])
+        assert low > 0 and abs(low / s - low_base) <= F(1, 10**6) * low_base  # as tight as unscaled (1e-9 backoff)
+    assert scaled.gamma == pytest.approx(base.gamma, rel=1e-12)  # gamma does not depend on the scale of P

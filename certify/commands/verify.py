@@ -25,7 +25,7 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     from certify.certificate import load
-    from certify.exact import verify
+    from certify.exact import safe_float, verify
     from certify.numbers import format_exact
 
     cert = load(args.certificate)  # CertificateFormatError -> exit 2 in certify.cli.main
@@ -44,9 +44,9 @@ def run(args) -> int:
         print(f"certificate   {args.certificate} (sha256 {cert.sha256()[:16]})")
         print(f"system        k1={cert.system.as_dict()['k1']} k2={cert.system.as_dict()['k2']} Tc={cert.system.as_dict()['Tc']}")
         print(f"interval      rho in [{lo}, {hi}]")
-        print(f"lambda_min(P) {result.lambda_min_P:.8g}  (proved > {float(result.lambda_min_P_lower):.8g})")
+        print(f"lambda_min(P) {result.lambda_min_P:.8g}  (proved > {safe_float(result.lambda_min_P_lower):.8g})")
         for r, est, low in zip((lo, hi), result.endpoint_margins, result.endpoint_margin_lower):
-            print(f"margin rho={r:<8} lambda_min(P - A^T P A) = {est:.8g}  (proved > {float(low):.8g})")
+            print(f"margin rho={r:<8} lambda_min(P - A^T P A) = {est:.8g}  (proved > {safe_float(low):.8g})")
         if result.gamma is not None:
             up = f"  (proved <= {result.gamma_upper:.10g})" if result.gamma_upper is not None else ""
             print(f"gamma         {result.gamma:.10g}{up}")

@@ -45,6 +45,9 @@ TITLES = {
     "task-weighted": "Structured, task-weighted alpha",
 }
 MAIN_VARIANT = "task-weighted"
+#: closed-loop selection reads rho every this many samples (memory: candidates x
+#: trajectories x samples); post-switch excursions last tens of ms = hundreds of samples.
+RHO_RECORD_EVERY = 5
 
 
 @dataclass(frozen=True)
@@ -52,14 +55,14 @@ class TrainingConfig:
     """Everything a training run depends on (its hash goes into the sidecar)."""
 
     data: DatasetConfig = field(default_factory=DatasetConfig)
-    fit: FitConfig = field(default_factory=lambda: FitConfig(snapshot_every=5))
+    fit: FitConfig = field(default_factory=lambda: FitConfig(snapshot_every=5, final_lr_fraction=0.01))
     q_min: float = Q_MIN
     #: closed-loop checkpoint selection (Section 5.4: "closed-loop validation remains
     #: mandatory"): the structured student's candidate checkpoints (best validation
     #: loss plus every ``fit.snapshot_every``-th epoch) are each run in closed loop on
     #: this many of the validation split's own trajectories; the lowest mean RMSE(e1)
     #: wins.  0 selects by the validation loss alone.
-    closed_loop_trajectories: int = 8
+    closed_loop_trajectories: int = 24
     #: the certified interval (certinterval): a candidate whose closed-loop
     #: rho = a alpha_hat leaves it too often on the validation trajectories is not selectable.
     #: Without this, RMSE alone rewards an over-estimating (rho > 1, more aggressive)
@@ -198,7 +201,7 @@ def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: T
     for _, _, arrays in candidates:
         m = TrainedModel(arrays=arrays, scaler=scaler, delays=tuple(domain.delays))
         controllers.append(Student(to_estimator(m)))
-    res = simulate(val_cases, controllers, PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max), record=True)
+    res = simulate(val_cases, controllers, PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max), record=True, record_every=RHO_RECORD_EVERY)
     J = len(controllers)
     lo, hi = config.rho_interval
     first = domain.history_samples + 1
@@ -207,7 +210,9 @@ def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: T
         items = [c * J + j for c in range(len(val_cases))]
         rm = [res.metrics[b].rmse_e1 for b in items]
         # closed-loop rho_k = a_k alpha_hat_k over the valid histories of the student's own run
-        rho = np.concatenate([res.a[c, first : res.records.shape[1]] * res.records[b, first:, 5] for c, b in enumerate(items)])
+        ks = np.arange(res.records.shape[1]) * RHO_RECORD_EVERY
+        keep = ks >= first
+        rho = np.concatenate([res.a[c, ks[keep]] * res.records[b, keep, 5] for c, b in enumerate(items)])
         inside = float(np.mean((rho >= lo) & (rho <= hi))) if np.all(np.isfinite(rho)) else 0.0
         coverages.append(inside)
         ok = all(np.isfinite(rm)) and not any(res.metrics[b].failed for b in items)

@@ -25,6 +25,10 @@ class FitConfig:
     l2: float = 1e-7  #: lambda of (loss); small: the data, not the prior, should set alpha
     seed: int = 0
     snapshot_every: int = 0  #: keep the weights every this many epochs (0: none) for closed-loop selection
+    #: cosine decay of the learning rate to learning_rate * final_lr_fraction over
+    #: the run: with a constant rate, Adam keeps jittering and the closed-loop
+    #: behaviour of consecutive checkpoints varies widely (measured, see docs/learning.md)
+    final_lr_fraction: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("epochs", "batch_size"):
@@ -35,6 +39,8 @@ class FitConfig:
             raise ParameterError(f"learning_rate must be > 0, got {self.learning_rate!r}")
         if isinstance(self.snapshot_every, bool) or not isinstance(self.snapshot_every, int) or self.snapshot_every < 0:
             raise ParameterError(f"snapshot_every must be a non-negative integer, got {self.snapshot_every!r}")
+        if not (0 < self.final_lr_fraction <= 1):
+            raise ParameterError(f"final_lr_fraction must be in (0, 1], got {self.final_lr_fraction!r}")
         if not (self.l2 >= 0):
             raise ParameterError(f"l2 must be >= 0, got {self.l2!r}")
 
@@ -71,6 +77,8 @@ def fit(z_train, y_train, w_train, z_val, y_val, w_val, config: FitConfig = FitC
     zt, yt, wt = (torch.as_tensor(np.asarray(v, dtype=np.float64)) for v in (z_train, y_train, w_train))
     zv, yv, wv = (torch.as_tensor(np.asarray(v, dtype=np.float64)) for v in (z_val, y_val, w_val))
     optimiser = torch.optim.Adam(net.parameters(), lr=config.learning_rate)
+    schedule = torch.optim.lr_scheduler.CosineAnnealingLR(
+        optimiser, T_max=config.epochs, eta_min=config.learning_rate * config.final_lr_fraction)
     generator = torch.Generator().manual_seed(config.seed)
     n = zt.shape[0]
     best_state, best_epoch, best_val = None, 0, float("inf")
@@ -86,6 +94,7 @@ def fit(z_train, y_train, w_train, z_val, y_val, w_val, config: FitConfig = FitC
             loss.backward()
             optimiser.step()
             total += float(fit_part.detach()) * len(idx)
+        schedule.step()
         with torch.no_grad():
             _, val = weighted_loss(net, zv, yv, wv, 0.0)
         val = float(val)

@@ -76,9 +76,9 @@ ROUNDING_NOTE = (
 )
 RMS_U_NOTE = (
     "the paper's control RMS equals ours divided by sqrt(2): ours on the 1-s window [1, 2) s is {{obs_rms_u[{key}]:.2f}}; "
-    "the window's sum of u^2 divided by the sample count of the whole 2-s run (i.e. RMS over [0, 2) with u "
-    "counted as 0 before the step) is {{obs_rms_u_runnorm[{key}]:.2f}}, which matches; RMSE(e1) and the peak "
-    "control agree on the 1-s window, so only the paper's RMS(u) normalisation differs"
+    "the window's sum of u^2 divided by the sample count of the whole 2-s run (as if u were 0 outside the "
+    "window) is {{obs_rms_u_runnorm[{key}]:.2f}}, which matches; RMSE(e1) and the peak control agree on the "
+    "1-s window, so the paper's RMS(u) is consistent with a run-length normaliser (the paper does not print it)"
 )
 LEARNED_FAST = "fast training (TrainingConfig.fast: 10 two-second trajectories, 4 epochs) instead of the full one"
 HORIZON_FAST = "random-trial horizon 8 s instead of 60 s (measure.FAST_HORIZON)"

@@ -14,14 +14,14 @@ ORDER = 63
 def add_arguments(parser) -> None:
     parser.add_argument("model", metavar="DIR", help="model folder written by certify train")
     parser.add_argument("--scenarios", default="grid,hard,trials60,noise", help="comma-separated subset (default all four)")
-    parser.add_argument("--out", help="folder for evaluation.json and grid.png")
+    parser.add_argument("--out", help="folder for evaluation.json, grid.png and hard.png")
     parser.add_argument("--json", action="store_true", help="print the summaries as JSON")
 
 
 def run(args) -> int:
     from certify.atomic import atomic_dir
     from certify.errors import ParameterError
-    from certify.learn.evaluation import SCENARIOS, evaluate, format_evaluation, grid_figure
+    from certify.learn.evaluation import SCENARIOS, evaluate, format_evaluation, grid_figure, hard_figure
     from certify.learn.model import load_student
 
     names = [s.strip() for s in args.scenarios.split(",") if s.strip()]
@@ -35,6 +35,8 @@ def run(args) -> int:
             (tmp / "evaluation.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
             if "grid" in result:
                 grid_figure(result, tmp / "grid.png")
+            if "hard" in result:
+                hard_figure(args.model, tmp / "hard.png")
     if args.json:
         print(json.dumps({k: v["summary"] for k, v in result.items()}, indent=2))
     else:

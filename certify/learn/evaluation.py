@@ -88,6 +88,8 @@ def grid_figure(result: dict, path: str | os.PathLike) -> Path:
     A = sorted({r["a"] for r in rows})
     D = sorted({r["d"] for r in rows})
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), constrained_layout=True)
+    finite = [r["rmse_e1"] for r in rows if np.isfinite(r["rmse_e1"]) and r["rmse_e1"] > 0]
+    vmin, vmax = np.log10(min(finite)), np.log10(max(finite))  # one colour scale for all three panels
     for ax, ctrl in zip(axes, ("expert", "student", "observer")):
         M = np.full((len(A), len(D)), np.nan)
         for r in rows:
@@ -95,7 +97,7 @@ def grid_figure(result: dict, path: str | os.PathLike) -> Path:
                 M[A.index(r["a"]), D.index(r["d"])] = r["rmse_e1"] if np.isfinite(r["rmse_e1"]) else np.nan
                 if r["failed"]:
                     ax.plot(D.index(r["d"]), A.index(r["a"]), "kx", ms=12)
-        im = ax.imshow(np.log10(M), origin="lower", cmap="viridis")
+        im = ax.imshow(np.log10(M), origin="lower", cmap="viridis", vmin=vmin, vmax=vmax)
         ax.set_xticks(range(len(D)), [f"{d:g}" for d in D])
         ax.set_yticks(range(len(A)), [f"{a:g}" for a in A])
         ax.set_xlabel("d after transition")
@@ -140,3 +142,39 @@ def closed_loop_validation(model, n_trajectories: int = 8, seed: int | None = No
         "student_failures": int(sum(res.metrics[2 * c + 1].failed for c in range(len(cases)))),
         "n": len(cases),
     }
+
+
+def hard_figure(model_dir, path: str | os.PathLike) -> Path:
+    """The hard transition (0.5, 5) -> (0.1, 8): e1, u and the student's alpha_hat vs 1/a."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from certify.sim.controllers import Expert, Observer, Student
+    from certify.sim.engine import simulate
+    from certify.sim.scenarios import get_scenario
+
+    scenario = get_scenario("hard")
+    controllers = [Expert(), Observer(), Student(load_student(model_dir))]
+    res = simulate(scenario.cases, controllers, record=True, record_every=5)
+    t = res.t
+    ks = np.arange(len(t)) * 5
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True, constrained_layout=True)
+    for j, ctrl in enumerate(controllers):
+        axes[0].plot(t, 1.0 - res.records[j, :, 0], label=ctrl.label)
+        axes[1].plot(t, res.records[j, :, 2], label=ctrl.label)
+    axes[2].plot(t, 1.0 / res.a[0, ks], "k--", label="1/a (privileged)")
+    axes[2].plot(t, res.records[2, :, 5], label="student alpha_hat")
+    axes[0].set_ylabel("e1 = r - x1")
+    axes[1].set_ylabel("u")
+    axes[2].set_ylabel("inverse gain")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes:
+        ax.legend(loc="best", fontsize=8)
+        ax.axvline(1.0, color="grey", lw=0.5)
+    axes[0].set_title("hard transition (a, d): (0.5, 5) -> (0.1, 8) at t = 1 s")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

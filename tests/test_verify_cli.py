@@ -133,3 +133,11 @@ def test_interval_lower_direction(capsys):
     assert data["certificate"]["rho"][1] == "4"
     code, _, err = _run(capsys, "interval", "--lower")
     assert code == 2 and "--lower needs --rho-hi" in err
+
+
+def test_interval_lower_direction_past_the_frozen_limit_is_refuted(capsys):
+    # A_d(200) is not Schur (frozen limit 1009/10 for the paper gains): every [rho_L, 200] is refuted, exit 1
+    code, out, _ = _run(capsys, "interval", "--lower", "--rho-hi", "200", "--json")
+    data = json.loads(out)
+    assert code == 1 and data["verdict"] == "refuted" and data["certificate"] is None
+    assert data["refutation"] == {"kind": "frozen", "rho": "200"}

@@ -124,16 +124,22 @@ def _lower(system, rho_hi, args, out):
     """Smallest certified rho_L for fixed rho_U, and the largest rho_L with a proved switching witness."""
     from certify.console import log
     from certify.interval import min_lower
-    from certify.necessary import refutation_threshold_lower
+    from certify.necessary import frozen_schur_exact, refutation_threshold_lower
     from certify.numbers import format_exact
 
+    f = lambda x: None if x is None else format_exact(x)  # noqa: E731
+    if not frozen_schur_exact(system, rho_hi):
+        # A_d(rho_U) itself is not Schur (exact Jury test): no rho_L can be certified, and every interval is refuted
+        out.update({"mode": "lower", "rho_L": None, "rho_U": format_exact(rho_hi), "verdict": "refuted", "bracket": None,
+                    "refutation": {"kind": "frozen", "rho": format_exact(rho_hi)},
+                    "ranges_rho_L": {"certified_from": None, "unknown": None, "refuted_up_to": format_exact(rho_hi)}})
+        return ExitCode.REFUTED, None, None
     log(f"certify interval: bisection on rho_L for rho_U = {format_exact(rho_hi)}")
     search = min_lower(system, rho_hi)
     refutation = None
     if not args.no_refute and search.rho_lo is not None:
         log("certify interval: searching switching witnesses below rho_L* (long blocks: this can take a minute)")
         refutation = refutation_threshold_lower(system, rho_hi, search.rho_lo, search.rho_lo / 100, rel_width=1e-2)
-    f = lambda x: None if x is None else format_exact(x)  # noqa: E731
     out.update({
         "mode": "lower",
         "rho_L": f(search.rho_lo),
@@ -186,7 +192,8 @@ def _print_text(out: dict) -> None:
         print(f"refutation       from {at}: {seq} has spectral radius {w['spectral_radius']:.10g} > 1 (proved >= {w['proved_radius_at_least']})")
     if out.get("ranges_rho_L"):
         r = out["ranges_rho_L"]
-        print(f"ranges (rho_L)   certified from {r['certified_from']}; unknown ({r['unknown'][0]}, {r['unknown'][1]}); "
+        unknown = f"({r['unknown'][0]}, {r['unknown'][1]})" if r["unknown"] else "none"
+        print(f"ranges (rho_L)   certified from {r['certified_from']}; unknown {unknown}; "
               f"refuted up to {r['refuted_up_to'] or 'nothing found'}")
     if out.get("ranges"):
         r = out["ranges"]

@@ -16,24 +16,7 @@ import tempfile
 import time
 from importlib import resources
 
-
-def plain_endpoint_lmi_solve(system, lo: float, hi: float) -> float:
-    """One plain solve: P - A^T P A >= t Tc I at both endpoints, trace P = 1, max t (built from scratch)."""
-    import cvxpy as cp
-    import numpy as np
-
-    start = time.perf_counter()
-    P = cp.Variable((3, 3), symmetric=True)
-    t = cp.Variable()
-    Tc = float(system.Tc)
-    cons = [cp.trace(P) == 1, P >> 0]
-    for r in (lo, hi):
-        F = system.F(r)
-        # (P - A^T P A)/Tc = -(F^T P + P F + Tc F^T P F) with A = I + Tc F (Tc-scaled form)
-        M = -(F.T @ P + P @ F + Tc * F.T @ P @ F)
-        cons.append((M + M.T) / 2 >> t * np.eye(3))
-    cp.Problem(cp.Maximize(t), cons).solve(solver=cp.CLARABEL)
-    return time.perf_counter() - start
+from baseline import baseline_seconds
 
 
 def main() -> None:
@@ -51,8 +34,7 @@ def main() -> None:
 
     t_import = time.perf_counter() - t_import
     paper = SampledSystem.paper()
-    plain_endpoint_lmi_solve(paper, 0.1, 4.0)  # warm cvxpy's canonicalisation caches
-    baseline = statistics.median(plain_endpoint_lmi_solve(paper, 0.1, 4.0) for _ in range(7))
+    baseline = baseline_seconds(paper)
 
     config = load_audit_config()
     t0 = time.perf_counter()

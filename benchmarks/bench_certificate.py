@@ -12,36 +12,9 @@ machine and its load.
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
-
-def plain_solve(system, lo: float, hi: float) -> float:
-    """Baseline: P - A^T P A >= t Tc I at both ends, trace P = 1, max t, built from scratch each time."""
-    import cvxpy as cp
-    import numpy as np
-
-    start = time.perf_counter()
-    P = cp.Variable((3, 3), symmetric=True)
-    t = cp.Variable()
-    Tc = float(system.Tc)
-    cons = [cp.trace(P) == 1, P >> 0]
-    for r in (lo, hi):
-        F = system.F(r)
-        # (P - A^T P A)/Tc = -(F^T P + P F + Tc F^T P F) with A = I + Tc F
-        M = -(F.T @ P + P @ F + Tc * F.T @ P @ F)
-        cons.append((M + M.T) / 2 >> t * np.eye(3))
-    cp.Problem(cp.Maximize(t), cons).solve(solver=cp.CLARABEL)
-    return time.perf_counter() - start
-
-
-def timed(fn, repeat: int) -> float:
-    samples = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
+from baseline import baseline_seconds, timed
 
 
 def main() -> None:
@@ -58,8 +31,7 @@ def main() -> None:
     from certify.system import SampledSystem
 
     system = SampledSystem.paper()
-    plain_solve(system, 0.1, 4.0)  # warm imports and Clarabel
-    baseline = statistics.median(plain_solve(system, 0.1, 4.0) for _ in range(args.repeat))
+    baseline = baseline_seconds(system, args.repeat)
     # first solve on a fresh system: build the problem and compile it (DPP) once
     start = time.perf_counter()
     solve_endpoint_lmi(SampledSystem("10", "100", "1.1e-4"), "0.1", "4")

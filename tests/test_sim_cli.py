@@ -20,6 +20,10 @@ BAD = [
     (["simulate", "step", "--a=-1:0.5"], "--a must be > 0"),
     (["simulate", "canonical", "--L", "0"], "L must be > 0"),
     (["simulate", "canonical", "--student", "/no/such/dir"], "--student"),
+    # 6 x 1e16 held samples would be a MemoryError (exit 101), an empty metric window a fake "fail*" row
+    (["simulate", "canonical", "--horizon", "1e12"], "held samples"),
+    (["simulate", "canonical", "--horizon", "1e-9"], "holds no sample"),
+    (["simulate", "canonical", "--Tc", "10"], "holds no sample"),
 ]
 
 

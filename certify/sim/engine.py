@@ -42,6 +42,9 @@ E_ORACLE, E_CONSTANT, E_MLP = 0, 1, 2
 # recorded channels
 REC_X1, REC_X2, REC_U, REC_X1M, REC_X2M, REC_ALPHA = range(6)
 N_REC = 6
+#: cases x samples of the held a, d schedules (two float64 arrays, plus two for noise): 5e7 is 0.8..1.6 GB,
+#: 10x the largest paper scenario (trials60: 8 x 600001); beyond it numpy fails with a MemoryError (exit 101).
+MAX_HELD_SAMPLES = 50_000_000
 DELAY_ARRAY = np.array(DELAYS, dtype=np.int64)
 
 
@@ -355,6 +358,11 @@ def simulate(
     C, J = len(cases), len(controllers)
     nsteps = np.array([int(round(case.horizon / Tc)) + 1 for case in cases], dtype=np.int64)
     N = int(nsteps.max())
+    if C * N > MAX_HELD_SAMPLES:
+        raise ParameterError(
+            f"{C} cases x {N} samples (horizon {max(c.horizon for c in cases):g} s at Tc = {Tc:g} s) exceed "
+            f"{MAX_HELD_SAMPLES:.0e} held samples; shorten the horizon or raise Tc"
+        )
     noisy = any(case.noise_x1 > 0 for case in cases)
     A = np.empty((C, N)); D = np.empty((C, N))
     N1 = np.zeros((C, N if noisy else 1)); N2 = np.zeros((C, N if noisy else 1))
@@ -374,6 +382,13 @@ def simulate(
     # window [t0, t1): samples with t0 <= k Tc < t1 (SIM_WINDOW_EDGE guards t/Tc rounding)
     win_lo = np.array([math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
     win_hi = np.array([math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
+    for c, case in enumerate(cases):
+        if not win_lo[c] < min(win_hi[c], nsteps[c]):
+            # no sample would enter the metrics: every row would read as an (unfounded) task failure
+            raise ParameterError(
+                f"case {case.name}: the metric window [{case.window[0]:g}, {case.window[1]:g}) s holds no sample "
+                f"at Tc = {Tc:g} s (horizon {case.horizon:g} s)"
+            )
     B = C * J
     case_of = np.repeat(np.arange(C), J)
     controller_of = np.tile(np.arange(J), C)

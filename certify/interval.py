@@ -21,7 +21,7 @@ import math
 import time
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from certify.numbers import format_exact, positive
 from certify.system import SampledSystem
@@ -68,6 +68,34 @@ class IntervalSearch:
 
 def _round(x: float, digits: int) -> Fraction:
     return Fraction(f"{x:.{digits - 1}e}")
+
+
+def _midpoint(a: Fraction, b: Fraction, digits: int, kind: str) -> Fraction:
+    """A short decimal strictly between a and b: geometric, arithmetic, or "mixed" (geometric while hi > 2 lo)."""
+    lo, hi = min(a, b), max(a, b)
+    geometric = kind == "geometric" or (kind == "mixed" and hi > 2 * lo)
+    mid = _round(math.sqrt(float(lo) * float(hi)) if geometric else float(lo + hi) / 2, digits)
+    return mid if lo < mid < hi else (lo + hi) / 2
+
+
+def bisect(found: Fraction, missing: Fraction, probe: Callable[[Fraction], Any], *, rel_width: float, digits: int,
+           midpoint: str = "mixed", steps: int = 0, max_steps: int = 80) -> tuple[Fraction, Fraction, Any, int]:
+    """Shrink the bracket between ``found`` (probe succeeded) and ``missing`` (it did not), in either order.
+
+    ``probe(x)`` returns a value (e.g. a verified certificate or a proved witness) or None.  Stops when
+    |found - missing| <= rel_width * max(found, missing) or after ``max_steps`` probes counted from
+    ``steps``.  Returns (found, missing, value of the last successful probe or None, steps).
+    """
+    value = None
+    while abs(found - missing) > rel_width * max(found, missing) and steps < max_steps:
+        mid = _midpoint(found, missing, digits, midpoint)
+        steps += 1
+        result = probe(mid)
+        if result is not None:
+            found, value = mid, result
+        else:
+            missing = mid
+    return found, missing, value, steps
 
 
 def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
@@ -119,18 +147,10 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
         good, best = hi, result
     if good is None:
         return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
-    while (bad - good) > width * bad and iterations < 80:
-        # geometric midpoint while the bracket spans more than a factor 2, then arithmetic
-        mid_float = math.sqrt(float(good) * float(bad)) if bad > 2 * good else float(good + bad) / 2
-        mid = _round(mid_float, RHO_DIGITS)
-        if not good < mid < bad:
-            mid = (good + bad) / 2
-        iterations += 1
-        result = _attempt(system, lo, mid)
-        if result is not None:
-            good, best = mid, result
-        else:
-            bad = mid
+    # geometric midpoints while the bracket spans more than a factor 2, then arithmetic
+    good, bad, found, iterations = bisect(good, bad, lambda mid: _attempt(system, lo, mid), rel_width=width,
+                                          digits=RHO_DIGITS, midpoint="mixed", steps=iterations)
+    best = found if found is not None else best
     return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
 
 
@@ -167,16 +187,9 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
         iterations += 1
         if (result := _attempt(system, fl, hi)) is not None:
             return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
-    while (good - bad) > width * good and iterations < 80:
-        mid = _round(math.sqrt(float(good) * float(bad)), RHO_DIGITS)
-        if not bad < mid < good:
-            mid = (good + bad) / 2
-        iterations += 1
-        result = _attempt(system, mid, hi)
-        if result is not None:
-            good, best = mid, result
-        else:
-            bad = mid
+    good, bad, found, iterations = bisect(good, bad, lambda mid: _attempt(system, mid, hi), rel_width=width,
+                                          digits=RHO_DIGITS, midpoint="geometric", steps=iterations)
+    best = found if found is not None else best
     return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
 
 
@@ -185,4 +198,4 @@ def frontier(system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: flo
     return [max_upper(system, r, rel_width=rel_width) for r in rho_lo_values]
 
 
-__all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier"]
+__all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier", "bisect"]

@@ -349,17 +349,11 @@ def refutation_threshold(system: SampledSystem, rho_lo: Any, start: Any, stop: A
     witness = refute_switching(system, lo, bad)
     if witness is None or not bad > good:
         return None
-    n = 0
-    while bad - good > rel_width * bad and n < 60:
-        mid = Fraction(f"{float(good + bad) / 2:.6e}")
-        if not good < mid < bad:
-            mid = (good + bad) / 2
-        n += 1
-        w = refute_switching(system, lo, mid)
-        if w is not None:
-            bad, witness = mid, w
-        else:
-            good = mid
+    from certify.interval import bisect
+
+    bad, good, found, n = bisect(bad, good, lambda mid: refute_switching(system, lo, mid), rel_width=rel_width,
+                                 digits=7, midpoint="arithmetic", max_steps=60)
+    witness = found if found is not None else witness
     return RefutationThreshold(rho_lo=lo, rho_hi=bad, witness=witness, bracket=(good, bad), iterations=n)
 
 
@@ -377,17 +371,11 @@ def refutation_threshold_lower(system: SampledSystem, rho_hi: Any, start: Any, s
     witness = refute_switching(system, bad, hi)
     if witness is None:
         return None
-    n = 0
-    while good - bad > rel_width * good and n < 60:
-        mid = Fraction(f"{math.sqrt(float(good) * float(bad)):.6e}")
-        if not bad < mid < good:
-            mid = (good + bad) / 2
-        n += 1
-        w = refute_switching(system, mid, hi)
-        if w is not None:
-            bad, witness = mid, w
-        else:
-            good = mid
+    from certify.interval import bisect
+
+    bad, good, found, n = bisect(bad, good, lambda mid: refute_switching(system, mid, hi), rel_width=rel_width,
+                                 digits=7, midpoint="geometric", max_steps=60)
+    witness = found if found is not None else witness
     return RefutationThreshold(rho_lo=bad, rho_hi=hi, witness=witness, bracket=(good, bad), iterations=n)
 
 

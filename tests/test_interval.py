@@ -71,6 +71,10 @@ def test_soundness_on_random_systems(k1, k2, Tc, f_lo, f_hi):
     if not frozen_ok:
         # whenever an endpoint is frozen-unstable, no certificate is ever issued
         assert result.verdict == "refuted" and result.certificate is None
+        # ... and not only because the Jury pre-check short-cuts it: without it the exact check alone must
+        # reject whatever P the solver returns (a certificate would contradict spectral radius >= 1)
+        unchecked = certify_interval(s, lo, hi, refute=False)
+        assert unchecked.verdict == "inconclusive" and unchecked.certificate is None
     if result.verdict == "certified":
         assert frozen_ok
         # every issued certificate re-verifies exactly from its own JSON

@@ -355,7 +355,9 @@ def ultimate_bound(system: SampledSystem, rho_interval: Any, nu_bar: Any, eps_u_
     iss = best_iss(system, rho_interval) if iss is None else iss
     if iss is None:
         return None
-    return BoundResult(bound=math.nextafter(iss.constant * float(gb), math.inf), g_bar=gb, constant=iss.constant, iss=iss)
+    # float(gb) and the product each round to nearest (half an ulp each): two ulps up keep it an upper bound
+    bound = math.nextafter(math.nextafter(iss.constant * float(gb), math.inf), math.inf)
+    return BoundResult(bound=bound, g_bar=gb, constant=iss.constant, iss=iss)
 
 
 __all__ = [

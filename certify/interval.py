@@ -78,6 +78,18 @@ def _midpoint(a: Fraction, b: Fraction, digits: int, kind: str) -> Fraction:
     return mid if lo < mid < hi else (lo + hi) / 2
 
 
+def _bracket_outwards(candidates: Sequence[Fraction], probe: Callable[[Fraction], Any], missing: Fraction):
+    """Probe ``candidates`` in order until the first failure: (last success or None, its value, first failure
+    or ``missing``, probes made)."""
+    found = value = None
+    for steps, x in enumerate(candidates, 1):
+        result = probe(x)
+        if result is None:
+            return found, value, x, steps
+        found, value = x, result
+    return found, value, missing, len(candidates)
+
+
 def bisect(found: Fraction, missing: Fraction, probe: Callable[[Fraction], Any], *, rel_width: float, digits: int,
            midpoint: str = "mixed", steps: int = 0, max_steps: int = 80) -> tuple[Fraction, Fraction, Any, int]:
     """Shrink the bracket between ``found`` (probe succeeded) and ``missing`` (it did not), in either order.
@@ -131,20 +143,11 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
         cap = 1e6 * float(lo)  # no frozen limit: search a wide but finite range
     if cap <= float(lo):
         return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
-    good, bad, best, iterations = None, Fraction(cap), None, 0
     # bracket from the fixed end outwards: the certifiable range may be very short (small rho_lo)
     steps = [float(lo) * 1e-6, float(lo) * 1e-4, float(lo) * 1e-2, float(lo) * 0.3]
     steps += [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
-    for step in sorted(steps):
-        hi = _round(float(lo) + step, RHO_DIGITS + 4)
-        if not lo < hi < bad:
-            continue
-        iterations += 1
-        result = _attempt(system, lo, hi)
-        if result is None:
-            bad = hi
-            break
-        good, best = hi, result
+    candidates = [h for h in (_round(float(lo) + step, RHO_DIGITS + 4) for step in sorted(steps)) if lo < h < cap]
+    good, best, bad, iterations = _bracket_outwards(candidates, lambda hi: _attempt(system, lo, hi), Fraction(cap))
     if good is None:
         return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
     # geometric midpoints while the bracket spans more than a factor 2, then arithmetic
@@ -169,18 +172,10 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
     limit = 0.0  # rho = 0 is always on the frozen boundary (p(1) = Tc^2 k1 k2 rho)
     if not frozen_schur_exact(system, hi) or fl >= hi:
         return IntervalSearch("lower", None, hi, None, None, None, 0, limit, time.perf_counter() - start)
-    iterations, good, best, bad = 0, None, None, fl
     # bracket from the fixed end outwards (nearest first), stop at the first failure
-    for frac in (Fraction(1) - Fraction(1, 10**6), Fraction(1) - Fraction(1, 10**4), Fraction(99, 100), Fraction(9, 10), Fraction(1, 2)):
-        cand = _round(float(hi * frac), RHO_DIGITS + 4)
-        if not cand < hi:
-            continue
-        iterations += 1
-        result = _attempt(system, cand, hi)
-        if result is None:
-            bad = cand
-            break
-        good, best = cand, result
+    fractions = (Fraction(1) - Fraction(1, 10**6), Fraction(1) - Fraction(1, 10**4), Fraction(99, 100), Fraction(9, 10), Fraction(1, 2))
+    candidates = [c for c in (_round(float(hi * frac), RHO_DIGITS + 4) for frac in fractions) if c < hi]
+    good, best, bad, iterations = _bracket_outwards(candidates, lambda lo: _attempt(system, lo, hi), fl)
     if good is None:
         return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start)
     if bad == fl:  # every bracketing point was certified: try the floor itself

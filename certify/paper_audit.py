@@ -17,7 +17,6 @@ first-order bounds (h = 50) for lambda_min(P), both endpoint minima and gamma.
 """
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from fractions import Fraction
 from importlib import resources
@@ -25,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from certify.certificate import Certificate
+from certify.certificate import Certificate, decode
 from certify.exact import ExactVerification, check_matrix, congruence, to_float
 from certify.numbers import interval
 from certify.system import SampledSystem
@@ -116,7 +115,7 @@ def audit_matrix(system: SampledSystem, rho_interval: Any, P: Any, rounding: Fra
 def paper_certificate() -> Certificate:
     """The paper's (Pnum) on (certinterval), from the shipped ``audits/paper_P.json``."""
     text = resources.files("certify.audits").joinpath("paper_P.json").read_text(encoding="utf-8")
-    return Certificate.from_json(json.loads(text))
+    return Certificate.from_json(decode(text, "audits/paper_P.json"))  # the same strict decoder as certify verify
 
 
 def paper_claims() -> dict[str, str]:

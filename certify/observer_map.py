@@ -28,6 +28,7 @@ from typing import Sequence
 
 import numpy as np
 
+from certify.errors import ParameterError
 from certify.numbers import parse_exact, positive
 
 
@@ -123,9 +124,9 @@ def boundary(a, L_lo="1", L_hi="1e6", k1="10", k2="100", Tc="1e-4", tol="1e-3") 
     """
     lo, hi, width = parse_exact(L_lo, "L_lo"), parse_exact(L_hi, "L_hi"), parse_exact(tol, "tol")
     if not jury(a, lo, k1, k2, Tc)[0]:
-        raise ValueError(f"M(a={a}, L={lo}) is not stable; lower the bracket")
+        raise ParameterError(f"L_lo: M(a={a}, L={lo}) is not stable; lower the bracket")
     if jury(a, hi, k1, k2, Tc)[0]:
-        raise ValueError(f"M(a={a}, L={hi}) is stable; raise the bracket")
+        raise ParameterError(f"L_hi: M(a={a}, L={hi}) is stable; raise the bracket")
     while hi - lo > width:
         mid = (lo + hi) / 2
         # keep the bracket short in digits: round the midpoint to a coarse dyadic

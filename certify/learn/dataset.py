@@ -124,8 +124,8 @@ class Dataset:
         import tempfile
 
         path = Path(path)
-        if path.suffix != ".npz":
-            path = path.with_suffix(path.suffix + ".npz") if path.suffix else path.with_suffix(".npz")
+        if path.suffix != ".npz":  # numpy would append it anyway; say so in the returned path
+            path = path.with_name(path.name + ".npz")
         parent = path.resolve().parent
         try:
             parent.mkdir(parents=True, exist_ok=True)
@@ -152,7 +152,8 @@ def validate(columns: dict, traj_split: np.ndarray, meta: dict) -> None:
         arr = columns[name]
         want = tuple(n_feat if t is None else t for t in trailing)
         if not isinstance(arr, np.ndarray) or arr.shape[:1] != (n,) or (None not in want and arr.shape[1:] != want):
-            raise DataError(f"dataset column {name} has shape {getattr(arr, 'shape', None)}, expected ({n}, {', '.join(map(str, want))})".replace(", )", ")"))
+            expected = (n, *want)
+            raise DataError(f"dataset column {name} has shape {getattr(arr, 'shape', None)}, expected {expected}")
         if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
             raise DataError(f"dataset column {name} holds NaN or infinity")
     if n == 0:

@@ -40,8 +40,17 @@ def test_min_eig_lower_bound_is_rigorous_and_tight(entries, exponent):
     M = [[a * scale, b * scale, c * scale], [b * scale, d * scale, e * scale], [c * scale, e * scale, f * scale]]
     t = min_eig_lower_bound(M)
     true = np.linalg.eigvalsh(np.array(M, dtype=float))[0]
-    # rigorous: M - t I is PD exactly (checked again here), so t < lambda_min
-    assert is_positive_definite([[M[i][j] - (t if i == j else 0) for j in range(3)] for i in range(3)])
+    # rigorous: M - t I is PD exactly, so t < lambda_min.  Checked independently of the LDL^T code under
+    # test: Sylvester's criterion with the three leading principal minors of the exact shifted matrix
+    S = [[M[i][j] - (t if i == j else 0) for j in range(3)] for i in range(3)]
+    minors = (
+        S[0][0],
+        S[0][0] * S[1][1] - S[0][1] * S[1][0],
+        S[0][0] * (S[1][1] * S[2][2] - S[1][2] * S[2][1]) - S[0][1] * (S[1][0] * S[2][2] - S[1][2] * S[2][0])
+        + S[0][2] * (S[1][0] * S[2][1] - S[1][1] * S[2][0]),
+    )
+    assert all(m > 0 for m in minors)
+    assert is_positive_definite(S)
     # tight: within 1e-6 of the spread of M (float eigvalsh is accurate to ~1e-15 of |M|)
     spread = max(abs(float(x)) for row in M for x in row) or 1.0
     assert true - float(t) <= 1e-6 * spread + 1e-300
@@ -113,3 +122,18 @@ def test_scale_invariance_of_the_verdict_and_rigorous_bounds_beyond_the_float_ra
         assert is_positive_definite([[M[i][j] - (low if i == j else 0) for j in range(3)] for i in range(3)])
         assert low > 0 and abs(low / s - low_base) <= F(1, 10**6) * low_base  # as tight as unscaled (1e-9 backoff)
     assert scaled.gamma == pytest.approx(base.gamma, rel=1e-12)  # gamma does not depend on the scale of P
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(small, min_size=6, max_size=6), st.sampled_from([F(0), F(1, 10**6), F(-1, 10**6)]))
+def test_exact_definiteness_agrees_with_eigenvalues_away_from_singular(entries, nudge):
+    a, b, c, d, e, f = entries
+    # diagonal shifts of the PSD rank-one b b^T reach matrices within 1e-6 of singular (the hard case)
+    M = [[a * a + nudge, a * b, a * c], [a * b, b * b + nudge, b * c], [a * c, b * c, c * c + nudge]] if d == 0 else \
+        [[a, b, c], [b, d, e], [c, e, f]]
+    lam = np.linalg.eigvalsh(np.array(M, dtype=float))[0]
+    spread = max(abs(float(x)) for row in M for x in row) or 1.0
+    if abs(lam) > 1e-12 * spread:  # float eigvalsh is accurate to ~1e-15 of |M|; closer to 0 it cannot decide
+        assert is_positive_definite(M) == (lam > 0)
+    else:
+        assert not is_positive_definite(M) or lam > -1e-12 * spread

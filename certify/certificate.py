@@ -48,7 +48,7 @@ MAX_DIGITS = 400
 _EXPONENT = re.compile(r"[eE]\s*([+-]?\d+)")
 
 
-def _check_size(value: Any, where: str) -> None:
+def check_size(value: Any, where: str) -> None:
     """Reject oversized numbers before they are parsed (see MAX_DIGITS)."""
     if isinstance(value, str):
         text = value.strip()
@@ -74,7 +74,7 @@ def _exact_field(value: Any, where: str) -> Fraction:
         return _check_parsed_size(value, where)
     if not isinstance(value, (str, int, float)) or isinstance(value, bool):
         raise CertificateFormatError(f"{where} must be an exact rational string such as '1/10000', got {value!r}")
-    _check_size(value, where)
+    check_size(value, where)
     try:
         return _check_parsed_size(parse_exact(value, where), where)
     except CertifyError as exc:
@@ -218,7 +218,7 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
 
 def _json_number(text: str) -> Fraction:
     """A bare JSON number, read exactly from its decimal text (no float round trip)."""
-    _check_size(text, f"JSON number {text[:40]}")
+    check_size(text, f"JSON number {text[:40]}")
     if len(text.lstrip("-").split(".")[0].split("e")[0].split("E")[0]) > MAX_DIGITS:
         raise CertificateFormatError(f"JSON number {text[:40]}... has more than {MAX_DIGITS} digits")
     return Fraction(text)
@@ -279,4 +279,4 @@ def _jsonable(value: Any) -> Any:
     return x if math.isfinite(x) else str(x)
 
 
-__all__ = ["SCHEMA", "MAX_DIGITS", "Certificate", "load", "decode", "dump", "rationalize", "rationalize_symmetric"]
+__all__ = ["SCHEMA", "MAX_DIGITS", "Certificate", "check_size", "load", "decode", "dump", "rationalize", "rationalize_symmetric"]

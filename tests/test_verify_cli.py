@@ -79,7 +79,8 @@ def test_interval_decides_a_refuted_interval(capsys):
 
 @pytest.mark.parametrize(
     "argv,fragment",
-    [(["--rho-lo", "0"], "--rho-lo"), (["--Tc", "nan"], "Tc"), (["--rho-hi", "0.05"], "lower < upper"), (["--k1", "-1"], "k1")],
+    [(["--rho-lo", "0"], "--rho-lo"), (["--Tc", "nan"], "Tc"), (["--rho-hi", "0.05"], "lower < upper"), (["--k1", "-1"], "k1"),
+     (["--Tc", "1e-999999"], "--Tc has decimal exponent")],  # exact arithmetic on a 10^6-digit integer would hang
 )
 def test_interval_bad_input(capsys, argv, fragment):
     code, out, err = _run(capsys, "interval", *argv)

@@ -48,6 +48,11 @@ def run(args) -> int:
     from certify.numbers import format_exact, positive
     from certify.system import SampledSystem
 
+    from certify.certificate import check_size
+
+    for flag, value in (("--k1", args.k1), ("--k2", args.k2), ("--Tc", args.Tc), ("--rho-lo", args.rho_lo), ("--rho-hi", args.rho_hi)):
+        if value is not None:
+            check_size(value, flag)  # "1e-999999" would build a million-digit integer and hang the exact arithmetic
     system = SampledSystem(args.k1, args.k2, args.Tc)
     rho_lo = positive(args.rho_lo, "--rho-lo")
     frozen = frozen_interval(system)

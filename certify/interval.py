@@ -60,7 +60,7 @@ class IntervalSearch:
             "rho_U_float": None if self.rho_hi is None else float(self.rho_hi),
             "bracket": None if self.bracket is None else [f(self.bracket[0]), f(self.bracket[1])],
             "iterations": self.iterations,
-            "limit": self.limit,
+            "limit": self.limit if self.limit is not None and math.isfinite(self.limit) else None,  # JSON has no inf
             "seconds": self.seconds,
             "certificate_sha256": None if self.certificate is None else self.certificate.sha256(),
         }

@@ -106,7 +106,8 @@ class FrozenInterval:
     def to_json(self) -> dict:
         return {
             "pieces": [list(p) for p in self.pieces],
-            "pieces_float": [list(p) for p in self.pieces_float],
+            # an unbounded piece ends at "oo" in ``pieces`` and null here (JSON has no infinity)
+            "pieces_float": [[lo, hi if math.isfinite(hi) else None] for lo, hi in self.pieces_float],
             "upper": self.upper,
             "upper_float": self.upper_float,
             "boundary_conditions": list(self.boundary_conditions),

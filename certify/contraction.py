@@ -62,10 +62,6 @@ def _g_function():
     return to_function(forcing_magnitude(), (Tc, k2, rho, nu, a, eps_u), "g_of_residuals")
 
 
-def quadratic_form(P, v) -> Fraction:
-    return sum((v[i] * P[i][j] * v[j] for i in range(3) for j in range(3)), Fraction(0))
-
-
 # gamma --------------------------------------------------------------------------
 def gamma_of(system: SampledSystem, rho_interval: Any, P: Any) -> float | None:
     """Smallest gamma with A_d(rho_i)^T P A_d(rho_i) <= gamma^2 P at both endpoints (float estimate)."""

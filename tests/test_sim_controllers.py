@@ -168,3 +168,21 @@ def test_oracle_student_equals_expert_property(a, d, Tc):
     res = simulate([case], [Expert(), Student()], PlantConfig(Tc=Tc, u_max=1e300), record=True)
     ue, us = res.records[0, :, REC_U], res.records[1, :, REC_U]
     assert np.max(np.abs(ue - us)) <= 1e-9 * (np.max(np.abs(ue)) + 1.0)  # same identity (factor), float rounding
+
+
+@pytest.mark.parametrize("window,first,stop", [((0.05, 0.1), 500, 1000), ((0.05003, 0.09997), 501, 1000)])
+def test_in_loop_metrics_equal_the_numpy_reference_on_the_recorded_window(window, first, stop):
+    # the compiled loop accumulates the window metrics on the fly; metrics.window_metrics recomputes them from
+    # the recorded samples with t0 <= k Tc < t1 (off-grid edges: k = 501 .. 999), saturation included (u_max 150)
+    from certify.sim.metrics import window_metrics
+
+    case = Case("c", Constant(0.3), Step(0.0, 2.0, 0.05), 0.1, window=window)
+    res = simulate([case], [Expert(), Observer(5000.0)], config=PlantConfig(Tc=1e-4, u_max=150.0), record=True)
+    for j in range(2):
+        rec = res.records[res.item(0, j)][first:stop]
+        ref = window_metrics(1.0 - rec[:, REC_X1], rec[:, REC_X2], rec[:, REC_U], u_max=150.0)
+        got = res.metrics[res.item(0, j)]
+        for key in ("rmse_e1", "max_abs_e1", "rms_x2", "rms_u", "max_abs_u", "saturated_fraction"):
+            # running sums vs numpy's pairwise sums over 500 samples: a few ulps
+            assert getattr(got, key) == pytest.approx(getattr(ref, key), rel=1e-12), key
+    assert any(res.metrics[res.item(0, j)].saturated_fraction > 0 for j in range(2))  # the saturation path is exercised

@@ -128,6 +128,9 @@ def test_bare_json_numbers_are_read_exactly_from_their_decimal_text(tmp_path):
     # a float round trip would give exactly 1/10 for rho_L (0.1000000000000000000000001 rounds to the float 0.1)
     assert cert.rho[0] == Fraction(1, 10) + Fraction(1, 10**25)
     assert cert.system.Tc == Fraction(1, 10000)
+    # "1e-4", "0.0001", "1/10000" and a bare 0.0001 are one number: same exact value, same hash
+    hashes = {_load_text(tmp_path, json.dumps(GOOD).replace('"1e-4"', tc)).sha256() for tc in ('"0.0001"', '"1/10000"', "0.0001", "1e-4")}
+    assert hashes == {Certificate.from_json(GOOD).sha256()}
 
 
 @pytest.mark.parametrize(

@@ -118,6 +118,8 @@ def run(args) -> int:
             out["certificate_file"] = args.out
     else:
         out.setdefault("certificate", None)
+        if args.out:
+            log(f"certify interval: no exactly verified certificate, so {args.out} was not written")
     if args.json:
         print(json.dumps(out, indent=2))
     else:

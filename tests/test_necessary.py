@@ -104,3 +104,16 @@ def test_long_block_witness_for_a_small_lower_end():
     w = refute_switching(s, "0.01", "4")
     assert w is not None and w.length > 1000 and w.radius > 1
     assert has_root_outside(exact_product(s, w.blocks), w.radius)
+
+
+@settings(max_examples=15, deadline=None)
+@given(gains, gains, periods, st.sampled_from([-1e-3, -1e-6, 1e-6, 1e-3]) | st.floats(-0.01, 0.01))
+def test_exact_jury_agrees_with_eigenvalues_near_the_frozen_limit(k1, k2, Tc, offset):
+    # uniform rho almost never lands near the Schur boundary, where a wrong sign in a Jury condition would show
+    s = SampledSystem(k1, k2, Tc)
+    upper = frozen_interval(s).upper_float
+    assume(upper is not None and math.isfinite(upper))
+    rho = F(repr(upper * (1 + offset)))
+    radius = spectral_radius(s, float(rho))
+    assume(abs(radius - 1) > 1e-9)  # float eigenvalues cannot decide within ~1e-12 of the circle
+    assert frozen_schur_exact(s, rho) == (radius < 1)

@@ -204,7 +204,15 @@ def load(path: str | os.PathLike) -> Certificate:
         raise CertificateFormatError(f"cannot read {path}: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
         raise CertificateFormatError(f"{path} is not UTF-8 text") from None
-    return Certificate.from_json(decode(text, str(path)))
+    return loads(text, str(path))
+
+
+def loads(text: str, source: str = "certificate") -> Certificate:
+    """Parse certificate text (strict :func:`decode`); ``source`` names it in error messages."""
+    obj = decode(text, source)
+    if isinstance(obj, dict) and isinstance(obj.get("meta"), dict):
+        obj["meta"] = _plain_numbers(obj["meta"])
+    return Certificate.from_json(obj)
 
 
 def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
@@ -262,6 +270,18 @@ def rationalize_symmetric(P, digits: int | None = None) -> ExactMatrix:
     return tuple(tuple(upper[(min(i, j), max(i, j))] for j in range(n)) for i in range(n))
 
 
+def _plain_numbers(value: Any) -> Any:
+    """meta as plain JSON values again: the strict decoder reads every bare number as a Fraction, but meta is
+    informative only, so its numbers go back to int / float (a load + dump round trip keeps them numbers)."""
+    if isinstance(value, Fraction):
+        return int(value) if value.denominator == 1 else float(value)
+    if isinstance(value, dict):
+        return {k: _plain_numbers(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain_numbers(v) for v in value]
+    return value
+
+
 def _jsonable(value: Any) -> Any:
     """meta values as JSON: Fractions become exact strings, numpy scalars plain numbers."""
     if isinstance(value, Fraction):
@@ -279,4 +299,4 @@ def _jsonable(value: Any) -> Any:
     return x if math.isfinite(x) else str(x)
 
 
-__all__ = ["SCHEMA", "MAX_DIGITS", "Certificate", "check_size", "load", "decode", "dump", "rationalize", "rationalize_symmetric"]
+__all__ = ["SCHEMA", "MAX_DIGITS", "Certificate", "check_size", "load", "loads", "decode", "dump", "rationalize", "rationalize_symmetric"]

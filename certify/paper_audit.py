@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from certify.certificate import Certificate, decode
+from certify.certificate import Certificate, loads
 from certify.exact import ExactVerification, check_matrix, congruence, to_float
 from certify.numbers import interval
 from certify.system import SampledSystem
@@ -115,7 +115,7 @@ def audit_matrix(system: SampledSystem, rho_interval: Any, P: Any, rounding: Fra
 def paper_certificate() -> Certificate:
     """The paper's (Pnum) on (certinterval), from the shipped ``audits/paper_P.json``."""
     text = resources.files("certify.audits").joinpath("paper_P.json").read_text(encoding="utf-8")
-    return Certificate.from_json(decode(text, "audits/paper_P.json"))  # the same strict decoder as certify verify
+    return loads(text, "audits/paper_P.json")  # the same strict reader as certify verify
 
 
 def paper_claims() -> dict[str, str]:

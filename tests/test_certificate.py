@@ -152,3 +152,14 @@ def test_strict_decoding_rejects_ambiguous_or_oversized_files(tmp_path, text, fr
     with pytest.raises(CertificateFormatError) as info:
         _load_text(tmp_path, text)
     assert fragment in str(info.value) and "\n" not in str(info.value)
+
+
+def test_meta_numbers_stay_numbers_through_load_and_dump(tmp_path):
+    # the strict decoder reads bare numbers exactly; meta is informative, so its numbers come back as int/float
+    path = tmp_path / "c.json"
+    path.write_text(json.dumps({**GOOD, "meta": {"margin": 0.0296, "n": 3, "nested": [1.5, {"t": 2}]}}))
+    cert = load(path)
+    assert cert.meta == {"margin": 0.0296, "n": 3, "nested": [1.5, {"t": 2}]}
+    assert type(cert.meta["margin"]) is float and type(cert.meta["n"]) is int
+    cert.dump(path)
+    assert json.loads(path.read_text())["meta"] == {"margin": 0.0296, "n": 3, "nested": [1.5, {"t": 2}]}

@@ -226,9 +226,7 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
 
 def _json_number(text: str) -> Fraction:
     """A bare JSON number, read exactly from its decimal text (no float round trip)."""
-    check_size(text, f"JSON number {text[:40]}")
-    if len(text.lstrip("-").split(".")[0].split("e")[0].split("E")[0]) > MAX_DIGITS:
-        raise CertificateFormatError(f"JSON number {text[:40]}... has more than {MAX_DIGITS} digits")
+    check_size(text, f"JSON number {text[:40]}")  # bounds the integer Fraction builds; digits are checked per field
     return Fraction(text)
 
 

@@ -16,6 +16,13 @@ from typing import Iterator
 from certify.errors import ParameterError
 
 
+def _umask_mode(mode: int) -> int:
+    # mkdtemp/mkstemp create 0700/0600 entries; a report handed to a reviewer gets the usual mode.
+    umask = os.umask(0)
+    os.umask(umask)
+    return mode & ~umask
+
+
 def _check_parent(target: Path, flag: str) -> Path:
     parent = target.resolve().parent
     if target.exists() and not target.is_dir():
@@ -43,6 +50,7 @@ def atomic_dir(target: str | os.PathLike, flag: str = "--out") -> Iterator[Path]
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    os.chmod(tmp, _umask_mode(0o777))
     old = None
     if target.exists():
         old = parent / f".{target.name}.old-{os.getpid()}"
@@ -63,6 +71,7 @@ def atomic_write_text(path: str | os.PathLike, text: str, flag: str = "--out") -
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        os.chmod(tmp, _umask_mode(0o666))
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -28,14 +28,14 @@ import hashlib
 import json
 import math
 import os
-import re
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Mapping
 
 from certify.errors import CertificateFormatError, CertifyError
-from certify.numbers import format_exact, interval, parse_exact
+from certify.numbers import MAX_DIGITS, format_exact, interval, parse_exact
+from certify.numbers import check_size as _check_text_size
 from certify.system import ExactMatrix, SampledSystem
 
 SCHEMA = "certify.certificate/1"
@@ -44,19 +44,12 @@ DIMENSION = 3
 # Without it "1e999999999" makes Fraction build a 10^9-digit integer (a hang), and numbers past ~4300
 # digits cannot even be printed back (Python's int-to-str limit).  400 digits is far beyond any solver
 # output (14 significant digits) and keeps every exact product of the check printable.
-MAX_DIGITS = 400
-_EXPONENT = re.compile(r"[eE]\s*([+-]?\d+)")
 
 
 def check_size(value: Any, where: str) -> None:
-    """Reject oversized numbers before they are parsed (see MAX_DIGITS)."""
+    """Reject oversized numbers before they are parsed (see certify.numbers.MAX_DIGITS)."""
     if isinstance(value, str):
-        text = value.strip()
-        if len(text) > 4 * MAX_DIGITS:
-            raise CertificateFormatError(f"{where} has {len(text)} characters; at most {4 * MAX_DIGITS} are supported")
-        match = _EXPONENT.search(text)
-        if match and abs(int(match.group(1))) > MAX_DIGITS:
-            raise CertificateFormatError(f"{where} has decimal exponent {match.group(1)}; |exponent| <= {MAX_DIGITS} is supported")
+        _check_text_size(value, where, CertificateFormatError)
 
 
 def _check_parsed_size(x: Fraction, where: str) -> Fraction:

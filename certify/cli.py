@@ -23,16 +23,23 @@ def _commands():
     return sorted(mods, key=lambda m: getattr(m, "ORDER", 50))
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``certify CMD: error: ...`` and exit 2 (bad input)."""
+
+    def error(self, message: str):  # noqa: D401 - argparse's hook
+        self.exit(int(ExitCode.BAD_INPUT), f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from certify import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="certify",
         description="Formal verification and certificate auditing of a learned sampled-data controller.",
         epilog="Exit codes: 0 certified/valid, 1 refuted/invalid, 2 bad input, 3 inconclusive, 101 internal error.",
     )
     parser.add_argument("--version", action="version", version=f"certify {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for mod in _commands():
         p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP))
         mod.add_arguments(p)

@@ -70,6 +70,11 @@ def decimal_text(x: Fraction) -> str:
     return f"{sign}{text[:-digits]}.{text[-digits:]}"
 
 
+class TomlDecimal(str):
+    """A bare TOML float kept as its decimal text, so ``Tc = 0.0001`` is read exactly
+    (1/10000), never through the binary float; ``inf``/``nan`` fail in ``parse_exact``."""
+
+
 def _where(source: str | None, key: str) -> str:
     return f"{source}: {key}" if source else key
 
@@ -80,6 +85,8 @@ def _number(raw: Any, key: str, source: str | None) -> Fraction:
         raise ConfigError(f"{_where(source, key)} must be a number (a string such as \"1e-4\"), got a {'table' if isinstance(raw, dict) else 'list'}")
     if not isinstance(raw, (str, int, float)) or isinstance(raw, bool):
         raise ConfigError(f"{_where(source, key)} must be a number (a string such as \"1e-4\"), got {type(raw).__name__} {raw!r}")
+    if isinstance(raw, TomlDecimal) and raw.lstrip("+-") in ("inf", "nan"):
+        raise ConfigError(f"{_where(source, key)} must be finite, got {raw}")
     try:
         return parse_exact(raw, key)
     except ParameterError as exc:
@@ -94,7 +101,7 @@ def _positive(raw: Any, key: str, source: str | None) -> Fraction:
 
 
 def _text(raw: Any, key: str, source: str | None) -> str:
-    if not isinstance(raw, str):
+    if not isinstance(raw, str) or isinstance(raw, TomlDecimal):
         raise ConfigError(f"{_where(source, key)} must be a string, got {type(raw).__name__} {raw!r}")
     if not raw.strip():
         raise ConfigError(f"{_where(source, key)} must not be empty")
@@ -150,7 +157,7 @@ def read_toml(path: str | Path | None, default: str = "paper.toml") -> tuple[dic
             raise ConfigError(f"config {path}: cannot be read ({exc})") from None
         source = str(path)
     try:
-        return tomllib.loads(text), source
+        return tomllib.loads(text, parse_float=TomlDecimal), source
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{source}: malformed TOML: {exc}") from None
 

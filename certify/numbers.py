@@ -9,6 +9,7 @@ input the same way.
 from __future__ import annotations
 
 import math
+import re
 from fractions import Fraction
 from numbers import Rational
 from typing import Any
@@ -16,6 +17,21 @@ from typing import Any
 from certify.errors import ParameterError
 
 Exact = Fraction
+
+#: The largest decimal exponent and digit count accepted in exact text.  Fraction("1e-999999999")
+#: would build a billion-digit integer (a hang); 400 digits is far beyond any gain or sample period.
+MAX_DIGITS = 400
+_EXPONENT = re.compile(r"[eE]\s*([+-]?\d+)")
+
+
+def check_size(text: str, name: str, error: type[Exception] = ParameterError) -> None:
+    """Reject oversized numeric text before parsing it (see MAX_DIGITS); ``error`` names ``name``."""
+    text = text.strip()
+    if len(text) > 4 * MAX_DIGITS:
+        raise error(f"{name} has {len(text)} characters; at most {4 * MAX_DIGITS} are supported")
+    match = _EXPONENT.search(text)
+    if match and abs(int(match.group(1))) > MAX_DIGITS:
+        raise error(f"{name} has decimal exponent {match.group(1)}; |exponent| <= {MAX_DIGITS} is supported")
 
 
 def parse_exact(value: Any, name: str) -> Fraction:
@@ -37,6 +53,7 @@ def parse_exact(value: Any, name: str) -> Fraction:
         return Fraction(repr(value))
     if isinstance(value, str):
         text = value.strip()
+        check_size(text, name)
         try:
             return Fraction(text)
         except (ValueError, ZeroDivisionError):

@@ -50,3 +50,17 @@ def test_atomic_write_text(tmp_path):
     assert p.read_text() == "x,y\n"
     with pytest.raises(ParameterError):
         atomic_write_text("/proc/certify.csv", "x")
+
+
+def test_outputs_get_the_usual_permissions_not_mkdtemp_0700(tmp_path):
+    import os
+
+    umask = os.umask(0o022)
+    try:
+        with atomic_dir(tmp_path / "r") as tmp:
+            pass
+        atomic_write_text(tmp_path / "f.json", "{}")
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "r").stat().st_mode & 0o777 == 0o755
+    assert (tmp_path / "f.json").stat().st_mode & 0o777 == 0o644

@@ -164,3 +164,16 @@ def test_student_paths_are_relative_to_the_config_file(tmp_path):
     cfg = load_audit_config(cfg_file)
     assert cfg.student.model == str(cfg_file.parent / "m")
     assert cfg.student.dataset == str(tmp_path / "d.npz")  # absolute paths stay as given
+
+
+def test_bare_toml_floats_are_read_exactly_from_their_text(tmp_path):
+    from fractions import Fraction
+
+    from certify.config import load_audit_config
+
+    path = tmp_path / "a.toml"
+    # 0.00010000000000000000001 is the same binary float as 0.0001: read exactly it must differ
+    path.write_text('[system]\nk1 = 10\nk2 = 100\nTc = 0.00010000000000000000001\n[certificate]\nrho = [0.1, 4]\n')
+    cfg = load_audit_config(path)
+    assert cfg.system.Tc == Fraction("0.00010000000000000000001") != Fraction(1, 10000)
+    assert cfg.rho[0] == Fraction(1, 10)

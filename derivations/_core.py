@@ -58,10 +58,23 @@ class Derivation:
         return sp.simplify(diff)
 
     def holds(self) -> bool:
-        diff = self.difference()
-        if _is_matrix(diff):
-            return all(sp.simplify(entry) == 0 for entry in diff)
-        return diff == 0
+        """``result - paper`` is identically zero (entrywise for matrices)."""
+        diff = sp.Matrix(self.result) - sp.Matrix(self.paper) if _is_matrix(self.result) else self.result - self.paper
+        return all(_is_zero(entry) for entry in (diff if _is_matrix(diff) else [diff]))
+
+
+def _is_zero(expr: sp.Basic) -> bool:
+    """Decide ``expr == 0`` identically: ``cancel`` is exact and fast for the rational
+    functions most identities are; ``simplify`` only for what it cannot normalise (sqrt, abs)."""
+    expr = sp.sympify(expr)
+    if expr == 0:
+        return True
+    try:
+        if sp.cancel(sp.together(expr)) == 0:
+            return True
+    except sp.PolynomialError:
+        pass
+    return sp.simplify(expr) == 0
 
 
 def _is_matrix(x: object) -> bool:

@@ -98,3 +98,25 @@ def test_bad_label_inputs():
         make_labels("task-weighted", u_p=[1.0], q=[0.0], dx2=[0.0], a=[1.0], k2=100.0)
     with pytest.raises(ParameterError, match="q_min"):
         action_derived_alpha([1.0], [1.0], [0.0], 100.0, q_min=0.0)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    a=st.fractions(min_value=Fraction(1, 10), max_value=Fraction(1, 9), max_denominator=10**4) | st.fractions(min_value=Fraction(1, 10), max_value=Fraction(9, 10), max_denominator=1000),
+    d=st.fractions(min_value=0, max_value=8, max_denominator=100),
+    Tc=st.sampled_from([Fraction(1, 10**6), Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 100)]),
+    x1prev=st.fractions(min_value=-2, max_value=2, max_denominator=10**6),
+    x2prev=st.fractions(min_value=-100, max_value=100, max_denominator=10**6),
+    u_prev=st.fractions(min_value=-12000, max_value=12000, max_denominator=10**3),
+)
+def test_label_identity_through_the_sampled_timing(a, d, Tc, x1prev, x2prev, u_prev):
+    # one step of (x1d), (x2d) with Tc down to 1e-6, then the measured backward difference (dxid)
+    k1, k2, r = Fraction(10), Fraction(100), Fraction(1)
+    x1 = x1prev + Tc * (a * x2prev + d)
+    x2 = x2prev + Tc * u_prev
+    dx1 = (x1 - x1prev) / Tc
+    q = k1 * (r - x1) - dx1
+    u = k2 * ((k1 * (r - x1) - d) / a - x2)
+    if q == 0:
+        return
+    assert alpha_u_function()(u, k2, q, x2prev - x2) == 1 / a

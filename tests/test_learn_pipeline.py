@@ -150,3 +150,16 @@ def test_train_into_unwritable_place_leaves_nothing(tmp_path, capsys):
     assert main(["train", "--fast", "--out", str(blocker / "m")]) == 2
     assert "--out" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
+def test_coverage_counts_interval_ends_as_inside():
+    from certify.learn.coverage import _Tally
+
+    tally = _Tally(0.1, 4.0, 12000.0)
+    rho = np.array([0.1, 4.0, np.nextafter(0.1, 0), np.nextafter(4.0, 5), 1.0])
+    u = np.array([0.0, 0.0, 0.0, 0.0, 12000.0])
+    tally.add(7, "case", np.arange(5) * 1e-4, rho, u, np.zeros(5))
+    assert (tally.n_valid, tally.n_inside) == (5, 3)
+    assert tally.leaving == [{"trajectory": 7, "case": "case", "n_outside": 2, "first_t": 2e-4,
+                              "rho_min": float(rho.min()), "rho_max": float(rho.max())}]
+    assert tally.saturating[0]["n_recorded_action"] == 1 and tally.saturating[0]["first_t"] == 4e-4

@@ -113,14 +113,46 @@ def bisect(found: Fraction, missing: Fraction, probe: Callable[[Fraction], Any],
 def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
     """(certificate, verification) if [lo, hi] is exactly certified by the maximised-margin P, else None."""
     from certify.exact import verify
+
+    cert = _candidate(system, lo, hi)
+    if cert is None:
+        return None
+    check = verify(cert)
+    return (cert, check) if check.valid else None
+
+
+def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
+    """The rationalised maximised-margin P for [lo, hi] if the solver reports a positive margin (a hint only)."""
     from certify.lmi import candidate_certificate, solve_endpoint_lmi
 
     solution = solve_endpoint_lmi(system, lo, hi)
     if not solution.ok or not solution.margin > 0:
         return None
-    cert = candidate_certificate(system, solution)
-    check = verify(cert)
-    return (cert, check) if check.valid else None
+    return candidate_certificate(system, solution)
+
+
+def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fraction, Fraction]], good: Fraction,
+            best, bad: Fraction, *, width: float, digits: int, midpoint: str, steps: int):
+    """Bisect between ``good`` (exactly verified, ``best`` = (certificate, verification)) and ``bad``.
+
+    The bisection is steered by the solver's margin; the exact check runs once, on the end it reaches.
+    Successful probes move monotonically towards ``bad``, so if that end fails the exact check (the
+    rounded P can lose a margin of solver size near the edge), the search resumes with an exact check
+    at every probe from the last exactly verified end.  The result is always exactly verified.
+    """
+    from certify.exact import verify
+
+    g, b, cert, steps = bisect(good, bad, lambda x: _candidate(system, *interval_of(x)), rel_width=width,
+                               digits=digits, midpoint=midpoint, steps=steps)
+    if cert is not None:
+        check = verify(cert)
+        if check.valid:
+            return g, b, (cert, check), steps
+        # the hinted end is not exactly certified: it bounds the search from the bad side
+        g, b, found, steps = bisect(good, g, lambda x: _attempt(system, *interval_of(x)), rel_width=width,
+                                    digits=digits, midpoint=midpoint, steps=steps)
+        return g, b, (found if found is not None else best), steps
+    return g, b, best, steps
 
 
 def _frozen_upper(system: SampledSystem) -> float:
@@ -151,9 +183,8 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
     if good is None:
         return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
     # geometric midpoints while the bracket spans more than a factor 2, then arithmetic
-    good, bad, found, iterations = bisect(good, bad, lambda mid: _attempt(system, lo, mid), rel_width=width,
+    good, bad, best, iterations = _search(system, lambda mid: (lo, mid), good, best, bad, width=width,
                                           digits=RHO_DIGITS, midpoint="mixed", steps=iterations)
-    best = found if found is not None else best
     return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
 
 
@@ -182,9 +213,8 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
         iterations += 1
         if (result := _attempt(system, fl, hi)) is not None:
             return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
-    good, bad, found, iterations = bisect(good, bad, lambda mid: _attempt(system, mid, hi), rel_width=width,
+    good, bad, best, iterations = _search(system, lambda mid: (mid, hi), good, best, bad, width=width,
                                           digits=RHO_DIGITS, midpoint="geometric", steps=iterations)
-    best = found if found is not None else best
     return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
 
 

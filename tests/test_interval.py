@@ -91,3 +91,26 @@ def test_bisection_does_not_depend_on_the_solve_history():
     first = max_upper(s, "1", rel_width=1e-3).rho_hi
     max_upper(s, "10", rel_width=1e-3)
     assert max_upper(s, "1", rel_width=1e-3).rho_hi == first
+
+
+def test_search_steered_by_the_solver_still_returns_only_exactly_verified_ends(monkeypatch):
+    """If the end the solver's margins reach fails the exact check (here: forced to fail above
+    rho_U = 50), the search falls back to exact checks at every probe and never reports that end."""
+    import dataclasses
+
+    import certify.exact as exact
+    from certify.interval import max_upper
+    from certify.system import SampledSystem
+
+    real_verify = exact.verify
+
+    def strict_verify(cert):
+        check = real_verify(cert)
+        return dataclasses.replace(check, valid=False) if cert.rho[1] > 50 else check
+
+    monkeypatch.setattr(exact, "verify", strict_verify)
+    result = max_upper(SampledSystem.paper(), "0.1")
+    assert result.rho_hi is not None and result.rho_hi <= 50
+    assert result.certificate.rho == (result.rho_lo, result.rho_hi)
+    assert real_verify(result.certificate).valid
+    assert result.bracket[1] > 50 * 0.999  # the bracket closes on the forced edge, not far below it

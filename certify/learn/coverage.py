@@ -133,6 +133,9 @@ def measure_coverage(model_dir, dataset=None, rho=DEFAULT_RHO, *, n_trajectories
         source = str(dataset) if isinstance(dataset, (str, os.PathLike)) else "dataset"
         n_traj = int(len(np.unique(cols["traj"])))
         notes.append("stored samples of the dataset file (every stride-th valid history)")
+        model_data = (model.config or {}).get("data") or {}
+        if model_data and data.meta.get("config", {}).get("seed") == model_data.get("seed") and data.meta.get("domain") == model.domain:
+            notes.append("WARNING: this dataset has the model's own training seed and domain, so it is the training data, not independent")
     else:
         train_seed = int(((model.config or {}).get("data") or {}).get("seed", 0))
         seed = train_seed + FRESH_SEED_OFFSET if seed is None else int(seed)
@@ -181,6 +184,7 @@ def format_coverage(result: CoverageResult) -> str:
         f"coverage {100 * result.coverage:.4f}%  ({result.n_inside} inside, {result.n_valid - result.n_inside} outside); observed rho in [{result.rho_min:.4g}, {result.rho_max:.4g}]",
         f"trajectories leaving the interval: {len(result.leaving)}",
     ]
+    lines[1:1] = [f"note: {n}" for n in result.notes if n.startswith("WARNING")]
     for item in result.leaving:
         lines.append(f"  {item['case']}: {item['n_outside']} samples outside from t = {item['first_t']:.4f} s, rho in [{item['rho_min']:.4g}, {item['rho_max']:.4g}]")
     lines.append(f"trajectories reaching the actuator limit: {len(result.saturating)}")

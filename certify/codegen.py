@@ -11,7 +11,14 @@ The generated source uses only ``+ - * /``, integer literals and
 """
 from __future__ import annotations
 
+import hashlib
+import json
+import os
+import sys
+import tempfile
 from fractions import Fraction
+from functools import lru_cache
+from pathlib import Path
 from typing import Callable, Sequence
 
 import sympy as sp
@@ -47,9 +54,68 @@ def to_function(expr: sp.Basic | Sequence[sp.Basic], args: Sequence[sp.Symbol], 
     body = [printer.doprint(sp.sympify(e).xreplace(mapping)) for e in exprs]
     ret = body[0] if not isinstance(expr, (tuple, list)) else "(" + ", ".join(body) + (",)" if len(body) == 1 else ")")
     source = f"def {name}({', '.join(params)}):\n    return {ret}\n"
+    doc = f"Generated from {sp.sstr(expr)} with arguments {', '.join(map(str, args))}."
+    return _compile(source, name, doc)
+
+
+def _compile(source: str, name: str, doc: str) -> Callable:
     namespace: dict = {"Fraction": Fraction}
     exec(compile(source, f"<certify.codegen:{name}>", "exec"), namespace)  # noqa: S102 - source is generated here
     fn = namespace[name]
-    fn.__doc__ = f"Generated from {sp.sstr(expr)} with arguments {', '.join(map(str, args))}."
+    fn.__doc__ = doc
     fn.source = source
+    return fn
+
+
+# ----------------------------------------------------------------------------- cache
+# Deriving (sympy) is what makes a command's first call slow (the (iss) derivation alone
+# takes ~0.8 s); the generated source is tiny.  It is cached on disk under a key that
+# changes whenever any derivation, this module, sympy or Python changes, so a cached
+# function is always the one the current derivations would generate.
+def cache_dir() -> Path | None:
+    """``$CERTIFY_CACHE_DIR``, else ``~/.cache/certify/codegen``; None if ``CERTIFY_NO_CACHE`` is set."""
+    if os.environ.get("CERTIFY_NO_CACHE"):
+        return None
+    root = os.environ.get("CERTIFY_CACHE_DIR")
+    return Path(root) if root else Path.home() / ".cache" / "certify" / "codegen"
+
+
+@lru_cache(maxsize=None)
+def fingerprint() -> str:
+    """SHA-256 over every derivation module, this module, and the sympy and Python versions."""
+    import certify.derivations as derivations
+
+    h = hashlib.sha256()
+    for path in sorted(Path(derivations.__file__).parent.glob("*.py")) + [Path(__file__)]:
+        h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    h.update(f"sympy {sp.__version__} python {sys.version_info[:3]}".encode())
+    return h.hexdigest()
+
+
+def derived_function(name: str, build: Callable[[], tuple]) -> Callable:
+    """``to_function(*build(), name)``, with the generated source cached on disk.
+
+    ``build()`` returns ``(expr, args)``; it runs (and sympy derives) only on a cache miss.
+    An unreadable, stale or unwritable cache is ignored: the function is then generated.
+    """
+    folder = cache_dir()
+    key = fingerprint() if folder is not None else ""
+    entry = folder / f"{name}-{key[:32]}.json" if folder is not None else None
+    if entry is not None:
+        try:
+            cached = json.loads(entry.read_text(encoding="utf-8"))
+            if cached.get("fingerprint") == key and cached.get("name") == name:
+                return _compile(cached["source"], name, cached["doc"])
+        except (OSError, ValueError, KeyError, SyntaxError):
+            pass
+    fn = to_function(*build(), name=name)
+    if entry is not None:
+        try:
+            entry.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{entry.name}.", dir=entry.parent)
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                json.dump({"name": name, "fingerprint": key, "source": fn.source, "doc": fn.__doc__}, fh)
+            os.replace(tmp, entry)
+        except OSError:
+            pass  # a read-only home is no reason to fail: the function is already built
     return fn

@@ -55,11 +55,15 @@ def forcing_vector() -> tuple[Fraction, Fraction, Fraction]:
 @lru_cache(maxsize=None)
 def _g_function():
     """g of (g) compiled from the derivation; arguments (Tc, k2, rho, nu, a, eps_u)."""
-    from certify.codegen import to_function
-    from certify.derivations.forced import eps_u, forcing_magnitude, nu
-    from certify.derivations.symbols import Tc, a, k2, rho
+    from certify.codegen import derived_function
 
-    return to_function(forcing_magnitude(), (Tc, k2, rho, nu, a, eps_u), "g_of_residuals")
+    def build():
+        from certify.derivations.forced import eps_u, forcing_magnitude, nu
+        from certify.derivations.symbols import Tc, a, k2, rho
+
+        return forcing_magnitude(), (Tc, k2, rho, nu, a, eps_u)
+
+    return derived_function("g_of_residuals", build)
 
 
 # gamma --------------------------------------------------------------------------
@@ -150,12 +154,15 @@ def _iss_gain_squared():
     Arguments: the six upper-triangle entries p11, p12, p13, p22, p23, p33, then
     lambda_min(P), then gamma.  Field arithmetic only, so it is exact on Fractions.
     """
-    from certify.codegen import to_function
-    from certify.derivations.iss import gamma, iss_gain_squared, lambda_min, symmetric_P
+    from certify.codegen import derived_function
 
-    P = symmetric_P()
-    args = tuple(P[i, j] for i in range(3) for j in range(i, 3)) + (lambda_min, gamma)
-    return to_function(iss_gain_squared(), args, "iss_gain_squared")
+    def build():
+        from certify.derivations.iss import gamma, iss_gain_squared, lambda_min, symmetric_P
+
+        P = symmetric_P()
+        return iss_gain_squared(), tuple(P[i, j] for i in range(3) for j in range(i, 3)) + (lambda_min, gamma)
+
+    return derived_function("iss_gain_squared", build)
 
 
 def _upper(P) -> tuple:

@@ -34,13 +34,20 @@ from certify.system import ExactMatrix, SampledSystem
 @lru_cache(maxsize=None)
 def _compiled() -> tuple[Callable, Callable]:
     """(frozen conditions in k1, k2, Tc, rho), (generic cubic conditions in c2, c1, c0), compiled from sympy."""
-    from certify.codegen import to_function
-    from certify.derivations.jury import c0, c1, c2, cubic_jury_conditions, frozen_conditions_in_rho
-    from certify.derivations.symbols import Tc, k1, k2, rho
+    from certify.codegen import derived_function
 
-    frozen = to_function(frozen_conditions_in_rho(), (k1, k2, Tc, rho), "frozen_jury")
-    generic = to_function(cubic_jury_conditions(), (c2, c1, c0), "cubic_jury")
-    return frozen, generic
+    def frozen():
+        from certify.derivations.jury import frozen_conditions_in_rho
+        from certify.derivations.symbols import Tc, k1, k2, rho
+
+        return frozen_conditions_in_rho(), (k1, k2, Tc, rho)
+
+    def generic():
+        from certify.derivations.jury import c0, c1, c2, cubic_jury_conditions
+
+        return cubic_jury_conditions(), (c2, c1, c0)
+
+    return derived_function("frozen_jury", frozen), derived_function("cubic_jury", generic)
 
 
 def frozen_schur_exact(system: SampledSystem, rho: Any) -> bool:

@@ -23,14 +23,19 @@ ExactMatrix = tuple[tuple[Fraction, ...], ...]
 @lru_cache(maxsize=None)
 def _matrix_functions() -> tuple[Callable, Callable]:
     """Compile A_d(rho) and F(rho) once from the derivation (args: k1, k2, Tc, rho)."""
-    from certify.codegen import to_function
-    from certify.derivations.recursion import augmented_matrix, generator_matrix
-    from certify.derivations.symbols import Tc, k1, k2, rho
+    from certify.codegen import derived_function
 
-    args = (k1, k2, Tc, rho)
-    A = augmented_matrix().result
-    F = generator_matrix()
-    return (to_function(tuple(A), args, "A_d_entries"), to_function(tuple(F), args, "F_entries"))
+    def build(which):
+        def build_it():
+            from certify.derivations.recursion import augmented_matrix, generator_matrix
+            from certify.derivations.symbols import Tc, k1, k2, rho
+
+            M = augmented_matrix().result if which == "A" else generator_matrix()
+            return tuple(M), (k1, k2, Tc, rho)
+
+        return build_it
+
+    return (derived_function("A_d_entries", build("A")), derived_function("F_entries", build("F")))
 
 
 def _reshape3(entries: tuple) -> tuple:

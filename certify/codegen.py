@@ -92,14 +92,27 @@ def fingerprint() -> str:
     return h.hexdigest()
 
 
+def _key(build: Callable) -> str:
+    """fingerprint() plus the file that defines ``build`` (which expression, which argument order)."""
+    h = hashlib.sha256(fingerprint().encode())
+    try:
+        h.update(Path(build.__code__.co_filename).read_bytes())
+    except (AttributeError, OSError):
+        h.update(repr(build).encode())  # no file to hash: a key that never repeats across processes
+    h.update(getattr(build, "__qualname__", "").encode())
+    return h.hexdigest()
+
+
 def derived_function(name: str, build: Callable[[], tuple]) -> Callable:
     """``to_function(*build(), name)``, with the generated source cached on disk.
 
     ``build()`` returns ``(expr, args)``; it runs (and sympy derives) only on a cache miss.
+    The key covers every derivation module, this module, sympy, Python and the file that
+    defines ``build`` (so a change of expression or argument order is a miss).
     An unreadable, stale or unwritable cache is ignored: the function is then generated.
     """
     folder = cache_dir()
-    key = fingerprint() if folder is not None else ""
+    key = _key(build) if folder is not None else ""
     entry = folder / f"{name}-{key[:32]}.json" if folder is not None else None
     if entry is not None:
         try:

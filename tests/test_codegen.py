@@ -40,7 +40,17 @@ def test_cache_miss_builds_then_hit_does_not(tmp_path, monkeypatch):
     assert len(calls) == 1  # the second call read the cache and never ran sympy
     assert f1(Fraction(2)) == f2(Fraction(2)) == Fraction(9, 2)
     (entry,) = tmp_path.glob("square_half-*.json")
-    assert json.loads(entry.read_text())["fingerprint"] == codegen.fingerprint()
+    assert json.loads(entry.read_text())["fingerprint"] == codegen._key(build)
+
+
+def test_key_depends_on_the_file_that_builds_the_expression(tmp_path):
+    # the same name built from another file (another expression or argument order) is another key
+    ns1, ns2 = {}, {}
+    (tmp_path / "a.py").write_text("def build():\n    return 1\n")
+    (tmp_path / "b.py").write_text("def build():\n    return 2\n")
+    exec(compile((tmp_path / "a.py").read_text(), str(tmp_path / "a.py"), "exec"), ns1)
+    exec(compile((tmp_path / "b.py").read_text(), str(tmp_path / "b.py"), "exec"), ns2)
+    assert codegen._key(ns1["build"]) != codegen._key(ns2["build"])
 
 
 def test_stale_or_corrupt_cache_is_regenerated(tmp_path, monkeypatch):

@@ -211,7 +211,8 @@ def rollout_samples(roll, domain: Domain, stride: int, first: int = 0):
     q = domain.k1 * z[..., 3 * i0] - z[..., 3 * i0 + 2]
     # Delta x2_k = x2_{k-1} - x2_k (delay-1 minus delay-0 x2 tap)
     dx2 = z[..., 3 * i1 + 1] - z[..., 3 * i0 + 1]
-    r = np.broadcast_to(np.asarray(roll.r, float).reshape(-1, 1), roll.x1.shape)
+    r = np.asarray(roll.r, float)
+    r = np.broadcast_to(r.reshape(-1, 1) if r.ndim < 2 else r, roll.x1.shape)
     obs = np.stack([roll.x1_meas[:, ks], roll.x2_meas[:, ks], r[:, ks]], axis=-1)
     u = roll.u[:, ks]
     cols = {
@@ -250,43 +251,17 @@ def domain_cases(domain: Domain, n: int, seed: int):
     ]
 
 
-@dataclass(frozen=True)
-class Trajectories:
-    """Recorded trajectories of one controller, arrays (n_traj, n_steps)."""
-
-    x1: np.ndarray
-    x2: np.ndarray
-    x1_meas: np.ndarray
-    x2_meas: np.ndarray
-    u: np.ndarray
-    a: np.ndarray
-    d: np.ndarray
-    r: np.ndarray
-    Tc: float
-    diverged: np.ndarray
-
-    def features(self) -> np.ndarray:
-        """(features) for every sample: the simulator's offline twin of its in-loop features."""
-        from certify.sim.features import history_features
-
-        return history_features(self.x1_meas, self.x2_meas, self.r, self.Tc)
-
-
-def simulate(cases, domain: Domain, controller=None) -> Trajectories:
-    """Run ``controller`` (default the privileged expert) on ``cases`` with the simulator."""
+def simulate(cases, domain: Domain, controller=None):
+    """Run ``controller`` (default the privileged expert) on ``cases``: the
+    simulator's own :func:`certify.sim.rollout.rollout`, so the arrays are its
+    :class:`~certify.sim.rollout.Rollout` (``diverged`` per trajectory is the
+    simulator's ``metrics.diverged``, which also counts a loop held only by the
+    actuator limit)."""
     from certify.sim.controllers import Expert
-    from certify.sim.engine import PlantConfig
-    from certify.sim.engine import simulate as run
+    from certify.sim.rollout import rollout
 
-    res = run(cases, [controller if controller is not None else Expert()],
-              PlantConfig(Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max), record=True)
-    rec = res.records  # (B, n, 6): x1, x2, u, x1_meas, x2_meas, alpha
-    n = rec.shape[1]
-    return Trajectories(
-        x1=rec[:, :, 0], x2=rec[:, :, 1], u=rec[:, :, 2], x1_meas=rec[:, :, 3], x2_meas=rec[:, :, 4],
-        a=res.a[:, :n], d=res.d[:, :n], r=np.array([c.r for c in cases], float), Tc=domain.Tc,
-        diverged=np.asarray(res.diverged_at) >= 0,
-    )
+    return rollout(cases, controller if controller is not None else Expert(),
+                   Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max)
 
 
 def generate(config: DatasetConfig = DatasetConfig(), show: bool = True) -> Dataset:

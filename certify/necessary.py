@@ -264,6 +264,8 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
     candidates: list[tuple[float, list]] = []
 
     def consider(blocks, M) -> None:
+        if not np.all(np.isfinite(M)):  # a float power overflowed: rank nothing on it (the exact check decides)
+            return
         rad = float(max(abs(np.linalg.eigvals(M))))
         if np.isfinite(rad) and rad > 1:
             length = sum(n for _, n in blocks)
@@ -296,16 +298,17 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
         max_block = int(min(20000, max(50, 20 / float(system.Tc * system.k2), 2 / slow)))
     lengths = _block_lengths(max_block)
     powers = {}
-    for r in (lo, hi):
-        P, k, table = np.eye(3), 0, {}
-        for n in lengths:
-            P = np.linalg.matrix_power(A[r], n - k) @ P
-            k = n
-            table[n] = P
-        powers[r] = table
-    for m in lengths:
-        for n in lengths:
-            consider([(lo, n), (hi, m)], powers[hi][m] @ powers[lo][n])
+    with np.errstate(over="ignore", invalid="ignore"):  # long powers of unstable endpoints overflow: skipped
+        for r in (lo, hi):
+            P, k, table = np.eye(3), 0, {}
+            for n in lengths:
+                P = np.linalg.matrix_power(A[r], n - k) @ P
+                k = n
+                table[n] = P
+            powers[r] = table
+        for m in lengths:
+            for n in lengths:
+                consider([(lo, n), (hi, m)], powers[hi][m] @ powers[lo][n])
     for _, blocks, rad in sorted(candidates, key=lambda c: -c[0])[:5]:
         witness = confirm_witness(system, (lo, hi), blocks, rad)
         if witness is not None:

@@ -163,3 +163,38 @@ def test_coverage_counts_interval_ends_as_inside():
     assert tally.leaving == [{"trajectory": 7, "case": "case", "n_outside": 2, "first_t": 2e-4,
                               "rho_min": float(rho.min()), "rho_max": float(rho.max())}]
     assert tally.saturating[0]["n_recorded_action"] == 1 and tally.saturating[0]["first_t"] == 4e-4
+
+
+def test_log_uniform_domain_draws_stay_in_range_and_favour_low_gains():
+    from certify.learn.dataset import domain_cases
+
+    lo, hi = 0.1, 0.9
+    dom = Domain(a_range=(lo, hi), a_distribution="log-uniform", a_period=0.5, duration=60.0)
+    t = np.arange(0.25, 60.0, 0.5)  # mid-segment times: the rate limiter has settled on the draw
+    a = np.concatenate([c.a.sample(t) for c in domain_cases(dom, 20, 3)])
+    assert a.min() >= lo and a.max() <= hi
+    # log-uniform: P(a < 0.3) = log 3 / log 9 = 0.5 exactly; uniform would give 0.25.
+    # 2400 draws: the binomial std of the fraction is 0.01, so 0.05 is a 5-sigma band
+    assert abs(np.mean(a < 0.3) - 0.5) < 0.05
+    with pytest.raises(Exception, match="a_distribution"):
+        Domain(a_distribution="normal")
+
+
+def test_saturation_bounded_divergence_is_detected(monkeypatch):
+    # alpha = 1000 makes rho = a alpha >= 100: the loop is unstable but held at the actuator
+    # limit, so the state never crosses the simulator's divergence bound (diverged_at = -1,
+    # which the old `diverged_at >= 0` rule missed); metrics.diverged flags it
+    from certify.learn import dataset as ds
+    from certify.sim.controllers import Student
+    from certify.sim.engine import PlantConfig, simulate
+    from certify.sim.estimators import ConstantEstimator
+
+    bad = Student(ConstantEstimator(1000.0))
+    cases = ds.domain_cases(TINY.domain, 2, 5)
+    assert np.all(simulate(cases, [bad], PlantConfig()).diverged_at < 0)
+    roll = ds.simulate(cases, TINY.domain, bad)
+    assert roll.diverged.all()
+    real = ds.simulate
+    monkeypatch.setattr(ds, "simulate", lambda cases, domain, controller=None: real(cases, domain, bad))
+    with pytest.raises(DataError, match="diverged"):
+        ds.generate(TINY, show=False)

@@ -30,6 +30,8 @@ import numpy as np
 from certify.console import log, progress
 from certify.errors import DataError, ParameterError
 
+from certify.sim.schedules import PiecewiseRandom
+
 from .domain import Domain
 
 SPLITS = ("train", "validation", "test")
@@ -230,18 +232,34 @@ def rollout_samples(roll, domain: Domain, stride: int, first: int = 0):
     return cols
 
 
+class LogUniformRandom(PiecewiseRandom):
+    """The simulator's rate-limited PiecewiseRandom with draws uniform in log value
+    (so uniform in log 1/a, the student's output): low gains a, where 1/a is large
+    and a post-switch estimation lag costs most, are drawn more often."""
+
+    def targets(self, n: int) -> np.ndarray:
+        return np.exp(np.random.default_rng(int(self.seed)).uniform(np.log(self.low), np.log(self.high), size=n))
+
+
+def _a_signal(domain: Domain, seed: int):
+    """The redraws of a: the simulator's rate-limited PiecewiseRandom, uniform or log-uniform."""
+    if domain.a_distribution == "uniform":
+        return PiecewiseRandom(domain.a_period, *domain.a_range, seed, rate=domain.a_rate)
+    return LogUniformRandom(domain.a_period, *domain.a_range, seed, rate=domain.a_rate)
+
+
 def domain_cases(domain: Domain, n: int, seed: int):
-    """n random regime trajectories over Omega: a new uniform a every ``a_period``
-    and d every ``d_period`` seconds through the declared rate limits; trajectory
-    i draws from seeds derived from (seed, i), so trajectories are independent."""
+    """n random regime trajectories over Omega: a new a every ``a_period``
+    (uniform or log-uniform, ``domain.a_distribution``) and a uniform d every
+    ``d_period`` seconds through the declared rate limits; trajectory i draws
+    from seeds derived from (seed, i), so trajectories are independent."""
     from certify.sim.cases import Case
-    from certify.sim.schedules import PiecewiseRandom
 
     seeds = np.random.SeedSequence(seed).generate_state(2 * n, dtype=np.uint32).reshape(n, 2)
     return [
         Case(
             f"omega-{seed}-{i}",
-            PiecewiseRandom(domain.a_period, *domain.a_range, int(sa), rate=domain.a_rate),
+            _a_signal(domain, int(sa)),
             PiecewiseRandom(domain.d_period, *domain.d_range, int(sd), rate=domain.d_rate),
             domain.duration,
             r=domain.reference,

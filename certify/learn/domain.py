@@ -32,6 +32,7 @@ from certify.sim.schedules import A_RATE, D_RATE
 
 #: The sparse causal delays of (features), in samples.
 DELAYS: tuple[int, ...] = (0, 1, 5, 10, 50, 100, 200, 500, 1000)
+A_DISTRIBUTIONS = ("uniform", "log-uniform")
 
 
 @dataclass(frozen=True)
@@ -51,8 +52,13 @@ class Domain:
     a_rate: float = A_RATE  #: rate limit on a (per s), the simulator's limiter
     d_rate: float = D_RATE  #: rate limit on d (per s)
     delays: tuple[int, ...] = field(default=DELAYS)
+    #: how each redraw of a is drawn on a_range: "uniform", or "log-uniform"
+    #: (uniform in log a, i.e. in log of the inverse gain 1/a the student estimates)
+    a_distribution: str = "uniform"
 
     def __post_init__(self) -> None:
+        if self.a_distribution not in A_DISTRIBUTIONS:
+            raise ConfigError(f"domain a_distribution must be one of {', '.join(A_DISTRIBUTIONS)}, got {self.a_distribution!r}")
         for name in ("a_period", "d_period", "duration", "k1", "k2", "Tc", "u_max"):
             value = finite_float(getattr(self, name), name)
             if value <= 0:

@@ -36,6 +36,7 @@ class Claim:
     learned: bool = False  # depends on the paper's trained network / unreleased data
     evidence: str = ""  # measure key that confirms ``explain`` on this run (see paper_checks.verdicts.judge)
     spread: str = ""  # kind "sem": measure key of the standard error of our mean (tolerance = tol standard errors)
+    detail: str = ""  # what our run measured, quoted in every note of this claim (never an explanation)
 
     def __post_init__(self) -> None:
         if self.kind not in {"rel", "abs", "bool", "le", "ge", "text", "sem"}:
@@ -68,6 +69,10 @@ STUDENT_NOTE = (
     "its own student with the same architecture, labels and loss on its own expert data"
 )
 
+#: Qualitative claims about a learning *method* (direct policies fail, structured ones do not, the student is
+#: noise-robust to 1e-4, ...): they should hold for any faithful re-training, so "the paper's weights are not
+#: released" does not explain a contradiction; they carry no explanation and a contradiction stays "differs".
+QUALITATIVE = "a claim about the method, not the paper's weights: "
 ROUNDING_NOTE = (
     "computed from the printed (Pnum), whose entries are rounded to 100 (+-50); the paper's digits come from its "
     "unrounded P.  The first-order bound on how far that rounding moves this number is "
@@ -103,7 +108,7 @@ CLAIMS: tuple[Claim, ...] = (
           kind="bool", why_tol="exact rational check of the printed P"),
     Claim("cert.coverage", "Sec. 6", "fraction of valid histories with rho in [0.1, 4] on an independent dataset", 0.999312,
           "coverage", kind="ge", tol=0.99, why_tol="issue aim: coverage above 99% for the paper's interval",
-          explain=STUDENT_NOTE + "; ours is {coverage:.6f}", learned=True),
+          detail=QUALITATIVE + "ours is {coverage:.6f}", learned=True),
     # ---------------- Section 7.2: observer behaviour ----------------
     Claim("obs.monotone_a", "Sec. 7.2", "at d: 0->1, L=19000, observer RMSE decreases as a increases", True,
           "obs_monotone_in_a", kind="bool"),
@@ -220,16 +225,16 @@ def _section7_claims() -> tuple[Claim, ...]:
                                   ("task_weighted", "structured, task-weighted", 0.01279))),
         Claim("ablation.history_improves_direct", "Sec. 7.4", "adding history lowers the direct network's NRMSE", True,
               "ablation_history_improves_direct", kind="bool",
-              explain=STUDENT_NOTE + "; ours: static {ablation_nrmse[static_direct]:.4f}, history {ablation_nrmse[history_direct]:.4f}", learned=True),
+              detail=QUALITATIVE + "ours: static {ablation_nrmse[static_direct]:.4f}, history {ablation_nrmse[history_direct]:.4f}", learned=True),
         Claim("ablation.direct_above_structured", "Table tab:ablation", "both direct policies have a larger NRMSE than every structured one", True,
-              "ablation_direct_above_structured", kind="bool", explain=STUDENT_NOTE, learned=True),
+              "ablation_direct_above_structured", kind="bool", detail=QUALITATIVE + "ours (NRMSE): {ablation_nrmse_text}", learned=True),
         Claim("ablation.direct_fail", "Table tab:ablation", "both direct-action policies fail every closed-loop trial (4/4)", True,
-              "ablation_direct_all_fail", kind="bool", explain=STUDENT_NOTE, learned=True),
+              "ablation_direct_all_fail", kind="bool", detail=QUALITATIVE + "ours (closed-loop failures): {ablation_failures_text}", learned=True),
         Claim("ablation.structured_stable", "Table tab:ablation", "structured students remain stable with no failure", True,
-              "ablation_structured_no_fail", kind="bool", explain=STUDENT_NOTE, learned=True),
+              "ablation_structured_no_fail", kind="bool", detail=QUALITATIVE + "ours (closed-loop failures): {ablation_failures_text}", learned=True),
         Claim("ablation.lowest_offline_not_best", "Sec. 7.4", "the lowest offline action error does not give the lowest closed-loop RMSE", True,
               "ablation_lowest_offline_not_best", kind="bool",
-              explain=STUDENT_NOTE + "; ours: lowest NRMSE {ablation_best_offline}, lowest closed-loop RMSE {ablation_best_closed_loop}", learned=True),
+              detail=QUALITATIVE + "ours: lowest NRMSE {ablation_best_offline}, lowest closed-loop RMSE {ablation_best_closed_loop}", learned=True),
         # ---------------- 25-case grid and hard transition ----------------
         Claim("grid.a_range_dataset", "Sec. 7.5", "the original-timing dataset has a in [0.1, 0.864]", "[0.1, 0.864]", "paper_dataset_a_range", kind="text"),
         Claim("grid.mean_expert", "Sec. 7.5", "grid mean post-transition RMSE, expert", 0.00751, "grid_mean[expert]", tol=SIM, why_tol=SIM_WHY),
@@ -239,7 +244,7 @@ def _section7_claims() -> tuple[Claim, ...]:
         Claim("grid.student_wins", "Sec. 7.5", "student outperforms the observer in 22 of 25 cases", 22, "grid_student_wins", kind="abs", tol=3,
               why_tol="learned student: within 3 cases", explain=STUDENT_NOTE + "; ours wins {grid_student_wins} of 25", learned=True),
         Claim("grid.student_no_failure", "Sec. 7.5", "the student has no task failure on the grid", True, "grid_student_no_failure", kind="bool",
-              explain=STUDENT_NOTE + "; our student fails at {grid_student_failures}", learned=True),
+              detail=QUALITATIVE + "our student fails at {grid_student_failures}", learned=True),
         Claim("grid.observer_failures", "Sec. 7.5", "the observer fails exactly at (0.1, 6) and (0.1, 8)", "(0.1,6) (0.1,8)",
               "grid_observer_failures", kind="text"),
         *(Claim(f"hard.{ctrl}", "Sec. 7.5", f"hard transition (0.5,5)->(0.1,8) RMSE, {ctrl}", paper, f"hard[{ctrl}]",
@@ -287,12 +292,12 @@ def _section7_claims() -> tuple[Claim, ...]:
               "paper_trials60_reduction", kind="abs", tol=0.005, why_tol="the text rounds to whole per cent"),
         Claim("trials60.no_divergence", "Sec. 7.7", "no controller diverges in the eight 60-s trials", True, "trials60_no_divergence", kind="bool"),
         Claim("trials60.student_within_1.2x", "issue aim (Sec. 7.7)", "student 60-s mean RMSE within 1.2x of the expert", 1.2, "trials60_student_over_expert",
-              kind="le", tol=1.2, why_tol="issue aim", explain=STUDENT_NOTE + "; ours is {trials60_student_over_expert:.3f}x", learned=True),
+              kind="le", tol=1.2, why_tol="issue aim", detail=QUALITATIVE + "ours is {trials60_student_over_expert:.3f}x", learned=True),
         # ---------------- noise boundary ----------------
         Claim("noise.no_failure_1e-4", "Sec. 7.7", "student: no task failure for sigma_x1 <= 1e-4", True, "noise_no_failure_le_1e-4", kind="bool",
-              explain=STUDENT_NOTE + "; our student fails at {noise_student_failures}", learned=True),
+              detail=QUALITATIVE + "our student fails at {noise_student_failures}", learned=True),
         Claim("noise.fails_1e-3", "Sec. 7.7", "student saturates and fails the difficult case at sigma_x1 = 1e-3", True, "noise_fails_1e-3", kind="bool",
-              explain=STUDENT_NOTE + "; our student fails at {noise_student_failures}", learned=True),
+              detail=QUALITATIVE + "our student fails at {noise_student_failures}", learned=True),
     )
 
 

@@ -257,6 +257,8 @@ def ablation_group(ctx: "Context") -> dict:
         out[f"ablation_nrmse[{names.get(row.variant, row.variant)}]"] = row.action_nrmse
         out[f"ablation_rmse[{names.get(row.variant, row.variant)}]"] = row.mean_rmse
     out["ablation_expert_rmse"] = extra["expert_mean_rmse"]
+    out["ablation_nrmse_text"] = ", ".join(f"{r.variant} {r.action_nrmse:.4f}" for r in rows)
+    out["ablation_failures_text"] = ", ".join(f"{r.variant} {r.failures}/{r.n_trials}" for r in rows)
     direct = [r for r in rows if "direct" in r.variant]
     structured = [r for r in rows if "direct" not in r.variant]
     nrmse = {r.variant: r.action_nrmse for r in rows}

@@ -11,6 +11,7 @@ Verdicts:
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
@@ -147,7 +148,15 @@ def judge(claim: Claim, measured: Mapping[str, Any], reduced: Mapping[str, str] 
     that differs is ``explained`` by that reason (never silently reproduced); a
     reduced value that agrees is ``reproduced`` with the reason in the note.
     """
-    reduced = reduced or {}
+    outcome = _judge(claim, measured, reduced or {})
+    if claim.detail:
+        detail = _explain(dataclasses.replace(claim, explain=claim.detail), measured)
+        note = f"{outcome.note}; {detail}" if outcome.note else detail
+        return dataclasses.replace(outcome, note=note)
+    return outcome
+
+
+def _judge(claim: Claim, measured: Mapping[str, Any], reduced: Mapping[str, str]) -> Outcome:
     if claim.measure not in measured:
         return Outcome(claim, None, DIFFERS, f"not measured: no value named {claim.measure!r}")
     ours = measured[claim.measure]

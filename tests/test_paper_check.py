@@ -276,3 +276,32 @@ def test_sem_kind_uses_the_measured_standard_error():
 def test_explanation_reaches_integer_looking_indices():
     c = Claim("c", "w", "t", 1.0, "m", tol=0.01, explain="se {se[1000]:.2f}")
     assert judge(c, {"m": 2.0, "se[1000]": 0.5}).note == "se 0.50"
+
+
+def test_detail_is_quoted_in_every_verdict_but_never_explains():
+    c = Claim("c", "w", "t", True, "m", kind="bool", detail="ours: {failures}")
+    o = judge(c, {"m": False, "failures": "history-direct 1/4"})
+    assert o.verdict == DIFFERS and o.note.endswith("ours: history-direct 1/4")
+    assert judge(c, {"m": True, "failures": "none"}).note == "ours: none"
+    o = judge(c, {"m": False, "failures": "x"}, {"m": "fast run: fast student"})
+    assert o.verdict == EXPLAINED and o.note == "fast run: fast student; ours: x"
+
+
+def test_method_claims_cannot_be_explained_away_by_the_unreleased_weights():
+    """Qualitative claims about the learning method (H2-H4) carry details, never the 'weights unreleased' note."""
+    method = [c for c in CLAIMS if c.detail]
+    assert {"ablation.direct_fail", "ablation.structured_stable", "grid.student_no_failure", "noise.no_failure_1e-4",
+            "noise.fails_1e-3", "trials60.student_within_1.2x"} <= {c.id for c in method}
+    for c in method:
+        assert not c.explain and c.learned, c.id
+
+
+def test_measurements_json_lets_verdicts_be_rederived(fast_run):
+    _, rows, out = fast_run
+    data = json.loads((out / "measurements.json").read_text())
+    assert data["mode"] == "fast"
+    by = {r["id"]: r for r in rows}
+    for c in CLAIMS:
+        if c.measure in data["measured"] and isinstance(data["measured"][c.measure], bool):
+            assert by[c.id]["ours"] == data["measured"][c.measure]
+    assert set(data["reduced"]) <= set(data["measured"])

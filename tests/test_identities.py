@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 import sympy as sp
-from hypothesis import HealthCheck, Phase, assume, find, given, settings, strategies as st
+from hypothesis import HealthCheck, Phase, assume, example, find, given, settings, strategies as st
 
 from certify.codegen import to_function
 from certify.derivations import get
@@ -299,6 +299,10 @@ def run_closed_loop(c, forced):
 
 @FAST
 @given(closed_loop_cases())
+@example(c={  # found on a fresh clone: 1 - rho = 1e-5 cancels in the float evaluation of A_d
+    "T": F(1, 1000), "g1": F(1, 100), "g2": F(1000), "a": F(99999, 1000000),
+    "d": F(0), "r": F(0), "x1_0": F(0), "x2_0": F(1), "x2_prev": F(0),
+    "a_hats": [F(1, 2), F(10), F(1, 2)], "nus": [F(0)] * 5, "eps": [F(0)] * 5})
 def test_augmented_recursion_on_the_simulated_closed_loop(c):
     T, a_c = c["T"], c["a"]
     x1, x2, w, e, us = run_closed_loop(c, forced=False)
@@ -313,8 +317,13 @@ def test_augmented_recursion_on_the_simulated_closed_loop(c):
         A = system.A_exact(rho_k)
         assert tuple(sum(A[i][j] * xi[j] for j in range(3)) for i in range(3)) == xi_next  # (augrec), (Ad)
         A_float = system.A(float(rho_k))
-        scale = np.abs(A_float) @ np.abs(np.array(xi, dtype=float))
-        # float product of a 3x3 matrix with a vector: <= 3 eps per entry of |A||xi| (input rounding included)
+        # The float entries of A_d are themselves evaluated in floats: 1 - Tc k2 and Tc k2 (1 - rho)
+        # cancel (rho = 0.99999 gives 1 - rho = 1e-5 with relative error eps/1e-5), so the error
+        # model uses the absolute sum of the terms of each entry, not |A|: a few eps of
+        # |terms| @ |xi| bounds evaluation, input rounding and the matrix-vector product together.
+        Tf, k1f, k2f, rf = float(T), float(c["g1"]), float(c["g2"]), float(rho_k)
+        terms = np.array([[1, Tf, 0], [Tf * k1f * k2f * rf, 1 + Tf * k2f, Tf * k2f * (1 + rf)], [0, 1, 0]])
+        scale = terms @ np.abs(np.array(xi, dtype=float))
         assert np.all(np.abs(A_float @ np.array(xi, dtype=float) - np.array(xi_next, dtype=float)) <= 8 * np.finfo(float).eps * scale + 1e-300)
 
 

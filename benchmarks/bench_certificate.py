@@ -39,6 +39,9 @@ def main() -> None:
     solution = solve_endpoint_lmi(system, "0.1", "4")
     cert = candidate_certificate(system, solution)
     paper = paper_certificate()
+    # warm-up: the first search of a process also derives the Jury conditions (sympy, ~0.7 s once)
+    max_upper(system, "0.1")
+    refute_switching(system, "0.1", "100.8")
     rows = [
         ("plain cvxpy+Clarabel solve (baseline)", baseline),
         ("first solve on a new system (build + DPP compile)", build),

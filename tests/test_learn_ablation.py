@@ -19,6 +19,7 @@ def ablation():
                            domain=Domain(duration=1.5, a_period=0.75, d_period=0.5)),
         fit=FitConfig(epochs=2, batch_size=512, snapshot_every=1),
         closed_loop_trajectories=1,
+        aggregation_trajectories=2,  # the expert-relabelling round on a tiny scale
     )
     return run_ablation(config, fast=True, show=False)
 

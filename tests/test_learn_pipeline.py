@@ -100,6 +100,9 @@ def test_train_fast_then_coverage(fast_model):
     out, metrics = fast_model
     assert (out / "weights.npz").is_file() and (out / "model.json").is_file()
     assert metrics["n_trajectories"]["test"] >= 1 and metrics["best_epoch"] >= 1
+    # the fast config runs one expert-relabelling round on the student's own trajectories
+    (round_,) = metrics["selection"]["aggregation"]
+    assert round_["round"] == 1 and round_["added_samples"] > 0
     proc = run_cli("coverage", str(out), "--trajectories", "2", "--json", "--min-coverage", "0")
     assert proc.returncode == 0, proc.stderr
     res = json.loads(proc.stdout)
@@ -198,3 +201,18 @@ def test_saturation_bounded_divergence_is_detected(monkeypatch):
     monkeypatch.setattr(ds, "simulate", lambda cases, domain, controller=None: real(cases, domain, bad))
     with pytest.raises(DataError, match="diverged"):
         ds.generate(TINY, show=False)
+
+
+def test_expert_relabelling_reproduces_the_expert_on_its_own_states():
+    # on the expert's own rollout the counterfactual expert action at each visited state is
+    # the applied one: checks the law, the held (a_k, d_k) and the sample indexing together
+    from certify.learn import dataset as ds
+
+    roll = ds.simulate(ds.domain_cases(TINY.domain, 2, 11), TINY.domain)
+    plain = ds.rollout_samples(roll, TINY.domain, stride=7)
+    relabelled = ds.expert_relabelled_samples(roll, TINY.domain, stride=7)
+    np.testing.assert_array_equal(relabelled["k"], plain["k"])
+    ok = ~plain["saturated"]
+    # same float64 expression evaluated twice (engine vs numpy): equal up to roundoff of |u| <= 12000
+    np.testing.assert_allclose(relabelled["u"][ok], plain["u"][ok], rtol=1e-9, atol=1e-7)
+    assert np.array_equal(relabelled["saturated"], plain["saturated"])

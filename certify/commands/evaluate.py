@@ -16,6 +16,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--scenarios", default="grid,hard,trials60,noise", help="comma-separated subset (default all four)")
     parser.add_argument("--out", help="folder for evaluation.json, grid.png and hard.png")
     parser.add_argument("--json", action="store_true", help="print the summaries as JSON")
+    parser.add_argument("--validation", action="store_true",
+                        help="instead of the Section 7 test scenarios, run the Omega validation suite "
+                             "(random transitions, drops to low a, 20-s trials; the suite training designs are chosen on)")
 
 
 def run(args) -> int:
@@ -29,6 +32,17 @@ def run(args) -> int:
     if bad or not names:
         raise ParameterError(f"--scenarios must name some of {', '.join(SCENARIOS)}, got {args.scenarios!r}")
     load_student(args.model)  # refuse a bad model before simulating
+    if args.validation:
+        from certify.learn.evaluation import omega_validation
+
+        scores = omega_validation(args.model)
+        if args.json:
+            print(json.dumps(scores, indent=2))
+        else:
+            for group, s in scores.items():
+                print(f"validation {group:<5} ({s['n']} cases): expert {s['expert']:.5f}  student {s['student']:.5f}  "
+                      f"ratio {s['ratio']:.3f}  student failures {s['student_failures']}")
+        return int(ExitCode.CERTIFIED)
     result = evaluate(args.model, names)
     if args.out:
         with atomic_dir(args.out) as tmp:

@@ -308,3 +308,31 @@ def generate(config: DatasetConfig = DatasetConfig(), show: bool = True) -> Data
     if show:
         log(f"dataset: {config.n_trajectories} trajectories, {len(columns['q'])} samples")
     return Dataset(columns, traj_split, meta)
+
+
+def expert_relabelled_samples(roll, domain: Domain, stride: int, first: int = 0) -> dict:
+    """Per-sample columns of trajectories driven by *another* controller (the
+    student), with the action column replaced by the privileged expert's action
+    (up) at the visited state: u_p = expert(e_k, x2_k, d_k, a_k) from the derived
+    law (``certify.sim.laws``), not the action that was applied.
+
+    This is expert relabelling of the student's own state distribution (DAgger):
+    the student then also learns from the histories it produces itself after a
+    switch of a, which expert rollouts never visit (the expert adapts at once).
+    Trajectories that diverged are dropped; ``saturated`` marks counterfactual
+    expert actions beyond u_max (screened out of the labels like saturated expert samples).
+    """
+    from certify.sim.laws import law_source
+
+    cols = rollout_samples(roll, domain, stride, first)
+    ks = np.arange(domain.history_samples + 1, roll.x1.shape[1], stride)
+    r = np.asarray(roll.r, float)
+    r = np.broadcast_to(r.reshape(-1, 1) if r.ndim < 2 else r, roll.x1.shape)
+    # (up): u_p = k2((k1 e - d)/a - x2) at the student's state, with the held a_k, d_k
+    u_p = law_source()["expert"](r[:, ks] - roll.x1[:, ks], roll.x2[:, ks], roll.d[:, ks], roll.a[:, ks], domain.k1, domain.k2)
+    cols["u"] = np.asarray(u_p, float).reshape(-1)
+    cols["saturated"] = np.abs(cols["u"]) >= domain.u_max * (1 - 1e-12)
+    keep = np.repeat(~np.asarray(roll.diverged, bool), len(ks))
+    cols = {name: arr[keep] for name, arr in cols.items()}
+    finite = np.all(np.isfinite(cols["features"]), axis=1) & np.isfinite(cols["u"]) & np.isfinite(cols["q"]) & np.isfinite(cols["dx2"])
+    return {k: v[finite] for k, v in cols.items()}

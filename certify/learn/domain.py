@@ -12,9 +12,15 @@ Defaults and why:
   a in [0.1, 0.864]; the grid reaches 0.9).  No neural extrapolation to a > 1
   is claimed.
 * ``d`` in [0, 8]: the 25-case grid and the hard transition reach d = 8.
-* ``d`` redrawn every ``d_period`` = 1 s and ``a`` every ``a_period`` s, as in
-  the 60-s trials (1 s / 10 s); training trajectories are shorter, so ``a``
-  switches every 3 s there to see more gains per simulated second.
+* ``a`` redrawn every ``a_period`` = 1 s and ``d`` every ``d_period`` = 0.5 s
+  (the 60-s trials use 10 s / 1 s): five switches of a per 6-s trajectory, each
+  at the same instant as a switch of d, as in the grid and the hard transition.
+  The post-switch transient is where the estimator must learn the most, and
+  with a every 3 s (the first design) a training set held only ~160 of them.
+* ``a_distribution`` = "log-uniform": each redraw uniform in log a on a_range,
+  i.e. uniform in log 1/a, the student's output; P(a < 0.3) = 0.5 instead of
+  0.25.  Chosen on the Omega validation suite (docs/learning.md): with uniform
+  draws, drops to a ~ 0.1 were rare and the estimator lagged most there.
 * ``a_rate``, ``d_rate``: rate limits of the switching (per second); the paper
   does not print its original limiters, so the defaults are the simulator's
   (``certify.sim.schedules.A_RATE``, ``D_RATE``, the ones its grid and 60-s
@@ -41,8 +47,8 @@ class Domain:
 
     a_range: tuple[float, float] = (0.1, 0.9)
     d_range: tuple[float, float] = (0.0, 8.0)
-    a_period: float = 3.0  #: seconds between redraws of a
-    d_period: float = 1.0  #: seconds between redraws of d
+    a_period: float = 1.0  #: seconds between redraws of a
+    d_period: float = 0.5  #: seconds between redraws of d
     duration: float = 6.0  #: seconds per training trajectory
     k1: float = 10.0
     k2: float = 100.0
@@ -54,7 +60,7 @@ class Domain:
     delays: tuple[int, ...] = field(default=DELAYS)
     #: how each redraw of a is drawn on a_range: "uniform", or "log-uniform"
     #: (uniform in log a, i.e. in log of the inverse gain 1/a the student estimates)
-    a_distribution: str = "uniform"
+    a_distribution: str = "log-uniform"
 
     def __post_init__(self) -> None:
         if self.a_distribution not in A_DISTRIBUTIONS:

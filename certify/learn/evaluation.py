@@ -144,6 +144,59 @@ def closed_loop_validation(model, n_trajectories: int = 8, seed: int | None = No
     }
 
 
+#: Seed of the Omega validation suite (not a Section 7 scenario: those use seeds
+#: 1..8, 101..104, the fixed grid points and the ablation's 201..204).
+SUITE_SEED = 9001
+
+
+def omega_validation_cases(seed: int = SUITE_SEED):
+    """The closed-loop validation suite used to choose the training design.
+
+    Drawn from the declared domain (a in [0.1, 0.9], d in [0, 8], the simulator's
+    rate limiters), never from the Section 7 scenarios:
+
+    * ``trans``: 24 transitions (a0, d0) -> (a1, d1) at t = 1 s, all four uniform
+      on Omega, window [1, 2) s;
+    * ``drop``: 8 transitions from a0 in [0.3, 0.9] down to a1 in [0.1, 0.15]
+      with d1 in [5, 8] (the kind of switch a post-switch estimation lag hurts most);
+    * ``long``: 4 random 20-s trials (a every 10 s, d every 1 s), seeds seed+99..
+    """
+    from certify.sim.scenarios import random_cases, transition_case
+
+    rng = np.random.default_rng(seed)
+    cases = []
+    for i in range(24):
+        a0, a1 = rng.uniform(0.1, 0.9, 2)
+        d0, d1 = rng.uniform(0, 8, 2)
+        cases.append(("trans", transition_case(f"v{i}", (a0, d0), (a1, d1))))
+    for i in range(8):
+        a0, a1, d0, d1 = rng.uniform(0.3, 0.9), rng.uniform(0.1, 0.15), rng.uniform(0, 8), rng.uniform(5, 8)
+        cases.append(("drop", transition_case(f"l{i}", (a0, d0), (a1, d1))))
+    cases += [("long", c) for c in random_cases(4, seed=seed + 99, horizon=20.0)]
+    return cases
+
+
+def omega_validation(model, seed: int = SUITE_SEED) -> dict:
+    """Student vs expert mean RMSE(e1) per group of :func:`omega_validation_cases`."""
+    from certify.sim.controllers import Expert, Student
+    from certify.sim.engine import PlantConfig, simulate
+
+    from .model import load_model, to_estimator
+
+    model = load_model(model) if isinstance(model, (str, os.PathLike)) else model
+    cases = omega_validation_cases(seed)
+    res = simulate([c for _, c in cases], [Expert(), Student(to_estimator(model))], PlantConfig())
+    out = {}
+    for group in ("trans", "drop", "long"):
+        idx = [i for i, (g, _) in enumerate(cases) if g == group]
+        expert = [res.metrics[2 * i].rmse_e1 for i in idx]
+        student = [res.metrics[2 * i + 1].rmse_e1 for i in idx]
+        out[group] = {"expert": float(np.mean(expert)), "student": float(np.mean(student)),
+                      "ratio": float(np.mean(student) / np.mean(expert)),
+                      "student_failures": int(sum(res.metrics[2 * i + 1].failed for i in idx)), "n": len(idx)}
+    return out
+
+
 def hard_figure(model_dir, path: str | os.PathLike) -> Path:
     """The hard transition (0.5, 5) -> (0.1, 8): e1, u and the student's alpha_hat vs 1/a."""
     import matplotlib

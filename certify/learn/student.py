@@ -75,8 +75,21 @@ class TrainingConfig:
     #: lag is the dwell-time part of Section 6.6, not the within-regime certificate.
     #: 0.999 sits at the paper's own reported coverage (99.9312%).
     min_rho_coverage: float = 0.999
+    #: expert relabelling of the student's own trajectories (DAgger): after the first
+    #: fit, the selected student drives ``aggregation_trajectories`` fresh Omega
+    #: trajectories, the privileged expert's action at each visited state gives the
+    #: (alphau) label, the samples join the training split and the network is fitted
+    #: again from its seed; repeated ``aggregation_rounds`` times.  Structured variants only.
+    #: One round of 80 (half the expert set) was chosen on the Omega validation suite
+    #: (docs/learning.md); it is the single largest improvement measured there.
+    aggregation_rounds: int = 1
+    aggregation_trajectories: int = 80
 
     def __post_init__(self) -> None:
+        for name in ("aggregation_rounds", "aggregation_trajectories"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise ParameterError(f"{name} must be a non-negative integer, got {v!r}")
         if not self.q_min > 0:
             raise ParameterError(f"q_min must be > 0, got {self.q_min!r}")
         if not 0 <= self.min_rho_coverage <= 1:
@@ -87,7 +100,8 @@ class TrainingConfig:
     def as_dict(self) -> dict:
         return {"data": self.data.as_dict(), "fit": self.fit.as_dict(), "q_min": self.q_min,
                 "closed_loop_trajectories": self.closed_loop_trajectories, "rho_interval": list(self.rho_interval),
-                "min_rho_coverage": self.min_rho_coverage}
+                "min_rho_coverage": self.min_rho_coverage, "aggregation_rounds": self.aggregation_rounds,
+                "aggregation_trajectories": self.aggregation_trajectories}
 
     @classmethod
     def full(cls) -> "TrainingConfig":
@@ -98,7 +112,8 @@ class TrainingConfig:
         """Small data, few epochs: a smoke run under a minute (used by the tests)."""
         domain = Domain(duration=2.0, a_period=1.0, d_period=0.5)
         return cls(data=DatasetConfig(n_trajectories=10, stride=20, chunk=10, domain=domain),
-                   fit=FitConfig(epochs=4, batch_size=512, snapshot_every=2), closed_loop_trajectories=2)
+                   fit=FitConfig(epochs=4, batch_size=512, snapshot_every=2), closed_loop_trajectories=2,
+                   aggregation_rounds=1, aggregation_trajectories=4)
 
 
 def _inputs(split: dict, inputs: str) -> np.ndarray:
@@ -137,19 +152,16 @@ def train_variant(dataset: Dataset, variant: str = MAIN_VARIANT, config: Trainin
             raise DataError("the train split has no unsaturated expert action")
         u_stats = (float(np.mean(u_train)), float(max(np.std(u_train), 1e-12)))
     scaler = Scaler.fit(_inputs(train, inputs))
-    fitted = {}
-    for name, split in (("train", train), ("validation", val)):
-        y, w, keep = _targets(split, variant, domain, config.q_min, u_stats)
-        if not keep.any():
-            raise DataError(f"the {name} split has no sample passing the label screen (q_min = {config.q_min:g})")
-        fitted[name] = (scaler.transform(_inputs(split, inputs))[keep], y[keep], w[keep])
-    result = fit(*fitted["train"], *fitted["validation"], config=config.fit, desc=f"train {variant}", show=show)
-    from .network import to_arrays
-
-    selection = {"by": "validation loss", "epoch": result.best_epoch}
-    arrays = to_arrays(result.net)
-    if kind == "log-alpha" and config.closed_loop_trajectories and result.snapshots:
-        arrays, selection = _closed_loop_select(result, arrays, scaler, dataset, config, show)
+    arrays, result, selection, n_train = _fit_select(train, val, variant, scaler, dataset, config, u_stats, show)
+    rounds = []
+    if kind == "log-alpha":
+        for round_ in range(config.aggregation_rounds if config.aggregation_trajectories else 0):
+            extra = _student_samples(arrays, scaler, dataset, config, round_, show)
+            train = {k: np.concatenate([train[k], extra[k]]) for k in train}
+            arrays, result, selection, n_train = _fit_select(train, val, variant, scaler, dataset, config, u_stats, show)
+            rounds.append({"round": round_ + 1, "added_samples": int(len(extra["q"])), "selection": selection})
+    if rounds:
+        selection = {**selection, "aggregation": rounds}
 
     model = TrainedModel(
         arrays=arrays,
@@ -169,12 +181,59 @@ def train_variant(dataset: Dataset, variant: str = MAIN_VARIANT, config: Trainin
         best_epoch=result.best_epoch,
         best_validation_loss=result.best_validation_loss,
         epochs=[dict(h) for h in result.history],
-        n_train=int(len(fitted["train"][1])),
-        n_validation=int(len(fitted["validation"][1])),
+        n_train=n_train[0],
+        n_validation=n_train[1],
         n_test=int(len(test["q"])),
         n_trajectories={s: int(np.sum(dataset.traj_split == i)) for i, s in enumerate(("train", "validation", "test"))},
     )
     return TrainedModel(**{**model.__dict__, "metrics": metrics})
+
+
+def _fit_select(train, val, variant, scaler, dataset, config, u_stats, show):
+    """Labels, one fit, checkpoint selection: (arrays, fit result, selection, (n_train, n_validation))."""
+    from .network import to_arrays
+
+    kind, inputs, _ = VARIANTS[variant]
+    domain = dataset.domain
+    fitted = {}
+    for name, split in (("train", train), ("validation", val)):
+        y, w, keep = _targets(split, variant, domain, config.q_min, u_stats)
+        if not keep.any():
+            raise DataError(f"the {name} split has no sample passing the label screen (q_min = {config.q_min:g})")
+        fitted[name] = (scaler.transform(_inputs(split, inputs))[keep], y[keep], w[keep])
+    result = fit(*fitted["train"], *fitted["validation"], config=config.fit, desc=f"train {variant}", show=show)
+    selection = {"by": "validation loss", "epoch": result.best_epoch}
+    arrays = to_arrays(result.net)
+    if kind == "log-alpha" and config.closed_loop_trajectories and result.snapshots:
+        arrays, selection = _closed_loop_select(result, arrays, scaler, dataset, config, show)
+    return arrays, result, selection, (int(len(fitted["train"][1])), int(len(fitted["validation"][1])))
+
+
+#: seed offset of the aggregation rollouts (disjoint from training, coverage and validation seeds)
+AGGREGATION_SEED_OFFSET = 3_000_017
+
+
+def _student_samples(arrays, scaler, dataset: Dataset, config: TrainingConfig, round_: int, show: bool) -> dict:
+    """The current student's closed-loop trajectories over Omega, relabelled by the expert."""
+    from certify.console import log
+    from certify.sim.controllers import Student
+
+    from .dataset import domain_cases, expert_relabelled_samples, simulate
+    from .model import to_estimator
+
+    domain = dataset.domain
+    data_cfg = dataset.meta["config"]
+    seed = int(data_cfg["seed"]) + AGGREGATION_SEED_OFFSET + round_
+    cases = domain_cases(domain, config.aggregation_trajectories, seed)
+    student = Student(to_estimator(TrainedModel(arrays=arrays, scaler=scaler, delays=tuple(domain.delays))))
+    chunk = int(data_cfg.get("chunk", 8))
+    parts = [expert_relabelled_samples(simulate(cases[i : i + chunk], domain, student), domain, int(data_cfg["stride"]))
+             for i in range(0, len(cases), chunk)]
+    extra = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    extra["traj"] = np.zeros_like(extra["traj"])  # not dataset trajectories: train-only, no split lookup
+    if show:
+        log(f"aggregation round {round_ + 1}: {len(cases)} student trajectories, {len(extra['q'])} expert-relabelled samples")
+    return extra
 
 
 def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: TrainingConfig, show: bool):

@@ -5,7 +5,8 @@
 2. ``certify train --fast`` wall time (the test path; aim: under a minute).
 3. With --full: the full ``certify train`` wall time (aim: about 10 minutes or less
    on 2 shared cores), then coverage of [0.1, 4] and the student's 60-s trial
-   RMSE against the expert and the tuned observer.
+   RMSE against the expert and the tuned observer, and the Omega validation
+   suite (the set the training design is chosen on).
 """
 from __future__ import annotations
 
@@ -55,6 +56,8 @@ def main() -> None:
             print(out)
             seconds, out = timed(["coverage", str(full)])
             print(f"certify coverage: {seconds:.1f} s wall\n{out}")
+            seconds, out = timed(["evaluate", str(full), "--validation"])
+            print(f"certify evaluate --validation: {seconds:.1f} s wall\n{out}")
             seconds, out = timed(["evaluate", str(full), "--scenarios", "trials60,grid,hard"])
             print(f"certify evaluate: {seconds:.1f} s wall\n{out}")
 

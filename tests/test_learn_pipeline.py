@@ -216,3 +216,26 @@ def test_expert_relabelling_reproduces_the_expert_on_its_own_states():
     # same float64 expression evaluated twice (engine vs numpy): equal up to roundoff of |u| <= 12000
     np.testing.assert_allclose(relabelled["u"][ok], plain["u"][ok], rtol=1e-9, atol=1e-7)
     assert np.array_equal(relabelled["saturated"], plain["saturated"])
+
+
+def test_omega_validation_suite_lies_in_omega_and_avoids_the_test_seeds():
+    from certify.learn.ablation import ABLATION_SEEDS
+    from certify.learn.evaluation import omega_validation_cases
+    from certify.sim.scenarios import TRIAL_SEEDS, TUNING_SEEDS
+
+    cases = omega_validation_cases()
+    groups = [g for g, _ in cases]
+    assert groups.count("trans") == 24 and groups.count("drop") == 8 and groups.count("long") == 4
+    dom = Domain()
+    for group, case in cases:
+        if group == "long":
+            # the random trials must not reuse a Section 7 or ablation seed
+            assert case.params["seed"] not in set(TRIAL_SEEDS) | set(TUNING_SEEDS) | set(ABLATION_SEEDS)
+            continue
+        p = case.params
+        for key in ("a", "a_start"):
+            assert dom.a_range[0] <= p[key] <= dom.a_range[1]
+        for key in ("d", "d_start"):
+            assert dom.d_range[0] <= p[key] <= dom.d_range[1]
+        if group == "drop":
+            assert p["a"] <= 0.15 and p["a_start"] >= 0.3 and p["d"] >= 5

@@ -239,3 +239,11 @@ def test_omega_validation_suite_lies_in_omega_and_avoids_the_test_seeds():
             assert dom.d_range[0] <= p[key] <= dom.d_range[1]
         if group == "drop":
             assert p["a"] <= 0.15 and p["a_start"] >= 0.3 and p["d"] >= 5
+
+
+def test_domain_round_trip_and_older_declarations_mean_uniform_a():
+    dom = Domain(a_distribution="log-uniform", a_rate=float("inf"))
+    assert Domain.from_dict(dom.as_dict()) == dom
+    old = dom.as_dict()
+    del old["a_distribution"]  # a sidecar written before a_distribution existed
+    assert Domain.from_dict(old).a_distribution == "uniform"

@@ -119,6 +119,8 @@ class Domain:
             for key in ("a_range", "d_range", "delays"):
                 if key in kwargs:
                     kwargs[key] = tuple(kwargs[key])
+            # declarations written before the field existed drew a uniformly
+            kwargs.setdefault("a_distribution", "uniform")
             return cls(**kwargs)
         except TypeError as exc:
             raise ConfigError(f"domain: {exc}") from None

@@ -69,9 +69,15 @@ def controller_for(model):
 
 
 def run_ablation(config: TrainingConfig, fast: bool = False, show: bool = True, dataset=None) -> tuple[list[AblationRow], dict]:
+    """Table tab:ablation under the paper's offline protocol: every variant is fitted on the same
+    privileged-expert data with no expert-relabelling (DAgger) round, so the table compares the
+    supervision choices alone (the main student adds one relabelling round; see docs/learning.md)."""
+    from dataclasses import replace
+
     from certify.sim.controllers import Expert
     from certify.sim.engine import PlantConfig, simulate
 
+    config = replace(config, aggregation_rounds=0)
     data = dataset if dataset is not None else generate(config.data, show=show)
     domain = data.domain
     models = {}

@@ -20,7 +20,7 @@ import numpy as np
 
 from certify.errors import ParameterError
 from certify.numbers import finite_float
-from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstimator, check_mlp
+from certify.sim.estimators import ConstantEstimator, MLPEstimator, MLPWeights, OracleEstimator, check_mlp
 from certify.sim.features import N_FEATURES
 
 #: The paper's frozen, independently tuned observer gain (Section 7).
@@ -78,23 +78,14 @@ class Student:
 
 
 @dataclass(frozen=True, eq=False)
-class MLPPolicy:
+class MLPPolicy(MLPWeights):
     """Direct action u = u_center + u_scale * f(z), f a 3-layer ReLU network.
 
     ``inputs="static"``: raw = (x1_k, x2_k, r_k) (measured); ``"history"``: the 27
     features of (features).  W1 (n_in, H1), ..., W3 (H2, 1), center/halfwidth (n_in,).
     """
 
-    W1: np.ndarray
-    b1: np.ndarray
-    W2: np.ndarray
-    b2: np.ndarray
-    W3: np.ndarray
-    b3: np.ndarray
-    center: np.ndarray
-    halfwidth: np.ndarray
     inputs: str = "static"
-    clip: float = 1.0
     u_center: float = 0.0
     u_scale: float = 1.0
     name: str = "direct"

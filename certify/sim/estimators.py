@@ -80,12 +80,10 @@ class ConstantEstimator:
 
 
 @dataclass(frozen=True, eq=False)
-class MLPEstimator:
-    """The paper's estimator (alphaout) on the 27 raw features of (features).
-
-    Shapes: W1 (27, H1), b1 (H1,), W2 (H1, H2), b2 (H2,), W3 (H2, 1), b3 (1,),
-    center and halfwidth (27,).  Paper: H1 = 64, H2 = 32.
-    """
+class MLPWeights:
+    """The arrays of a 3-layer ReLU network and its input scaling, shared by the estimator
+    and the direct-action policy: z = clip((raw - center)/halfwidth, -clip, clip),
+    f = (relu(relu(z W1 + b1) W2 + b2)) W3 + b3."""
 
     W1: np.ndarray
     b1: np.ndarray
@@ -96,6 +94,16 @@ class MLPEstimator:
     center: np.ndarray
     halfwidth: np.ndarray
     clip: float = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class MLPEstimator(MLPWeights):
+    """The paper's estimator (alphaout) on the 27 raw features of (features).
+
+    Shapes: W1 (27, H1), b1 (H1,), W2 (H1, H2), b2 (H2,), W3 (H2, 1), b3 (1,),
+    center and halfwidth (27,).  Paper: H1 = 64, H2 = 32.
+    """
+
     log_alpha_lo: float = math.log(ALPHA_L)
     log_alpha_hi: float = math.log(ALPHA_U)
     name: str = "mlp"

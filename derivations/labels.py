@@ -13,13 +13,12 @@ import sympy as sp
 
 from ._core import Derivation, Step, register
 from .factorization import dx2_k, q_k, task_coordinates
-from .symbols import alpha, k2
+from .symbols import alpha, k2, nu
 
 ORDER = 23
 
 u_p = sp.Symbol("u_{p,k}", real=True)
 u_noise = sp.Symbol("\\tilde u_k", real=True)
-nu = sp.Symbol("nu_k", real=True)
 q_min = sp.Symbol("q_{\\min}", positive=True)
 nu_bar = sp.Symbol("\\bar\\nu", positive=True)
 alpha_U = sp.Symbol("alpha_U", positive=True)

@@ -11,13 +11,12 @@ from __future__ import annotations
 import sympy as sp
 
 from ._core import Derivation, Step, register
-from .symbols import a, d, t, x2_k
+from .symbols import a, d, t, x2_k, L
 
 ORDER = 35
 
 delta_a = sp.Symbol("\\Delta a_k", real=True)
 delta_d = sp.Symbol("\\Delta d_k", real=True)
-L = sp.Symbol("L", positive=True)
 u = sp.Symbol("u", real=True)
 x2 = sp.Symbol("x_2", real=True)
 d_dot = sp.Symbol("\\dot d", real=True)

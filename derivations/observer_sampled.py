@@ -22,11 +22,10 @@ from __future__ import annotations
 import sympy as sp
 
 from ._core import Derivation, Step, register
-from .symbols import Tc, a, d, e_k, k1, k2, r, t, u_km1, x1_k, x2_k, x2_km1
+from .symbols import Tc, a, d, e_k, k1, k2, r, t, u_km1, x1_k, x2_k, x2_km1, L
 
 ORDER = 60
 
-L = sp.Symbol("L", positive=True)  # observer gain
 p_km1, p_k = sp.symbols("p_{k-1} p_k", real=True)
 dhat_km1, dhat_k = sp.symbols("\\hat{d}_{k-1} \\hat{d}_k", real=True)
 x1_next, x2_next, p_next = sp.symbols("x_{1\\,k+1} x_{2\\,k+1} p_{k+1}", real=True)

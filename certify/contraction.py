@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from certify import derived
 from certify.numbers import format_exact, interval, nonnegative, positive
 from certify.system import SampledSystem
 
@@ -50,20 +51,6 @@ def forcing_vector() -> tuple[Fraction, Fraction, Fraction]:
     from certify.derivations.forced import forcing_direction
 
     return tuple(Fraction(int(x)) for x in forcing_direction())  # type: ignore[return-value]
-
-
-@lru_cache(maxsize=None)
-def _g_function():
-    """g of (g) compiled from the derivation; arguments (Tc, k2, rho, nu, a, eps_u)."""
-    from certify.codegen import derived_function
-
-    def build():
-        from certify.derivations.forced import eps_u, forcing_magnitude, nu
-        from certify.derivations.symbols import Tc, a, k2, rho
-
-        return forcing_magnitude(), (Tc, k2, rho, nu, a, eps_u)
-
-    return derived_function("g_of_residuals", build)
 
 
 # gamma --------------------------------------------------------------------------
@@ -147,24 +134,6 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
 
 
 # ISS ---------------------------------------------------------------------------------
-@lru_cache(maxsize=None)
-def _iss_gain_squared():
-    """K^2 = B^T P B / (lambda_min(P) (1 - gamma)^2) compiled from the (iss) derivation.
-
-    Arguments: the six upper-triangle entries p11, p12, p13, p22, p23, p33, then
-    lambda_min(P), then gamma.  Field arithmetic only, so it is exact on Fractions.
-    """
-    from certify.codegen import derived_function
-
-    def build():
-        from certify.derivations.iss import gamma, iss_gain_squared, lambda_min, symmetric_P
-
-        P = symmetric_P()
-        return iss_gain_squared(), tuple(P[i, j] for i in range(3) for j in range(i, 3)) + (lambda_min, gamma)
-
-    return derived_function("iss_gain_squared", build)
-
-
 def _upper(P) -> tuple:
     return tuple(P[i][j] for i in range(3) for j in range(i, 3))
 
@@ -179,7 +148,7 @@ def iss_constant(system: SampledSystem, rho_interval: Any, P: Any) -> float | No
     lam = min_eig_estimate(cert.P)
     if gamma is None or not gamma < 1 or not lam > 0:
         return None
-    return math.sqrt(_iss_gain_squared()(*(float(x) for x in _upper(cert.P)), lam, gamma))
+    return math.sqrt(derived.iss_gain_squared(*(float(x) for x in _upper(cert.P)), lam, gamma))
 
 
 def proved_iss_constant(verification, P) -> float | None:
@@ -193,7 +162,7 @@ def proved_iss_constant(verification, P) -> float | None:
     gamma_up = verification.gamma_upper
     if not gamma_up < 1:
         return None
-    K2 = _iss_gain_squared()(*_upper(P), verification.lambda_min_P_lower, Fraction(gamma_up))
+    K2 = derived.iss_gain_squared(*_upper(P), verification.lambda_min_P_lower, Fraction(gamma_up))
     # float() rounds to nearest: two ulps up on the square root keep it an upper bound
     return math.nextafter(math.nextafter(math.sqrt(float(K2)), math.inf), math.inf)
 
@@ -345,7 +314,7 @@ def g_bar(system: SampledSystem, rho_interval: Any, nu_bar: Any, eps_u_bar: Any,
     """
     rho = _rho(rho_interval)
     nb, eb, am = nonnegative(nu_bar, "nu_bar"), nonnegative(eps_u_bar, "eps_u_bar"), positive(a_max, "a_max")
-    g = _g_function()
+    g = derived.g_of_residuals
     return max(
         abs(Fraction(g(system.Tc, system.k2, r, n, a, e)))
         for r in rho for n in (-nb, nb) for e in (-eb, eb) for a in (Fraction(0), am)

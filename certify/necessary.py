@@ -22,38 +22,19 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
 from typing import Any, Callable
 
 import numpy as np
 
+from certify import derived
 from certify.numbers import format_exact, interval, positive
 from certify.system import ExactMatrix, SampledSystem
-
-
-@lru_cache(maxsize=None)
-def _compiled() -> tuple[Callable, Callable]:
-    """(frozen conditions in k1, k2, Tc, rho), (generic cubic conditions in c2, c1, c0), compiled from sympy."""
-    from certify.codegen import derived_function
-
-    def frozen():
-        from certify.derivations.jury import frozen_conditions_in_rho
-        from certify.derivations.symbols import Tc, k1, k2, rho
-
-        return frozen_conditions_in_rho(), (k1, k2, Tc, rho)
-
-    def generic():
-        from certify.derivations.jury import c0, c1, c2, cubic_jury_conditions
-
-        return cubic_jury_conditions(), (c2, c1, c0)
-
-    return derived_function("frozen_jury", frozen), derived_function("cubic_jury", generic)
 
 
 def frozen_schur_exact(system: SampledSystem, rho: Any) -> bool:
     """Exactly: is A_d(rho) Schur stable (all eigenvalues in the open unit disc)?"""
     r = positive(rho, "rho")
-    return all(v > 0 for v in _compiled()[0](system.k1, system.k2, system.Tc, r))
+    return all(v > 0 for v in derived.frozen_jury(system.k1, system.k2, system.Tc, r))
 
 
 def spectral_radius(system: SampledSystem, rho: float) -> float:
@@ -63,7 +44,7 @@ def spectral_radius(system: SampledSystem, rho: float) -> float:
 
 def cubic_is_schur_exact(coefficients: tuple[Fraction, Fraction, Fraction]) -> bool:
     """Jury's test on z^3 + c2 z^2 + c1 z + c0 with exact rational coefficients."""
-    return all(v > 0 for v in _compiled()[1](*coefficients))
+    return all(v > 0 for v in derived.cubic_jury(*coefficients))
 
 
 def charpoly_coefficients(M: ExactMatrix) -> tuple[Fraction, Fraction, Fraction]:
@@ -141,7 +122,7 @@ def frozen_interval(system: SampledSystem) -> FrozenInterval:
                         roots.setdefault(sp.nsimplify(root) if root.is_Rational else root, set()).add(index)
     ordered = sorted(roots, key=lambda x: float(x))
     cuts = [sp.Integer(0)] + ordered + [sp.oo]
-    frozen = _compiled()[0]
+    frozen = derived.frozen_jury
 
     def rational_inside(lo, hi) -> Fraction:
         # a rational sample point strictly inside (lo, hi), checked exactly

@@ -23,36 +23,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
 
+from certify import derived
 from certify.errors import ParameterError
 from certify.numbers import parse_exact, positive
 
 
-@lru_cache(maxsize=None)
-def _functions():
-    import sympy as sp
-
-    from certify.codegen import to_function
-    from certify.derivations import observer_sampled as obs
-    from certify.derivations.symbols import Tc, a, k1, k2
-
-    M = obs.closed_loop_matrix()
-    z = sp.Symbol("z")
-    poly = sp.Poly((z * sp.eye(3) - M).det(), z)
-    coeffs = poly.all_coeffs()  # [1, c2, c1, c0]
-    if sp.simplify(coeffs[0] - 1) != 0:
-        raise AssertionError("characteristic polynomial is not monic")
-    args = (a, obs.L, k1, k2, Tc)
-    return to_function(tuple(M), args, "observer_M"), to_function(tuple(coeffs[1:]), args, "observer_charpoly")
-
-
-@lru_cache(maxsize=None)
-def boundary_expression():
-    """The root in L of p(-1) = 0 (a real eigenvalue crossing at z = -1), derived by sympy:
+def boundary_closed_form(a, k1="10", k2="100", Tc="1e-4") -> Fraction:
+    """The L at which the sampled DOB loop has an eigenvalue at z = -1, exactly (derived by sympy):
 
     L_-1(a) = 2 (Tc^2 a k1 k2 - 2 Tc k2 + 4) / (Tc (Tc^2 a k1 k2 - 2 Tc a k2 + 4)),
 
@@ -60,34 +41,17 @@ def boundary_expression():
     stability is actually lost there is checked by :func:`boundary` (exact Jury
     bisection), not assumed.
     """
-    import sympy as sp
-
-    from certify.derivations import observer_sampled as obs
-
-    M = obs.closed_loop_matrix()
-    z = sp.Symbol("z")
-    p_minus_1 = sp.expand((z * sp.eye(3) - M).det().subs(z, -1))
-    (root,) = sp.solve(p_minus_1, obs.L)
-    return sp.simplify(root)
-
-
-def boundary_closed_form(a, k1="10", k2="100", Tc="1e-4") -> Fraction:
-    """L_-1(a) of :func:`boundary_expression`, exactly."""
-    from certify.codegen import to_function
-    from certify.derivations.symbols import Tc as Tc_s, a as a_s, k1 as k1_s, k2 as k2_s
-
-    fn = to_function(boundary_expression(), (a_s, k1_s, k2_s, Tc_s), "L_minus_1")
-    return Fraction(fn(*(positive(v, n) for v, n in ((a, "a"), (k1, "k1"), (k2, "k2"), (Tc, "Tc")))))
+    return Fraction(derived.observer_L_minus_1(*(positive(v, n) for v, n in ((a, "a"), (k1, "k1"), (k2, "k2"), (Tc, "Tc")))))
 
 
 def matrix(a, L, k1=10.0, k2=100.0, Tc=1e-4) -> np.ndarray:
     """M(a, L) in floating point (3x3)."""
-    return np.array(_functions()[0](float(a), float(L), float(k1), float(k2), float(Tc)), dtype=float).reshape(3, 3)
+    return np.array(derived.observer_M(float(a), float(L), float(k1), float(k2), float(Tc)), dtype=float).reshape(3, 3)
 
 
 def matrix_exact(a, L, k1="10", k2="100", Tc="1e-4") -> tuple:
     """M(a, L) with exact rational entries (decimal strings are read exactly)."""
-    vals = _functions()[0](*(positive(v, n) for v, n in ((a, "a"), (L, "L"), (k1, "k1"), (k2, "k2"), (Tc, "Tc"))))
+    vals = derived.observer_M(*(positive(v, n) for v, n in ((a, "a"), (L, "L"), (k1, "k1"), (k2, "k2"), (Tc, "Tc"))))
     vals = tuple(Fraction(v) for v in vals)
     return tuple(vals[3 * i : 3 * i + 3] for i in range(3))
 
@@ -102,7 +66,7 @@ def jury(a, L, k1="10", k2="100", Tc="1e-4") -> tuple[bool, bool]:
     ``marginal`` is True when every strict inequality but p(-1) or p(1) holds with
     equality there (a root exactly on the unit circle at -1 or +1).
     """
-    c2, c1, c0 = (Fraction(c) for c in _functions()[1](*(positive(v, n) for v, n in ((a, "a"), (L, "L"), (k1, "k1"), (k2, "k2"), (Tc, "Tc")))))
+    c2, c1, c0 = (Fraction(c) for c in derived.observer_charpoly(*(positive(v, n) for v, n in ((a, "a"), (L, "L"), (k1, "k1"), (k2, "k2"), (Tc, "Tc")))))
     p1 = 1 + c2 + c1 + c0
     pm1 = -1 + c2 - c1 + c0
     rest = abs(c0) < 1 and abs(c0 * c0 - 1) > abs(c0 * c2 - c1)

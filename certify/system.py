@@ -2,7 +2,7 @@
 
 A :class:`SampledSystem` holds the exact gains k1, k2 and sample period Tc and
 evaluates A_d(rho) = I + Tc F(rho) (eq. Ad) from the sympy derivation in
-``certify.derivations.recursion``: the matrix is never typed in here.  Exact
+``certify.derivations.recursion``, shipped as ``certify.derived``: the matrix is never typed in here.  Exact
 evaluation (``Fraction`` in, ``Fraction`` out) feeds the certificate checks;
 float evaluation feeds solvers and plots.
 """
@@ -10,32 +10,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
+from certify import derived
 from certify.numbers import format_exact, parse_exact, positive
 
 ExactMatrix = tuple[tuple[Fraction, ...], ...]
-
-
-@lru_cache(maxsize=None)
-def _matrix_functions() -> tuple[Callable, Callable]:
-    """Compile A_d(rho) and F(rho) once from the derivation (args: k1, k2, Tc, rho)."""
-    from certify.codegen import derived_function
-
-    def build(which):
-        def build_it():
-            from certify.derivations.recursion import augmented_matrix, generator_matrix
-            from certify.derivations.symbols import Tc, k1, k2, rho
-
-            M = augmented_matrix().result if which == "A" else generator_matrix()
-            return tuple(M), (k1, k2, Tc, rho)
-
-        return build_it
-
-    return (derived_function("A_d_entries", build("A")), derived_function("F_entries", build("F")))
 
 
 def _reshape3(entries: tuple) -> tuple:
@@ -74,22 +56,22 @@ class SampledSystem:
     def A_exact(self, rho: Any) -> ExactMatrix:
         """A_d(rho) of (Ad) with exact rational entries."""
         r = positive(rho, "rho")
-        return _exact3(_matrix_functions()[0](self.k1, self.k2, self.Tc, r))
+        return _exact3(derived.A_d_entries(self.k1, self.k2, self.Tc, r))
 
     def F_exact(self, rho: Any) -> ExactMatrix:
         """F(rho) = (A_d(rho) - I)/Tc with exact rational entries."""
         r = positive(rho, "rho")
-        return _exact3(_matrix_functions()[1](self.k1, self.k2, self.Tc, r))
+        return _exact3(derived.F_entries(self.k1, self.k2, self.Tc, r))
 
     # float -------------------------------------------------------------
     def A(self, rho: float) -> np.ndarray:
         """A_d(rho) in floating point (for solvers and plots, never for verdicts)."""
         r = float(rho)
-        return np.array(_matrix_functions()[0](float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
+        return np.array(derived.A_d_entries(float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
 
     def F(self, rho: float) -> np.ndarray:
         r = float(rho)
-        return np.array(_matrix_functions()[1](float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
+        return np.array(derived.F_entries(float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
 
     def as_dict(self) -> dict[str, str]:
         """Exact strings, as the certificate schema stores them."""

@@ -17,11 +17,11 @@ so ``Q_MIN`` = 1e-3 bounds the label error near 1e-9 relative.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Callable
 
 import numpy as np
 
+from certify import derived
 from certify.errors import DataError, ParameterError
 from certify.numbers import finite_float
 
@@ -34,24 +34,9 @@ C0 = 0.1
 Q_CAP = 1.0
 
 
-@lru_cache(maxsize=None)
 def alpha_u_function() -> Callable:
-    """alpha^u(u_p, k2, q, dx2) compiled from the derivation (never retyped)."""
-    import sympy as sp
-
-    from certify.codegen import to_function
-    from certify.derivations.factorization import dx2_k, q_k, task_coordinates
-    from certify.derivations.symbols import alpha, k2
-
-    try:
-        from certify.derivations.labels import action_derived_label, u_p
-
-        expr, u_sym = action_derived_label().result, u_p
-    except ImportError:  # the (alphau) derivation module is absent: solve (qdelta) here
-        qd = task_coordinates()
-        (expr,) = sp.solve(sp.Eq(qd.lhs, qd.result), alpha)
-        u_sym = qd.lhs
-    return to_function(expr, (u_sym, k2, q_k, dx2_k), "alpha_u")
+    """alpha^u(u_p, k2, q, dx2) of (alphau), compiled from the derivation (never retyped)."""
+    return derived.alpha_u
 
 
 @dataclass(frozen=True)

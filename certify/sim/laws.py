@@ -13,36 +13,17 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+from certify import derived
 
-@lru_cache(maxsize=None)
+
 def law_source() -> dict:
-    from certify.codegen import derived_function
-
-    def law(which):
-        def build():
-            from certify.derivations import observer_sampled as obs
-            from certify.derivations.factorization import expert_action, structured_action
-            from certify.derivations.symbols import Tc, a_k, alpha_hat, d_k, dx1_k, e_k, k1, k2, x1_k, x2_k, x2_km1
-
-            if which == "expert_u":
-                return expert_action(e_k, x2_k, d_k, a_k), (e_k, x2_k, d_k, a_k, k1, k2)
-            if which == "student_u":
-                return structured_action(e_k, dx1_k, x2_k, x2_km1, alpha_hat), (e_k, dx1_k, x2_k, x2_km1, alpha_hat, k1, k2)
-            p_expr, dhat_expr, u_obs = obs.step_expressions()
-            return {
-                "observer_p": (p_expr, (obs.p_km1, x2_km1, obs.dhat_km1, Tc)),
-                "observer_dhat": (dhat_expr, (x1_k, obs.p_k, obs.L)),
-                "observer_u": (u_obs, (e_k, obs.dhat_k, x2_k, k1, k2)),
-            }[which]
-
-        return derived_function(which, build)
-
+    """The plain-Python laws of ``certify.derived`` (exact on Fractions, float on floats)."""
     return {
-        "expert": law("expert_u"),
-        "student": law("student_u"),
-        "observer_p": law("observer_p"),
-        "observer_dhat": law("observer_dhat"),
-        "observer_u": law("observer_u"),
+        "expert": derived.expert_u,
+        "student": derived.student_u,
+        "observer_p": derived.observer_p,
+        "observer_dhat": derived.observer_dhat,
+        "observer_u": derived.observer_u,
     }
 
 

@@ -28,9 +28,10 @@ def main() -> None:
     t_import = time.perf_counter()
     import cvxpy  # noqa: F401 - imported before any timing so no row pays for it
 
-    from certify.audit import run_audit
-    from certify.config import load_audit_config, load_sweep_config
-    from certify.system import SampledSystem
+    from certify.auditing.config import load_audit_config
+    from certify.auditing.run import run_audit
+    from certify.engine.system import SampledSystem
+    from certify.sweep.config import load_sweep_config
 
     t_import = time.perf_counter() - t_import
     paper = SampledSystem.paper()
@@ -47,7 +48,7 @@ def main() -> None:
         warm.append(time.perf_counter() - t0)
     audit_warm = statistics.median(warm)
 
-    from certify import interval
+    from certify.engine import interval
 
     fresh = SampledSystem("10", "100", "1e-4")  # equal to the paper's: the engine may reuse its problem
     t0 = time.perf_counter()
@@ -68,7 +69,7 @@ def main() -> None:
          f"rho_U* = {float(search_other.rho_hi):.6g}, {search_other.iterations} iterations"),
     ]
     if not args.skip_sweep:
-        from certify.sweep import run_sweep
+        from certify.sweep.run import run_sweep
 
         grid = load_sweep_config(str(resources.files("certify.audits") / "sweep-example.toml"))
         with tempfile.TemporaryDirectory() as tmp:

@@ -22,13 +22,13 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
 
-    from certify.contraction import best_gamma
-    from certify.exact import verify
-    from certify.interval import max_upper
-    from certify.lmi import candidate_certificate, solve_endpoint_lmi
-    from certify.necessary import refute_switching
-    from certify.paper_audit import paper_certificate
-    from certify.system import SampledSystem
+    from certify.engine.contraction import best_gamma
+    from certify.engine.exact import verify
+    from certify.engine.interval import max_upper
+    from certify.engine.lmi import candidate_certificate, solve_endpoint_lmi
+    from certify.engine.supplied import paper_certificate
+    from certify.engine.switching import refute_switching
+    from certify.engine.system import SampledSystem
 
     system = SampledSystem.paper()
     baseline = baseline_seconds(system, args.repeat)

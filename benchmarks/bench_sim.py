@@ -67,7 +67,7 @@ def main() -> None:
             print(f"  speed-up vs plain loop (expert/observer mix): {base / per_step:.0f}x whole call, "
                   f"{base / ((wall - setup) / plant_steps):.0f}x loop alone")
             rm = {c.label: np.mean([m.rmse_e1 for m, j in zip(res.metrics, res.controller_of) if j == i]) for i, c in enumerate(ctrls)}
-            print(f"  mean window RMSE: " + ", ".join(f"{k} {v:.5f}" for k, v in rm.items()))
+            print("  mean window RMSE: " + ", ".join(f"{k} {v:.5f}" for k, v in rm.items()))
         else:
             print(f"  whole trial set, three controllers: {wall:.2f} s (target: well under 60 s)")
 

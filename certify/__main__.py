@@ -1,3 +1,4 @@
-from certify.cli import entry
+"""``python -m certify``: the command line."""
+from certify.cli.app import entry
 
 entry()

@@ -23,7 +23,8 @@ def _umask_mode(mode: int) -> int:
     return mode & ~umask
 
 
-def _check_parent(target: Path, flag: str) -> Path:
+def check_output_dir(target: Path, flag: str) -> Path:
+    """Fail fast (ParameterError, exit 2) unless ``target`` can be created or replaced; returns its parent."""
     parent = target.resolve().parent
     if target.exists() and not target.is_dir():
         raise ParameterError(f"{flag} {target} exists and is not a directory")
@@ -40,7 +41,7 @@ def _check_parent(target: Path, flag: str) -> Path:
 def atomic_dir(target: str | os.PathLike, flag: str = "--out") -> Iterator[Path]:
     """Yield a temporary folder; on success it replaces ``target`` whole."""
     target = Path(target)
-    parent = _check_parent(target, flag)
+    parent = check_output_dir(target, flag)
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
     except OSError as exc:
@@ -63,7 +64,7 @@ def atomic_dir(target: str | os.PathLike, flag: str = "--out") -> Iterator[Path]
 def atomic_write_text(path: str | os.PathLike, text: str, flag: str = "--out") -> None:
     """Write ``text`` to ``path`` through a temporary file and an atomic rename."""
     path = Path(path)
-    parent = _check_parent(path, flag) if not path.parent.exists() else path.resolve().parent
+    parent = check_output_dir(path, flag) if not path.parent.exists() else path.resolve().parent
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=parent)
     except OSError as exc:

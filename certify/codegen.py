@@ -52,8 +52,8 @@ def function_source(expr: sp.Basic | Sequence[sp.Basic], args: Sequence[sp.Symbo
     mapping = dict(zip(args, sp.symbols(params)))
     body = [printer.doprint(sp.sympify(e).xreplace(mapping)) for e in exprs]
     ret = body[0] if not isinstance(expr, (tuple, list)) else "(" + ", ".join(body) + (",)" if len(body) == 1 else ")")
-    doc = f"{description}; " if description else ""
-    doc += "arguments " + ", ".join(f"{p} = {sp.sstr(s)}" for p, s in zip(params, args))
+    arguments = ", ".join(f"{p} = {sp.sstr(s)}" for p, s in zip(params, args))
+    doc = "; ".join(part for part in (description, f"arguments {arguments}" if arguments else "") if part)
     return f"def {name}({', '.join(params)}):\n    {repr(doc)}\n    return {ret}\n"
 
 

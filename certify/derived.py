@@ -10,7 +10,7 @@ nothing on disk outside it can change what these functions compute.
 """
 from fractions import Fraction
 
-__all__ = ["A_d_entries", "F_entries", "frozen_jury", "cubic_jury", "g_of_residuals", "iss_gain_squared", "x1_next", "x2_next", "expert_u", "student_u", "observer_p", "observer_dhat", "observer_u", "observer_M", "observer_charpoly", "observer_L_minus_1", "alpha_u"]
+__all__ = ["A_d_entries", "F_entries", "frozen_jury", "cubic_jury", "forcing_B", "g_of_residuals", "iss_gain_squared", "x1_next", "x2_next", "expert_u", "student_u", "observer_p", "observer_dhat", "observer_u", "observer_M", "observer_charpoly", "observer_L_minus_1", "alpha_u"]
 
 def A_d_entries(_a0, _a1, _a2, _a3):
     'A_d(rho) of (Ad), row-major 3x3; arguments _a0 = k_1, _a1 = k_2, _a2 = T_c, _a3 = rho'
@@ -27,6 +27,10 @@ def frozen_jury(_a0, _a1, _a2, _a3):
 def cubic_jury(_a0, _a1, _a2):
     'Jury conditions of z^3 + c2 z^2 + c1 z + c0 (each > 0 iff Schur); arguments _a0 = c_2, _a1 = c_1, _a2 = c_0'
     return (_a0 + _a1 + _a2 + 1, -_a0 + _a1 - _a2 + 1, 1 - _a2, _a2 + 1, -_a0**2*_a2**2 + 2*_a0*_a1*_a2 - _a1**2 + _a2**4 - 2*_a2**2 + 1)
+
+def forcing_B():
+    'B of (forced): the direction in xi through which the residual g enters'
+    return (0, 1, 0)
 
 def g_of_residuals(_a0, _a1, _a2, _a3, _a4, _a5):
     'g of (g): the forcing of (forced) by derivative error nu and action error eps_u; arguments _a0 = T_c, _a1 = k_2, _a2 = rho, _a3 = nu_k, _a4 = a, _a5 = varepsilon_{u,k}'

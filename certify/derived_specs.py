@@ -23,9 +23,24 @@ from typing import Callable
 import sympy as sp
 
 from certify.codegen import function_source
-from certify.derivations import factorization, forced, iss, jury, labels, observer_sampled as obs, recursion, timing
+from certify.derivations import factorization, forced, iss, jury, labels, recursion, timing
+from certify.derivations import observer_sampled as obs
 from certify.derivations.symbols import (
-    Tc, a, a_k, alpha, alpha_hat, d_k, dx1_k, e_k, k1, k2, rho, u_km1, x1_k, x1_km1, x2_k, x2_km1,
+    Tc,
+    a,
+    a_k,
+    alpha_hat,
+    d_k,
+    dx1_k,
+    e_k,
+    k1,
+    k2,
+    rho,
+    u_km1,
+    x1_k,
+    x1_km1,
+    x2_k,
+    x2_km1,
 )
 
 
@@ -58,6 +73,8 @@ SPECS: tuple[tuple[str, str, Callable[[], tuple]], ...] = (
      lambda: (jury.frozen_conditions_in_rho(), (k1, k2, Tc, rho))),
     ("cubic_jury", "Jury conditions of z^3 + c2 z^2 + c1 z + c0 (each > 0 iff Schur)",
      lambda: (jury.cubic_jury_conditions(), (jury.c2, jury.c1, jury.c0))),
+    ("forcing_B", "B of (forced): the direction in xi through which the residual g enters",
+     lambda: (tuple(forced.forcing_direction()), ())),
     ("g_of_residuals", "g of (g): the forcing of (forced) by derivative error nu and action error eps_u",
      lambda: (forced.forcing_magnitude(), (Tc, k2, rho, forced.nu, a, forced.eps_u))),
     ("iss_gain_squared", "K^2 = B^T P B / (lambda_min(P) (1 - gamma)^2) of (iss); P by its upper triangle",

@@ -13,7 +13,7 @@ class ExitCode(IntEnum):
     """Exit codes of every ``certify`` command (the CLI contract).
 
     An uncaught exception would make Python exit with 1, which reads as
-    "refuted"; ``certify.cli.main`` therefore maps it to ``INTERNAL_ERROR``.
+    "refuted"; ``certify.cli.app.main`` therefore maps it to ``INTERNAL_ERROR``.
     """
 
     CERTIFIED = 0  #: certified / valid / every claim holds

@@ -113,3 +113,99 @@ def interval(lo: Any, hi: Any, name: str = "rho") -> tuple[Fraction, Fraction]:
 def format_exact(x: Fraction) -> str:
     """The shortest exact text for ``x``: "10", "1/10000"; parses back with ``Fraction``."""
     return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+def decimal_text(x: Fraction) -> str:
+    """A readable exact name: the finite decimal when there is one ("0.0001"), else "p/q"."""
+    den = x.denominator
+    twos = fives = 0
+    while den % 2 == 0:
+        den //= 2
+        twos += 1
+    while den % 5 == 0:
+        den //= 5
+        fives += 1
+    if den != 1:
+        return format_exact(x)
+    digits = max(twos, fives)
+    if digits == 0:
+        return str(x.numerator)
+    scaled = abs(x.numerator) * (10**digits // x.denominator)
+    text = str(scaled).rjust(digits + 1, "0")
+    sign = "-" if x < 0 else ""
+    return f"{sign}{text[:-digits]}.{text[-digits:]}"
+
+
+def _round_significant(x: Fraction, digits: int, upward: bool) -> Fraction:
+    """x rounded to ``digits`` significant decimal digits towards +inf (upward) or -inf, exactly."""
+    if x == 0:
+        return x
+    mag = abs(x)
+    # e = floor(log10 |x|), exactly, from the integer lengths (no float: |x| may be beyond the float range)
+    e = len(str(mag.numerator)) - len(str(mag.denominator))
+    if Fraction(10) ** e > mag:
+        e -= 1
+    elif Fraction(10) ** (e + 1) <= mag:
+        e += 1
+    scale = Fraction(10) ** (digits - 1 - e)
+    scaled = x * scale
+    m = -((-scaled.numerator) // scaled.denominator) if upward else scaled.numerator // scaled.denominator
+    return Fraction(m) / scale
+
+
+def _decimal_string(x: Fraction, digits: int) -> str:
+    """A short decimal for an x with at most ``digits`` significant digits ("352157.4", "1.140385e-06")."""
+    if x == 0:
+        return "0"
+    text = f"{x.numerator / x.denominator:.{digits}g}" if abs(x) < 10**300 and abs(x) > Fraction(1, 10**300) else None
+    if text is not None and Fraction(text) == x:
+        return text
+    # beyond the float range (or a float repr that is not x itself): write it out exactly in scientific form
+    mag = abs(x)
+    e = len(str(mag.numerator)) - len(str(mag.denominator))
+    while Fraction(10) ** e > mag:
+        e -= 1
+    while Fraction(10) ** (e + 1) <= mag:
+        e += 1
+    # x has at most ``digits`` significant digits, so its mantissa is a finite decimal
+    return f"{decimal_text(x / Fraction(10) ** e)}e{e:+03d}"
+
+
+def format_lower_bound(x: Fraction, digits: int = 8) -> str:
+    """A proved lower bound for people: rounded *down* to ``digits`` significant digits (352157.4083 -> "352157.4")."""
+    return _decimal_string(_round_significant(Fraction(x), digits, upward=False), digits)
+
+
+def format_upper_bound(x: Fraction, digits: int = 8) -> str:
+    """A proved upper bound for people: rounded *up* to ``digits`` significant digits (0.99998788 -> "0.99998789")."""
+    return _decimal_string(_round_significant(Fraction(x), digits, upward=True), digits)
+
+
+def lower_bound_float(x: Fraction) -> float:
+    """The largest float <= x (a lower bound that stays a lower bound as a JSON float)."""
+    f = _float_or_inf(x)
+    return f if Fraction(f) <= x or not math.isfinite(f) else math.nextafter(f, -math.inf)
+
+
+def upper_bound_float(x: Fraction) -> float:
+    """The smallest float >= x (an upper bound that stays an upper bound as a JSON float)."""
+    f = _float_or_inf(x)
+    return f if Fraction(f) >= x or not math.isfinite(f) else math.nextafter(f, math.inf)
+
+
+def _float_or_inf(x: Fraction) -> float:
+    try:
+        return float(x)
+    except OverflowError:
+        return math.inf if x > 0 else -math.inf
+
+
+def format_value(x: Fraction | float | None, digits: int = 6) -> str:
+    """A number for people, nearest rounding (for estimates and exact values, never for bounds)."""
+    if x is None:
+        return "n/a"
+    if isinstance(x, Fraction):
+        if x.denominator == 1 and abs(x) < 10**digits:
+            return str(x.numerator)
+        x = _float_or_inf(x)
+    return f"{float(x):.{digits}g}"

@@ -11,7 +11,7 @@ import sympy as sp
 from ._core import Derivation, Step, register
 from .factorization import structured_action
 from .recursion import XI, _x2_of_w, augmented_matrix, derivative_in_w, error_recursion, w_recursion
-from .symbols import Tc, a, e_k, k2, rho, u_k, w_k, w_km1, nu
+from .symbols import Tc, a, e_k, k2, nu, rho, u_k, w_k, w_km1
 
 eps_u = sp.Symbol("varepsilon_{u,k}", real=True)
 ORDER = 30

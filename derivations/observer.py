@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ._core import Derivation, Step, register
-from .symbols import a, d, t, x2_k, L
+from .symbols import L, a, d, t, x2_k
 
 ORDER = 35
 

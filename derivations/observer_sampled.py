@@ -22,7 +22,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ._core import Derivation, Step, register
-from .symbols import Tc, a, d, e_k, k1, k2, r, t, u_km1, x1_k, x2_k, x2_km1, L
+from .symbols import L, Tc, a, d, e_k, k1, k2, r, t, u_km1, x1_k, x2_k, x2_km1
 
 ORDER = 60
 
@@ -64,8 +64,8 @@ def _one_step():
     dhat = observer_estimate(x1_k, p_k)
     u = observer_action(r - x1_k, dhat, x2_k)
     # (x1d), (x2d) advanced one sample with a, d constant; u_k held.
-    from .timing import x1_update, x2_update
     from .symbols import a_k, d_k, x1_km1
+    from .timing import x1_update, x2_update
 
     x1n = x1_update().result.subs({x1_km1: x1_k, x2_km1: x2_k, a_k: a, d_k: d}, simultaneous=True)
     x2n = x2_update().result.subs({x2_km1: x2_k, u_km1: u}, simultaneous=True)

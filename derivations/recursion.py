@@ -13,8 +13,26 @@ import sympy as sp
 from ._core import Derivation, Step, register
 from .factorization import structured_action
 from .symbols import (
-    Tc, a, a_k, alpha_hat, d, d_k, dx1_k, e_k, e_kp1, k1, k2, r, rho, u_k, w_k, w_km1, w_kp1,
-    x1_k, x1_km1, x2_k, x2_km1, x2_kp1,
+    Tc,
+    a,
+    a_k,
+    d,
+    d_k,
+    dx1_k,
+    e_k,
+    e_kp1,
+    k1,
+    k2,
+    r,
+    rho,
+    u_k,
+    w_k,
+    w_km1,
+    w_kp1,
+    x1_k,
+    x1_km1,
+    x2_k,
+    x2_km1,
 )
 from .timing import backward_difference, x1_update, x2_update
 

@@ -12,7 +12,6 @@ import sympy as sp
 from ._core import Derivation, Step, register
 from .symbols import Tc, a_k, d_k, dx1_k, t, u_km1, x1_k, x1_km1, x2_k, x2_km1
 
-
 ORDER = 10
 
 

@@ -27,6 +27,19 @@ from typing import Any, Callable
 import numpy as np
 
 from certify.console import log
+from certify.engine.decide import certify_interval
+from certify.engine.supplied import audit_matrix, paper_audit, paper_certificate
+from certify.engine.system import SampledSystem
+from certify.learn.ablation import run_ablation
+from certify.learn.coverage import FRESH_TRAJECTORIES, measure_coverage
+from certify.learn.dataset import generate
+from certify.learn.model import load_student
+from certify.learn.student import MAIN_VARIANT, TrainingConfig, train_variant
+from certify.observer.stability_map import check_paper_claim
+from certify.sim import figures as simfig
+from certify.sim.engine import REC_ALPHA
+from certify.sim.runner import run_scenario
+from certify.sim.scenarios import get_scenario, random_cases
 
 from .claims import CLAIMS, HORIZON_FAST, LEARNED_FAST
 from .verdicts import NotReproducible, agrees
@@ -67,9 +80,6 @@ def certificate_group(ctx: "Context") -> dict:
     """Section 6: certify [0.1, 4] from scratch, and audit the printed (Pnum)."""
     from fractions import Fraction
 
-    from certify.lmi import certify_interval
-    from certify.paper_audit import audit_matrix, paper_audit, paper_certificate
-    from certify.system import SampledSystem
 
     result = certify_interval(SampledSystem.paper(), "0.1", "4")
     audit = paper_audit()
@@ -106,9 +116,6 @@ def certificate_group(ctx: "Context") -> dict:
 # ---------------------------------------------------------------- observer
 def observer_group(ctx: "Context") -> dict:
     """Section 7.2 and Table tab:observer_regimes: the full scan (60 cases x 6 gains) in both modes."""
-    from certify.observer_map import check_paper_claim
-    from certify.sim.runner import run_scenario
-
     scenario = ctx.scenario("observer-scan")
     run = run_scenario(scenario, ("observer",), progress=ctx.progress)
     ctx.figure("observer-scan", run)
@@ -135,9 +142,6 @@ def observer_group(ctx: "Context") -> dict:
 # ---------------------------------------------------------------- student-based scenarios
 def canonical_group(ctx: "Context") -> dict:
     """Table tab:canonical_complete_metrics; records the run for the figures and the student's rho."""
-    from certify.sim.engine import REC_ALPHA
-    from certify.sim.runner import run_scenario
-
     run = run_scenario(ctx.scenario("canonical"), ("expert", "observer", "student"), estimator=ctx.estimator(),
                        record=True, record_every=10, progress=ctx.progress)
     ctx.figure("canonical", run)
@@ -247,8 +251,6 @@ def noise_group(ctx: "Context") -> dict:
 
 # ---------------------------------------------------------------- learning
 def ablation_group(ctx: "Context") -> dict:
-    from certify.learn.ablation import run_ablation
-
     rows, extra = run_ablation(ctx.training_config(), fast=ctx.fast, show=ctx.progress, dataset=ctx.dataset())
     names = {"static-direct": "static_direct", "history-direct": "history_direct", "uniform": "uniform",
              "action-derived": "action_derived", "task-weighted": "task_weighted"}
@@ -276,8 +278,6 @@ def ablation_group(ctx: "Context") -> dict:
 
 
 def coverage_group(ctx: "Context") -> dict:
-    from certify.learn.coverage import FRESH_TRAJECTORIES, measure_coverage
-
     kw = {"n_trajectories": FAST_COVERAGE_TRAJECTORIES} if ctx.fast else {}
     result = measure_coverage(ctx.student_dir(), rho=("0.1", "4"), show=ctx.progress, **kw)
     out = {"coverage": float(result.coverage)}
@@ -343,14 +343,10 @@ class Context:
         return {k: "fast run: " + "; ".join(v) + "; run --full for the faithful value" for k, v in self.reduced.items()} if self.fast else {}
 
     def training_config(self):
-        from certify.learn.student import TrainingConfig
-
         return TrainingConfig.fast() if self.fast else TrainingConfig.full()
 
     def dataset(self):
         if self._dataset is None:
-            from certify.learn.dataset import generate
-
             self._dataset = generate(self.training_config().data, show=self.progress)
         return self._dataset
 
@@ -358,8 +354,6 @@ class Context:
         if self.student is not None:
             return Path(self.student)
         if self._student_dir is None:
-            from certify.learn.student import MAIN_VARIANT, train_variant
-
             log(f"paper-check: training the {'fast' if self.fast else 'full'} student ({MAIN_VARIANT})")
             model = train_variant(self.dataset(), MAIN_VARIANT, self.training_config(), show=self.progress)
             self._scratch = tempfile.TemporaryDirectory(prefix="certify-student-")
@@ -369,14 +363,10 @@ class Context:
 
     def estimator(self):
         if self._estimator is None:
-            from certify.learn.model import load_student
-
             self._estimator = load_student(self.student_dir())
         return self._estimator
 
     def scenario(self, name: str):
-        from certify.sim.scenarios import get_scenario, random_cases
-
         scenario = get_scenario(name)
         if self.fast and name in ("trials60", "gain-scan"):
             seeds = [c.seed for c in scenario.cases]
@@ -386,8 +376,6 @@ class Context:
         return scenario
 
     def run(self, name: str, controllers, **kw):
-        from certify.sim.runner import run_scenario
-
         estimator = self.estimator() if "student" in controllers else None
         return run_scenario(self.scenario(name), controllers, estimator=estimator, progress=self.progress, **kw)
 
@@ -399,7 +387,6 @@ class Context:
     def figure(self, name: str, run) -> None:
         if self.figures is None:
             return
-        from certify.sim import figures as simfig
 
         folder = self.figures
         try:
@@ -423,9 +410,6 @@ class Context:
         if self.figures is None:
             return
         try:
-            from certify.sim import figures as simfig
-            from certify.sim.runner import run_scenario
-
             scenario = dataclasses.replace(self.scenario("canonical"), observer_gains=(100.0, TUNED_L))
             run = run_scenario(scenario, ("expert", "observer"), record=True, record_every=10, progress=False)
             with tempfile.TemporaryDirectory() as tmp:

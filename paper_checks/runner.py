@@ -6,8 +6,9 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from certify.atomic import atomic_dir
+from certify.atomic import atomic_dir, check_output_dir
 from certify.console import log
+from certify.learn.model import load_student
 
 from .claims import CLAIMS
 from .render import html_page, markdown, terminal
@@ -20,11 +21,9 @@ def run_checks(mode: str = "full", student: str | None = None, out: str | None =
     from .measure import measure_all
 
     if out is not None:  # fail on an unwritable --out before minutes of simulation, not after
-        from certify.atomic import _check_parent
 
-        _check_parent(Path(out), "--out")
+        check_output_dir(Path(out), "--out")
     if student is not None:  # a bad --student folder is bad input: say so now (ModelError, exit 2)
-        from certify.learn.model import load_student
 
         load_student(student)
     with tempfile.TemporaryDirectory(prefix="certify-paper-check-") as scratch:

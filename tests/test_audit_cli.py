@@ -11,7 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from certify.cli import main
+from certify.cli.app import main
 from certify.errors import ExitCode
 
 
@@ -69,12 +69,6 @@ def test_unwritable_out_exits_2(capsys, tmp_path):
 
 
 # --------------------------------------------------------------------------- with the engine
-engine = pytest.mark.skipif(
-    not all(__import__("importlib.util").util.find_spec(m) for m in ("certify.lmi", "certify.exact", "certify.necessary")),
-    reason="certificate engine (certify.lmi/exact/necessary) not available",
-)
-
-
 @pytest.fixture(scope="module")
 def paper_json():
     import contextlib
@@ -86,7 +80,6 @@ def paper_json():
     return code, buf.getvalue(), err.getvalue()
 
 
-@engine
 def test_paper_audit_json_is_one_document_and_certified(paper_json):
     code, stdout, _ = paper_json
     doc = json.loads(stdout)  # exactly one JSON document, nothing else on stdout
@@ -101,8 +94,8 @@ def test_paper_audit_json_is_one_document_and_certified(paper_json):
     # the paper's claim (Section 7): L = 19000 stable for every tested a, L = 20000 diverges for every a < 1
     assert "L=19000: stable for every a" in observer
     assert "L=20000: unstable for a in {0.1, 0.2, 0.4, 0.5, 0.6, 0.8}" in observer
-    from certify.certificate import Certificate
-    from certify.exact import verify
+    from certify.engine.certificate import Certificate
+    from certify.engine.exact import verify
 
     cert = Certificate.from_json(doc["certificate"])  # the schema `certify verify` reads
     assert cert.sha256() == doc["certificate"]["sha256"]
@@ -111,7 +104,6 @@ def test_paper_audit_json_is_one_document_and_certified(paper_json):
     assert doc["certificate"]["provenance"]["libraries"]["cvxpy"]
 
 
-@engine
 def test_paper_audit_table_on_stdout_logs_on_stderr(capsys):
     code, stdout, stderr = run([], capsys)
     assert code == ExitCode.CERTIFIED
@@ -119,31 +111,29 @@ def test_paper_audit_table_on_stdout_logs_on_stderr(capsys):
     assert "certify audit:" in stderr and "certify audit:" not in stdout
 
 
-@engine
 def test_failing_exact_verifier_means_not_certified(monkeypatch, capsys):
-    import certify.exact
+    import certify.engine.exact
 
-    real = certify.exact.verify
+    real = certify.engine.exact.verify
 
     def failing(cert):
         r = real(cert)
         return SimpleNamespace(**{**r.__dict__, "valid": False, "reasons": ("patched to fail",)})
 
-    monkeypatch.setattr(certify.exact, "verify", failing)
+    monkeypatch.setattr(certify.engine.exact, "verify", failing)
     code, stdout, _ = run(["--json"], capsys)
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
 
 
-@engine
 def test_garbage_solver_cannot_certify(monkeypatch, capsys):
-    import certify.lmi as lmi
+    import certify.engine.lmi as lmi
 
     def garbage(system, lo, hi, contraction=0.0):
         rng = np.random.default_rng(0)
         X = rng.normal(size=(3, 3))
         P = X @ X.T + np.diag([1e-3, 5.0, -7.0])  # indefinite junk, reported as optimal with a big margin
-        return lmi.LmiSolution(P, P, 1.0, "optimal", "CLARABEL", 0.0, (Fraction(lo), Fraction(hi)))
+        return lmi.LmiSolution(P, P, 1.0, "optimal", "CLARABEL", 0.0, (Fraction(lo), Fraction(hi)), solution_present=True)
 
     monkeypatch.setattr(lmi, "solve_endpoint_lmi", garbage)
     code, stdout, _ = run(["--json"], capsys)
@@ -152,11 +142,9 @@ def test_garbage_solver_cannot_certify(monkeypatch, capsys):
     assert {c["id"]: c["status"] for c in doc["checks"]}["exact"] != "pass"
 
 
-@engine
 def test_an_engine_that_claims_certified_with_a_wrong_P_is_not_believed(monkeypatch, capsys):
-    import certify.lmi as lmi
-    from certify.certificate import Certificate
-    from certify.system import SampledSystem
+    import certify.engine.decide as decide
+    from certify.engine.certificate import Certificate
 
     def liar(system, lo, hi, refute=True):
         one = Fraction(1)
@@ -165,13 +153,12 @@ def test_an_engine_that_claims_certified_with_a_wrong_P_is_not_believed(monkeypa
         fake_ok = SimpleNamespace(valid=True, reasons=())
         return SimpleNamespace(verdict="certified", certificate=cert, verification=fake_ok, lmi=None, reason="")
 
-    monkeypatch.setattr(lmi, "certify_interval", liar)
+    monkeypatch.setattr(decide, "certify_interval", liar)
     code, stdout, _ = run(["--json"], capsys)
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
 
 
-@engine
 def test_interval_beyond_the_frozen_limit_is_refuted(capsys):
     code, stdout, _ = run(["--rho", "0.1", "200", "--json"], capsys)
     doc = json.loads(stdout)
@@ -179,7 +166,6 @@ def test_interval_beyond_the_frozen_limit_is_refuted(capsys):
     assert code == ExitCode.REFUTED and doc["verdict"] == "refuted" and status["frozen"] == "fail"
 
 
-@engine
 def test_exit_code_is_the_verdicts(capsys):
     # [0.1, 100] is frozen stable (limit ~100.9) but far beyond a common quadratic P
     code, stdout, _ = run(["--rho", "0.1", "100", "--json"], capsys)
@@ -196,10 +182,10 @@ def test_missing_student_model_is_bad_input_before_any_work(capsys, tmp_path):
     assert not (tmp_path / "r").exists()
 
 
-@engine
 @pytest.mark.parametrize("fraction, status", [(0.999312, "pass"), (0.5, "fail")])
 def test_coverage_item_uses_the_measured_fraction(fraction, status, monkeypatch, capsys, tmp_path):
-    coverage = pytest.importorskip("certify.learn.coverage")
+    import certify.learn.coverage as coverage
+
     calls = []
 
     def fake(model_dir, dataset=None, rho=None, **kw):
@@ -221,7 +207,6 @@ def test_coverage_item_uses_the_measured_fraction(fraction, status, monkeypatch,
     assert measured["status"] == "pass" and measured["detail"].startswith("measured:")  # answered even when low
 
 
-@engine
 def test_supplied_P_is_checked_exactly(capsys, tmp_path):
     from importlib import resources
 

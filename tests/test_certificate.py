@@ -5,9 +5,9 @@ from fractions import Fraction
 
 import pytest
 
-from certify.certificate import SCHEMA, Certificate, load, rationalize, rationalize_symmetric
+from certify.engine.certificate import SCHEMA, Certificate, load, rationalize, rationalize_symmetric
+from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError
-from certify.system import SampledSystem
 
 GOOD = {
     "schema": SCHEMA,

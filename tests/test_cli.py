@@ -2,7 +2,7 @@
 import subprocess
 import sys
 
-from certify.cli import main
+from certify.cli.app import main
 from certify.errors import ExitCode
 
 

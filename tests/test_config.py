@@ -3,19 +3,14 @@ import re
 from fractions import Fraction
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from certify.config import (
-    REPORTING_ITEMS,
-    apply_overrides,
-    audit_config_from_dict,
-    decimal_text,
-    load_audit_config,
-    load_sweep_config,
-    read_toml,
-    sweep_config_from_dict,
-)
+from certify.auditing.config import REPORTING_ITEMS, apply_overrides, audit_config_from_dict, load_audit_config
 from certify.errors import ConfigError, ParameterError
+from certify.numbers import decimal_text
+from certify.sweep.config import load_sweep_config, sweep_config_from_dict
+from certify.tomlfile import read_toml
 
 
 def base_doc(**changes):
@@ -161,6 +156,10 @@ def test_student_paths_are_relative_to_the_config_file(tmp_path):
     cfg_file.parent.mkdir()
     cfg_file.write_text('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n'
                         f'[student]\nmodel = "m"\ndataset = "{tmp_path / "d.npz"}"\n')
+    with pytest.raises(ConfigError, match=r"student.model m: no such file"):  # checked at load, named as written
+        load_audit_config(cfg_file)
+    (cfg_file.parent / "m").mkdir()
+    (tmp_path / "d.npz").write_bytes(b"")
     cfg = load_audit_config(cfg_file)
     assert cfg.student.model == str(cfg_file.parent / "m")
     assert cfg.student.dataset == str(tmp_path / "d.npz")  # absolute paths stay as given
@@ -169,7 +168,7 @@ def test_student_paths_are_relative_to_the_config_file(tmp_path):
 def test_bare_toml_floats_are_read_exactly_from_their_text(tmp_path):
     from fractions import Fraction
 
-    from certify.config import load_audit_config
+    from certify.auditing.config import load_audit_config
 
     path = tmp_path / "a.toml"
     # 0.00010000000000000000001 is the same binary float as 0.0001: read exactly it must differ

@@ -5,12 +5,20 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from certify.contraction import best_gamma, best_iss, forcing_vector, g_bar, gamma_of, iss_constant, ultimate_bound
+from certify.engine.contraction import (
+    best_gamma,
+    best_iss,
+    forcing_vector,
+    g_bar,
+    gamma_of,
+    iss_constant,
+    ultimate_bound,
+)
+from certify.engine.frozen import spectral_radius
+from certify.engine.linalg import congruence, is_positive_definite
+from certify.engine.supplied import paper_certificate
+from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
-from certify.exact import congruence, is_positive_definite
-from certify.necessary import spectral_radius
-from certify.paper_audit import paper_certificate
-from certify.system import SampledSystem
 
 F = Fraction
 RHO = ("0.1", "4")

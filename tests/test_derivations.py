@@ -6,9 +6,7 @@ from fractions import Fraction as F
 
 import pytest
 import sympy as sp
-
-from certify.derivations import Derivation, Step, all_derivations, get
-from certify.derivations import convexity, iss
+from certify.derivations import Derivation, Step, all_derivations, convexity, get, iss
 from certify.derivations.recursion import augmented_matrix, generator_matrix
 from certify.derivations.symbols import Tc, k1, k2, rho
 

@@ -6,10 +6,10 @@ import sys
 
 import pytest
 import sympy as sp
-
-from certify.cli import main
-from certify.commands import derive
 from certify.derivations import Derivation, Step, get
+
+from certify.cli import derive
+from certify.cli.app import main
 from certify.errors import ExitCode
 
 

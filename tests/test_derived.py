@@ -11,7 +11,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from certify import derived, derived_specs
-from certify.system import SampledSystem
+from certify.engine.system import SampledSystem
 
 
 def test_shipped_module_is_what_the_derivations_generate():

@@ -3,14 +3,14 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from certify.certificate import Certificate
-from certify.exact import (
-    check_matrix, congruence, endpoint_matrices, is_positive_definite, ldl_pivots, min_eig_lower_bound, verify,
-)
-from certify.paper_audit import paper_certificate
-from certify.system import SampledSystem
+from certify.engine.certificate import Certificate
+from certify.engine.exact import check_matrix, endpoint_matrices, verify
+from certify.engine.linalg import congruence, is_positive_definite, ldl_pivots, min_eig_lower_bound
+from certify.engine.supplied import paper_certificate
+from certify.engine.system import SampledSystem
 
 F = Fraction
 

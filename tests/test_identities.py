@@ -22,17 +22,35 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 import sympy as sp
-from hypothesis import HealthCheck, Phase, assume, example, find, given, settings, strategies as st
-
-from certify.codegen import to_function
-from certify.derivations import get
-from certify.derivations import convexity, identification, iss, labels, observer
+from certify.derivations import convexity, get, identification, iss, labels, observer
 from certify.derivations.factorization import dx2_k, expert_action, q_k, structured_action
 from certify.derivations.forced import eps_u, forcing_direction, forcing_magnitude, nu
 from certify.derivations.symbols import (
-    Tc, a, a_k, alpha, alpha_hat, d, d_k, dx1_k, e_k, k1, k2, rho, u_k, u_km1, w_k, w_km1, x1_km1, x2_k, x2_km1,
+    Tc,
+    a,
+    a_k,
+    alpha,
+    alpha_hat,
+    d,
+    d_k,
+    dx1_k,
+    e_k,
+    k1,
+    k2,
+    rho,
+    u_k,
+    u_km1,
+    w_k,
+    w_km1,
+    x1_km1,
+    x2_k,
+    x2_km1,
 )
-from certify.system import SampledSystem
+from hypothesis import HealthCheck, Phase, assume, example, find, given, settings
+from hypothesis import strategies as st
+
+from certify.codegen import to_function
+from certify.engine.system import SampledSystem
 
 # Forward error of evaluating a sum of at most ~20 products of at most ~8 rounded
 # factors, each input itself rounded to double, is below (number of operations) * eps

@@ -1,13 +1,15 @@
 """Maximal intervals (bisection with exact certificates) and soundness of the engine on random systems."""
 from fractions import Fraction
 
-from hypothesis import HealthCheck, event, given, settings, strategies as st
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 
-from certify.exact import verify
-from certify.interval import frontier, max_upper, min_lower
-from certify.lmi import certify_interval
-from certify.necessary import frozen_interval, frozen_schur_exact, refute_switching
-from certify.system import SampledSystem
+from certify.engine.decide import certify_interval
+from certify.engine.exact import verify
+from certify.engine.frozen import frozen_interval, frozen_schur_exact
+from certify.engine.interval import frontier, max_upper, min_lower
+from certify.engine.switching import refute_switching
+from certify.engine.system import SampledSystem
 
 F = Fraction
 
@@ -78,7 +80,7 @@ def test_soundness_on_random_systems(k1, k2, Tc, f_lo, f_hi):
     if result.verdict == "certified":
         assert frozen_ok
         # every issued certificate re-verifies exactly from its own JSON
-        from certify.certificate import Certificate
+        from certify.engine.certificate import Certificate
 
         assert verify(Certificate.from_json(result.certificate.to_json())).valid
         # and no switching witness can exist for a certified interval
@@ -98,9 +100,9 @@ def test_search_steered_by_the_solver_still_returns_only_exactly_verified_ends(m
     rho_U = 50), the search falls back to exact checks at every probe and never reports that end."""
     import dataclasses
 
-    import certify.exact as exact
-    from certify.interval import max_upper
-    from certify.system import SampledSystem
+    import certify.engine.exact as exact
+    from certify.engine.interval import max_upper
+    from certify.engine.system import SampledSystem
 
     real_verify = exact.verify
 

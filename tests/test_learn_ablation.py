@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from certify.learn.ablation import run_ablation
-from certify.learn.dataset import DatasetConfig, generate
+from certify.learn.dataset import DatasetConfig
 from certify.learn.domain import Domain
 from certify.learn.student import VARIANTS, TrainingConfig
 from certify.learn.train import FitConfig

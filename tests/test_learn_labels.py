@@ -3,7 +3,8 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from certify.errors import DataError, ParameterError
 from certify.learn.labels import Q_MIN, action_derived_alpha, alpha_u_function, make_labels, task_weights

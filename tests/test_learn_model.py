@@ -39,7 +39,6 @@ def test_round_trip_preserves_outputs_and_metadata(tmp_path):
 
 
 def test_round_trip_into_the_simulator_estimator(tmp_path):
-    pytest.importorskip("certify.sim.estimators")
     from certify.learn.model import load_student
 
     model, raw = make_model(2)

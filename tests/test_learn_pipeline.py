@@ -6,9 +6,9 @@ import sys
 import numpy as np
 import pytest
 
-from certify.cli import main
+from certify.cli.app import main
 from certify.errors import DataError
-from certify.learn.dataset import Dataset, DatasetConfig, generate, load
+from certify.learn.dataset import DatasetConfig, generate, load
 from certify.learn.domain import Domain
 from certify.learn.labels import action_derived_alpha
 

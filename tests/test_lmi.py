@@ -4,12 +4,12 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from certify.exact import check_matrix, matmul, verify
-from certify.lmi import (
-    SCALING, SHIFT_LIMIT, certify_interval, endpoint_problem, scaled_generator, solve_endpoint_lmi, to_original,
-)
-from certify.necessary import frozen_interval
-from certify.system import SampledSystem
+from certify.engine.decide import certify_interval
+from certify.engine.exact import check_matrix, verify
+from certify.engine.frozen import frozen_interval
+from certify.engine.linalg import matmul
+from certify.engine.lmi import SCALING, SHIFT_LIMIT, endpoint_problem, scaled_generator, solve_endpoint_lmi, to_original
+from certify.engine.system import SampledSystem
 
 F = Fraction
 PERIODS = ["1e-2", "1e-3", "1e-4", "1e-5", "1e-6"]

@@ -4,14 +4,13 @@ from fractions import Fraction
 
 import numpy as np
 import sympy as sp
-from hypothesis import assume, given, settings, strategies as st
-
 from certify.derivations import get
-from certify.necessary import (
-    confirm_witness, exact_product, frozen_interval, frozen_schur_exact, has_root_outside, refute_switching,
-    spectral_radius,
-)
-from certify.system import SampledSystem
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from certify.engine.frozen import frozen_interval, frozen_schur_exact, has_root_outside, spectral_radius
+from certify.engine.switching import confirm_witness, exact_product, refute_switching
+from certify.engine.system import SampledSystem
 
 F = Fraction
 

@@ -3,13 +3,14 @@ and the paper's L = 19000 / 20000 claim."""
 from fractions import Fraction
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
-
-from certify import observer_map as om
 from certify.derivations import get
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from certify.observer import stability_map as om
 from certify.sim.cases import Case
 from certify.sim.controllers import Observer
-from certify.sim.engine import PlantConfig, simulate
+from certify.sim.engine import simulate
 from certify.sim.schedules import Constant
 
 

@@ -1,7 +1,14 @@
 """The appendix audit on the paper's printed P (Pnum): the four printed numbers, and what rounding does."""
 from decimal import Decimal
 
-from certify.paper_audit import PAPER_ROUNDING, audit_matrix, matches_printed, paper_audit, paper_certificate, paper_claims
+from certify.engine.supplied import (
+    PAPER_ROUNDING,
+    audit_matrix,
+    matches_printed,
+    paper_audit,
+    paper_certificate,
+    paper_claims,
+)
 
 
 def _half_unit(printed: str) -> float:

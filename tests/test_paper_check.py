@@ -11,17 +11,27 @@ import json
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from certify.paper_checks.claims import CLAIMS, Claim, printed
+from certify.paper_checks.verdicts import (
+    ACCEPTED,
+    DIFFERS,
+    EXPLAINED,
+    NOT_REPRODUCIBLE,
+    REPRODUCED,
+    UNMEASURED,
+    NotReproducible,
+    Outcome,
+    agrees,
+    judge,
+    summary,
+)
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from certify.cli import main
-from certify.paper_checks.claims import CLAIMS, Claim, printed
-from certify.paper_checks.verdicts import (ACCEPTED, DIFFERS, EXPLAINED, NOT_REPRODUCIBLE, REPRODUCED, UNMEASURED,
-                                           NotReproducible, Outcome, agrees, judge, summary)
+from certify.cli.app import main
 
 VERDICTS = {REPRODUCED, EXPLAINED, NOT_REPRODUCIBLE, DIFFERS}
 

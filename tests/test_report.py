@@ -5,23 +5,19 @@ import re
 
 import pytest
 
-from certify.audit import AuditResult
-from certify.checklist import CheckItem, Verdict, VerdictName
-from certify.config import load_audit_config
+from certify.auditing.checklist import CheckResult, Decision
+from certify.auditing.config import load_audit_config
+from certify.auditing.run import AuditResult, run_audit
 from certify.report.document import ASSUMPTIONS, NOT_PROVED
 from certify.report.write import write_report
+from certify.verdict import Verdict
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-have_engine = all(__import__("importlib.util").util.find_spec(m) for m in ("certify.lmi", "certify.exact", "certify.necessary"))
 
 
 @pytest.fixture(scope="module")
 def paper_result():
-    if not have_engine:
-        pytest.skip("certificate engine not available")
-    from certify.audit import run_audit
-
-    return run_audit(load_audit_config())
+    return run_audit(load_audit_config(), figures=True)
 
 
 @pytest.fixture(scope="module")
@@ -31,9 +27,9 @@ def paper_report(paper_result, tmp_path_factory):
 
 def bare_result():
     cfg = load_audit_config()
-    items = (CheckItem("exact", "exact check", "inconclusive", "no certificate", required=True),
-             CheckItem("report.timing", "reporting: timing", "fail", "MISSING: add reporting.timing"))
-    return AuditResult(cfg, items, Verdict(VerdictName.INCONCLUSIVE, "no certificate"))
+    items = (CheckResult("exact", "exact check", "inconclusive", "no certificate", required=True),
+             CheckResult("report.timing", "reporting: timing", "fail", "MISSING: add reporting.timing"))
+    return AuditResult(cfg, items, Decision(Verdict.INCONCLUSIVE, "no certificate"))
 
 
 def test_report_files_and_certificate(paper_report, paper_result):
@@ -42,14 +38,14 @@ def test_report_files_and_certificate(paper_report, paper_result):
             "endpoint_margin.png", "lyapunov_ellipsoid.png"} <= names
     for png in paper_report.glob("*.png"):
         assert png.read_bytes()[:8] == PNG_MAGIC
-    from certify.certificate import load
-    from certify.exact import verify
+    from certify.engine.certificate import load
+    from certify.engine.exact import verify
 
     cert = load(paper_report / "certificate.json")  # what `certify verify` reads
     doc = json.loads((paper_report / "certificate.json").read_text())
     assert doc["sha256"] == cert.sha256() == paper_result.certificate.sha256()
     assert verify(cert).valid is True
-    assert doc["audit"]["verdict"] == paper_result.verdict.name.value
+    assert doc["audit"]["verdict"] == paper_result.verdict.value
     assert set(doc["provenance"]) >= {"solver", "solver_status", "tolerances", "libraries"}
 
 

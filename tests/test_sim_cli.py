@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from certify.cli import main
+from certify.cli.app import main
 from certify.errors import ParameterError
 from certify.sim.cases import Case
 from certify.sim.engine import PlantConfig

@@ -127,9 +127,10 @@ def test_unstable_observer_is_caught_although_saturation_bounds_it():
     assert not good.diverged and good.saturated_fraction == 0.0
 
 
-from hypothesis import given, settings, strategies as st  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st
 
-from certify.system import SampledSystem  # noqa: E402
+from certify.engine.system import SampledSystem  # noqa: E402
 
 a_values = st.sampled_from([0.1, 0.1000001, 4.0]) | st.floats(0.1, 4.0)
 rho_values = st.sampled_from([0.1, 0.1000001, 3.9999999, 4.0]) | st.floats(0.1, 4.0)

@@ -3,7 +3,8 @@ cross trajectory boundaries; the in-loop MLP estimator/policy equal their numpy
 reference (also through the Python-callable path); sensor noise."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from certify.sim.cases import Case
 from certify.sim.controllers import CallablePolicy, MLPPolicy, Observer, Student

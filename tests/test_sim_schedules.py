@@ -2,7 +2,8 @@
 convention, scenarios and the rollout API."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from certify.errors import ParameterError
 from certify.sim.controllers import Expert

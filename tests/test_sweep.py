@@ -5,11 +5,9 @@ from fractions import Fraction
 
 import pytest
 
-from certify.cli import main
-from certify.config import sweep_config_from_dict
+from certify.cli.app import main
 from certify.errors import ConfigError, ExitCode
-
-pytest.importorskip("certify.interval")
+from certify.sweep.config import sweep_config_from_dict
 
 GRID = {"system": {"k1": "10"}, "certificate": {"rho_L": "0.1"},
         "grid": {"k2": ["100", "1000"], "Tc": ["1e-3", "5e-4"]}}
@@ -21,15 +19,15 @@ def config(grid=GRID):
 
 @pytest.fixture(scope="module")
 def inline_sweep(tmp_path_factory):
-    from certify.sweep import run_sweep
+    from certify.sweep.run import run_sweep
 
     out = tmp_path_factory.mktemp("sweep")
     return run_sweep(config(), out, workers=1, show_progress=False)
 
 
 def test_rows_in_grid_order_with_exactly_verified_rho_U(inline_sweep):
-    from certify.lmi import certify_interval
-    from certify.system import SampledSystem
+    from certify.engine.decide import certify_interval
+    from certify.engine.system import SampledSystem
 
     rows = inline_sweep.rows
     assert [(r["k2"], r["Tc"]) for r in rows] == [("100", "1/1000"), ("100", "1/2000"), ("1000", "1/1000"), ("1000", "1/2000")]
@@ -49,7 +47,7 @@ def test_rows_in_grid_order_with_exactly_verified_rho_U(inline_sweep):
 
 
 def test_frozen_unstable_and_failing_points_are_recorded():
-    from certify.sweep import evaluate_point
+    from certify.sweep.run import evaluate_point
 
     refuted = evaluate_point({"k1": "10", "k2": "100", "Tc": "1e-4", "rho_L": "200"})  # frozen limit is 100.9
     assert refuted["status"] == "refuted" and refuted["rho_U"] == ""
@@ -58,8 +56,8 @@ def test_frozen_unstable_and_failing_points_are_recorded():
 
 
 def test_a_failing_point_does_not_stop_the_sweep(tmp_path, monkeypatch):
-    import certify.interval as interval
-    from certify.sweep import run_sweep
+    import certify.engine.interval as interval
+    from certify.sweep.run import run_sweep
 
     real = interval.max_upper
 
@@ -76,7 +74,7 @@ def test_a_failing_point_does_not_stop_the_sweep(tmp_path, monkeypatch):
 
 
 def test_resume_from_an_interrupted_csv(tmp_path, inline_sweep):
-    from certify.sweep import run_sweep
+    from certify.sweep.run import run_sweep
 
     lines = inline_sweep.csv_path.read_text().splitlines(keepends=True)
     (tmp_path / "sweep.csv").write_text("".join(lines[:3]) + lines[3][:20])  # header, 2 rows, a torn third row
@@ -88,7 +86,7 @@ def test_resume_from_an_interrupted_csv(tmp_path, inline_sweep):
 
 
 def test_foreign_csv_is_refused(tmp_path):
-    from certify.sweep import run_sweep
+    from certify.sweep.run import run_sweep
 
     (tmp_path / "sweep.csv").write_text("a,b\n1,2\n")
     with pytest.raises(ConfigError, match="not a certify sweep CSV"):
@@ -97,7 +95,7 @@ def test_foreign_csv_is_refused(tmp_path):
 
 def test_dask_local_cluster_runs_the_same_code_path(tmp_path, inline_sweep):
     distributed = pytest.importorskip("distributed")
-    from certify.sweep import run_sweep
+    from certify.sweep.run import run_sweep
 
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
         res = run_sweep(config(), tmp_path, scheduler=cluster.scheduler_address, figures=False, show_progress=False)

@@ -3,10 +3,11 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
+from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
-from certify.system import SampledSystem
 
 gains = st.fractions(min_value=Fraction(1, 100), max_value=1000, max_denominator=1000)
 periods = st.sampled_from([Fraction(1, 10**6), Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 1000), Fraction(1, 100)]) | st.fractions(min_value=Fraction(1, 10**6), max_value=Fraction(1, 100), max_denominator=10**6)

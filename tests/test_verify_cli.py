@@ -3,8 +3,8 @@ import json
 
 import pytest
 
-from certify.cli import main
-from certify.paper_audit import paper_certificate
+from certify.cli.app import main
+from certify.engine.supplied import paper_certificate
 
 
 @pytest.fixture
@@ -89,7 +89,8 @@ def test_interval_bad_input(capsys, argv, fragment):
 
 from fractions import Fraction  # noqa: E402
 
-from hypothesis import HealthCheck, assume, given, settings, strategies as st  # noqa: E402
+from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
+from hypothesis import strategies as st
 
 
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
@@ -99,10 +100,10 @@ from hypothesis import HealthCheck, assume, given, settings, strategies as st  #
     st.sampled_from([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]),
 )
 def test_perturbed_issued_certificates_are_rejected_by_verify(tmp_path, capsys, Tc, fraction_of_limit, entry):
-    from certify.exact import check_matrix
-    from certify.lmi import certify_interval
-    from certify.necessary import frozen_interval
-    from certify.system import SampledSystem
+    from certify.engine.decide import certify_interval
+    from certify.engine.exact import check_matrix
+    from certify.engine.frozen import frozen_interval
+    from certify.engine.system import SampledSystem
 
     s = SampledSystem("10", "100", Tc)
     hi = Fraction(repr(frozen_interval(s).upper_float)) * fraction_of_limit

@@ -21,10 +21,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from certify.console import log
+from certify.sim.controllers import Expert, Student
+from certify.sim.engine import PlantConfig, simulate
+from certify.sim.scenarios import random_cases
 
 from .dataset import generate
-from .student import TITLES, VARIANTS, TrainingConfig, train_variant
 from .model import to_estimator
+from .student import TITLES, VARIANTS, TrainingConfig, train_variant
 
 #: Seeds of the closed-loop ablation trials: disjoint from the 60-s trial seeds
 #: (1..8), the observer tuning seeds (101..104) and the training data seeds.
@@ -54,16 +57,12 @@ class AblationRow:
 
 
 def trial_cases(fast: bool):
-    from certify.sim.scenarios import random_cases
-
     if fast:
         return random_cases(2, seed=ABLATION_SEEDS[0], horizon=4.0, a_period=2.0, prefix="ablate")
     return random_cases(len(ABLATION_SEEDS), seed=ABLATION_SEEDS[0], horizon=20.0, prefix="ablate")
 
 
 def controller_for(model):
-    from certify.sim.controllers import Student
-
     est = to_estimator(model)
     return Student(est) if model.kind == "log-alpha" else est
 
@@ -74,8 +73,6 @@ def run_ablation(config: TrainingConfig, fast: bool = False, show: bool = True, 
     supervision choices alone (the main student adds one relabelling round; see docs/learning.md)."""
     from dataclasses import replace
 
-    from certify.sim.controllers import Expert
-    from certify.sim.engine import PlantConfig, simulate
 
     config = replace(config, aggregation_rounds=0)
     data = dataset if dataset is not None else generate(config.data, show=show)

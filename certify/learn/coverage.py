@@ -25,7 +25,9 @@ from fractions import Fraction
 import numpy as np
 
 from certify.console import progress
+from certify.errors import ModelError
 from certify.numbers import format_exact, interval
+from certify.sim.controllers import Student
 
 from .dataset import domain_cases, load, simulate
 from .domain import Domain
@@ -113,8 +115,6 @@ def measure_coverage(model_dir, dataset=None, rho=DEFAULT_RHO, *, n_trajectories
     lo_x, hi_x = interval(rho[0], rho[1], "rho")
     text = (format_exact(Fraction(lo_x)), format_exact(Fraction(hi_x)))
     if model.kind != "log-alpha":
-        from certify.errors import ModelError
-
         raise ModelError("coverage needs a structured student (an inverse-gain estimator), not a direct-action policy")
     domain = Domain.from_dict(model.domain) if model.domain else Domain()
     tally = _Tally(float(lo_x), float(hi_x), domain.u_max)
@@ -142,8 +142,6 @@ def measure_coverage(model_dir, dataset=None, rho=DEFAULT_RHO, *, n_trajectories
         cases = domain_cases(domain, n_trajectories, seed)
         controller = None
         if closed_loop:
-            from certify.sim.controllers import Student
-
             controller = Student(to_estimator(model))
         chunk = 4
         starts = range(0, n_trajectories, chunk)

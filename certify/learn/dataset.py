@@ -29,7 +29,10 @@ import numpy as np
 
 from certify.console import log, progress
 from certify.errors import DataError, ParameterError
-
+from certify.sim.cases import Case
+from certify.sim.controllers import Expert
+from certify.sim.laws import law_source
+from certify.sim.rollout import rollout
 from certify.sim.schedules import PiecewiseRandom
 
 from .domain import Domain
@@ -253,8 +256,6 @@ def domain_cases(domain: Domain, n: int, seed: int):
     (uniform or log-uniform, ``domain.a_distribution``) and a uniform d every
     ``d_period`` seconds through the declared rate limits; trajectory i draws
     from seeds derived from (seed, i), so trajectories are independent."""
-    from certify.sim.cases import Case
-
     seeds = np.random.SeedSequence(seed).generate_state(2 * n, dtype=np.uint32).reshape(n, 2)
     return [
         Case(
@@ -275,9 +276,6 @@ def simulate(cases, domain: Domain, controller=None):
     :class:`~certify.sim.rollout.Rollout` (``diverged`` per trajectory is the
     simulator's ``metrics.diverged``, which also counts a loop held only by the
     actuator limit)."""
-    from certify.sim.controllers import Expert
-    from certify.sim.rollout import rollout
-
     return rollout(cases, controller if controller is not None else Expert(),
                    Tc=domain.Tc, k1=domain.k1, k2=domain.k2, u_max=domain.u_max)
 
@@ -322,8 +320,6 @@ def expert_relabelled_samples(roll, domain: Domain, stride: int, first: int = 0)
     Trajectories that diverged are dropped; ``saturated`` marks counterfactual
     expert actions beyond u_max (screened out of the labels like saturated expert samples).
     """
-    from certify.sim.laws import law_source
-
     cols = rollout_samples(roll, domain, stride, first)
     ks = np.arange(domain.history_samples + 1, roll.x1.shape[1], stride)
     r = np.asarray(roll.r, float)

@@ -18,6 +18,10 @@ from pathlib import Path
 import numpy as np
 
 from certify.console import log
+from certify.sim.controllers import Expert, Observer, Student
+from certify.sim.engine import PlantConfig, simulate
+from certify.sim.runner import run_scenario
+from certify.sim.scenarios import get_scenario, random_cases, transition_case
 
 from .model import load_student
 
@@ -31,9 +35,6 @@ PAPER = {
 
 def evaluate(model_dir, scenarios=SCENARIOS, show: bool = True) -> dict:
     """Rows per scenario (the simulator's row dicts) and a summary per scenario."""
-    from certify.sim.runner import run_scenario
-    from certify.sim.scenarios import get_scenario
-
     estimator = load_student(model_dir)
     out = {}
     for name in scenarios:
@@ -121,9 +122,6 @@ def closed_loop_validation(model, n_trajectories: int = 8, seed: int | None = No
     This is the "closed-loop validation" of Section 5.4, used to compare training
     configurations without touching the Section 7 evaluation scenarios.
     """
-    from certify.sim.controllers import Expert, Student
-    from certify.sim.engine import PlantConfig, simulate
-
     from .dataset import domain_cases
     from .domain import Domain
     from .model import load_model, to_estimator
@@ -161,8 +159,6 @@ def omega_validation_cases(seed: int = SUITE_SEED):
       with d1 in [5, 8] (the kind of switch a post-switch estimation lag hurts most);
     * ``long``: 4 random 20-s trials (a every 10 s, d every 1 s), seeds seed+99..
     """
-    from certify.sim.scenarios import random_cases, transition_case
-
     rng = np.random.default_rng(seed)
     cases = []
     for i in range(24):
@@ -178,9 +174,6 @@ def omega_validation_cases(seed: int = SUITE_SEED):
 
 def omega_validation(model, seed: int = SUITE_SEED) -> dict:
     """Student vs expert mean RMSE(e1) per group of :func:`omega_validation_cases`."""
-    from certify.sim.controllers import Expert, Student
-    from certify.sim.engine import PlantConfig, simulate
-
     from .model import load_model, to_estimator
 
     model = load_model(model) if isinstance(model, (str, os.PathLike)) else model
@@ -204,9 +197,6 @@ def hard_figure(model_dir, path: str | os.PathLike) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from certify.sim.controllers import Expert, Observer, Student
-    from certify.sim.engine import simulate
-    from certify.sim.scenarios import get_scenario
 
     scenario = get_scenario("hard")
     controllers = [Expert(), Observer(), Student(load_student(model_dir))]

@@ -24,6 +24,8 @@ import numpy as np
 
 from certify.atomic import atomic_dir
 from certify.errors import ModelError
+from certify.sim.controllers import MLPPolicy
+from certify.sim.estimators import MLPEstimator
 
 from .network import LOG_ALPHA_BOUNDS, alpha_from_output, mlp_forward
 from .scaling import Scaler
@@ -204,11 +206,8 @@ def to_estimator(model: TrainedModel):
     common = dict(model.arrays)
     common.update(center=model.scaler.center, halfwidth=model.scaler.halfwidth, clip=model.scaler.clip)
     if model.kind == "log-alpha":
-        from certify.sim.estimators import MLPEstimator
-
         lo, hi = model.log_alpha_bounds
         return MLPEstimator(**common, log_alpha_lo=lo, log_alpha_hi=hi, name="student")
-    from certify.sim.controllers import MLPPolicy
 
     return MLPPolicy(**common, inputs=model.inputs, u_center=model.u_center, u_scale=model.u_scale, name="direct")
 

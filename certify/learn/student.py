@@ -15,11 +15,14 @@ Offline metrics on the test split (never used for selection):
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from certify.console import log
 from certify.errors import DataError, ParameterError
+from certify.sim.controllers import Student
+from certify.sim.engine import PlantConfig, simulate
 
 from .dataset import Dataset, DatasetConfig
 from .domain import Domain
@@ -215,9 +218,6 @@ AGGREGATION_SEED_OFFSET = 3_000_017
 
 def _student_samples(arrays, scaler, dataset: Dataset, config: TrainingConfig, round_: int, show: bool) -> dict:
     """The current student's closed-loop trajectories over Omega, relabelled by the expert."""
-    from certify.console import log
-    from certify.sim.controllers import Student
-
     from .dataset import domain_cases, expert_relabelled_samples, simulate
     from .model import to_estimator
 
@@ -239,10 +239,6 @@ def _student_samples(arrays, scaler, dataset: Dataset, config: TrainingConfig, r
 def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: TrainingConfig, show: bool):
     """Pick, among the best-validation-loss weights and the snapshots, the one with the
     lowest mean closed-loop RMSE(e1) on validation-split trajectories."""
-    from certify.console import log
-    from certify.sim.controllers import Student
-    from certify.sim.engine import PlantConfig, simulate
-
     from .dataset import domain_cases
     from .model import to_estimator
     from .network import to_arrays

@@ -17,6 +17,9 @@ import platform
 from fractions import Fraction
 from typing import Any
 
+import certify.tolerances as tol
+from certify.numbers import format_exact
+
 SHA256_COVERS = "canonical JSON (sorted keys, no whitespace) of {schema, system, rho, P}"
 _LIBRARIES = ("certify", "numpy", "scipy", "sympy", "cvxpy", "clarabel", "matplotlib")
 
@@ -33,15 +36,11 @@ def library_versions() -> dict[str, str]:
 
 def tolerances() -> dict[str, Any]:
     """Every named tolerance of :mod:`certify.tolerances` (upper-case module constants)."""
-    import certify.tolerances as tol
-
     return {k: v for k, v in vars(tol).items() if k.isupper() and isinstance(v, (int, float, str))}
 
 
 def _exact_text(x: Any) -> Any:
     if isinstance(x, Fraction):
-        from certify.numbers import format_exact
-
         return format_exact(x)
     if isinstance(x, (list, tuple)):
         return [_exact_text(v) for v in x]
@@ -49,27 +48,28 @@ def _exact_text(x: Any) -> Any:
 
 
 def certificate_document(result) -> dict[str, Any] | None:
-    """The content of ``certificate.json`` for an :class:`certify.audit.AuditResult` (None: no certificate)."""
+    """The content of ``certificate.json`` for an :class:`certify.auditing.run.AuditResult` (None: no certificate)."""
     cert = result.certificate
     if cert is None:
         return None
     doc = cert.to_json()
-    lmi = getattr(result.raw.get("certify_result"), "lmi", None)
+    engine = result.engine
+    lmi = engine.certify_result.lmi if engine is not None and engine.certify_result is not None else None
     ver = result.verification
     doc["sha256"] = cert.sha256()
     doc["sha256_covers"] = SHA256_COVERS
     doc["audit"] = {
-        "verdict": result.verdict.name.value,
-        "exactly_verified": getattr(ver, "valid", None) is True,
-        "reasons": list(getattr(ver, "reasons", ()) or ()),
-        "lambda_min_P_lower": _exact_text(getattr(ver, "lambda_min_P_lower", None)),
-        "endpoint_margin_lower": _exact_text(list(getattr(ver, "endpoint_margin_lower", ()) or ())),
+        "verdict": result.verdict.value,
+        "exactly_verified": ver is not None and ver.valid is True,
+        "reasons": [] if ver is None else list(ver.reasons),
+        "lambda_min_P_lower": None if ver is None else _exact_text(ver.lambda_min_P_lower),
+        "endpoint_margin_lower": [] if ver is None else _exact_text(list(ver.endpoint_margin_lower)),
         "config": result.config.describe(),
     }
     doc["provenance"] = {
-        "solver": getattr(lmi, "solver", None),
-        "solver_status": getattr(lmi, "status", None),
-        "solver_margin": None if lmi is None else float(getattr(lmi, "margin", float("nan"))),
+        "solver": None if lmi is None else lmi.solver,
+        "solver_status": None if lmi is None else lmi.status,
+        "solver_margin": None if lmi is None else float(lmi.margin),
         "tolerances": tolerances(),
         "libraries": library_versions(),
     }

@@ -8,10 +8,9 @@ disagree.  Blocks: :class:`Paragraph`, :class:`BulletList`, :class:`Table`,
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any
 
-from certify.config import decimal_text
+from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value
 
 
 @dataclass(frozen=True)
@@ -77,15 +76,90 @@ NOT_PROVED = (
 )
 
 
-def _num(x: Any, digits: int = 6) -> str:
-    if x is None:
-        return "n/a"
-    if isinstance(x, Fraction):
-        return f"{float(x):.{digits}g}"
-    try:
-        return f"{float(x):.{digits}g}"
-    except (TypeError, ValueError):
-        return str(x)
+def _verdict(result) -> Section:
+    cfg = result.config
+    return Section("Verdict", (
+        Paragraph(f"**{result.verdict.value.upper()}** (exit code {int(result.exit_code)}): {result.reason}."),
+        Paragraph(f"Configuration: {cfg.describe()}."),
+        Paragraph(
+            "A verdict of certified comes only from an exact rational re-verification of a rationalised "
+            "Lyapunov matrix P (no solver status, float eigenvalue or tolerance can produce it)."
+        ),
+        Paragraph(f"Audit time: {result.seconds:.2f} s."),
+    ))
+
+
+def _checklist(result) -> Section:
+    rows = tuple(
+        (i.id, i.title, i.status.value, "yes" if i.required else "", i.figure or "", i.detail)
+        for i in result.items if not i.id.startswith("report.")
+    )
+    return Section("Checklist", (Table(("id", "what it checks", "status", "required", "figure", "detail"), rows),))
+
+
+def _ranges(result) -> Section | None:
+    """Certified, unknown and refuted ranges of rho, from the engine results the audit computed."""
+    lo, hi = result.config.rho
+    engine = result.engine
+    upper = engine.max_upper.rho_hi if engine and engine.max_upper else None
+    lower = engine.min_lower.rho_lo if engine and engine.min_lower else None
+    pieces = engine.frozen.pieces_float if engine and engine.frozen else None
+    threshold = result.figures.refutation if result.figures is not None else None
+    ranges = []
+    if result.verdict.value == "certified":
+        ranges.append(f"certified: the configured interval [{decimal_text(lo)}, {decimal_text(hi)}] (exactly verified common quadratic P).")
+    if upper is not None:
+        ranges.append(f"certified: [{decimal_text(lo)}, {format_value(upper, 8)}] for rho_L = {decimal_text(lo)} (maximal exactly verified rho_U*).")
+    if lower is not None:
+        ranges.append(f"certified: [{format_value(lower, 8)}, {decimal_text(hi)}] for rho_U = {decimal_text(hi)} (minimal exactly verified rho_L*).")
+    if threshold is not None:
+        ranges.append(
+            f"refuted by switching: every [{decimal_text(lo)}, rho_U] with rho_U >= {format_upper_bound(threshold.rho_hi, 8)} "
+            f"(an endpoint switching product with spectral radius {threshold.witness.spectral_radius:.10g} > 1, proved exactly)."
+        )
+    if pieces is not None:
+        stable = " U ".join(f"({a:.6g}, {b:.6g})" for a, b in pieces) or "nowhere"
+        ranges.append(f"refuted for frozen rho outside {stable}: A_d(rho) is not Schur stable there, so no interval reaching it has any certificate.")
+    if upper is not None:
+        unknown_to = float(threshold.rho_hi) if threshold is not None else (pieces[0][1] if pieces else None)
+        if unknown_to is not None:
+            ranges.append(f"unknown: rho_U in ({format_value(upper, 8)}, {unknown_to:.8g}) for rho_L = {decimal_text(lo)}: "
+                          "beyond the common quadratic certificate, not refuted by the search.")
+    return Section("Certified, unknown and refuted ranges of rho", (BulletList(tuple(ranges)),)) if ranges else None
+
+
+def _certificate(result, cert_doc: dict | None) -> Section:
+    if cert_doc is None:
+        return Section("Certificate", (Paragraph("No certificate was produced for the configured interval."),))
+    lo, hi = result.config.rho
+    blocks: list[Any] = [
+        Paragraph(f"SHA-256 ({cert_doc['sha256_covers']}): `{cert_doc['sha256']}`"),
+        Paragraph("P (exact rationals, as in `certificate.json`; check it with `certify verify certificate.json`):"),
+        Code("\n".join("  ".join(row) for row in cert_doc["P"])),
+    ]
+    ver = result.verification
+    if ver is not None:
+        blocks.append(BulletList((
+            f"lambda_min(P) >= {format_lower_bound(ver.lambda_min_P_lower, 6)} (rigorous lower bound)",
+            *(f"lambda_min(P - A_d^T P A_d) at rho = {decimal_text(r)} >= {format_lower_bound(m, 6)}"
+              for r, m in zip((lo, hi), ver.endpoint_margin_lower)),
+        )))
+    prov = cert_doc.get("provenance", {})
+    blocks.append(Paragraph(
+        f"Solver: {prov.get('solver')} (status {prov.get('solver_status')}); libraries: "
+        + ", ".join(f"{k} {v}" for k, v in prov.get("libraries", {}).items()) + "."
+    ))
+    return Section("Certificate", tuple(blocks))
+
+
+def _reporting(result) -> Section:
+    rows = tuple(
+        (i.id.removeprefix("report."), i.title.removeprefix("reporting: "), "answered" if i.status.value == "pass" else "MISSING", i.detail)
+        for i in result.items if i.id.startswith("report.")
+    )
+    return Section("Reporting checklist (paper appendix, 'Recommended reporting checklist')", (
+        Table(("item", "what", "status", "answer"), rows),
+    ))
 
 
 def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert_doc: dict | None) -> Document:
@@ -93,101 +167,18 @@ def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert
 
     ``figures`` maps a figure file name to (path or None, caption, reason when missing).
     """
-    cfg = result.config
-    s = cfg.system
-    lo, hi = cfg.rho
-    sections = []
-
-    verdict = result.verdict
-    sections.append(Section("Verdict", (
-        Paragraph(f"**{verdict.name.value.upper()}** (exit code {int(verdict.exit_code)}): {verdict.reason}."),
-        Paragraph(f"Configuration: {cfg.describe()}."),
-        Paragraph(
-            "A verdict of certified comes only from an exact rational re-verification of a rationalised "
-            "Lyapunov matrix P (no solver status, float eigenvalue or tolerance can produce it)."
-        ),
-        Paragraph(f"Audit time: {result.seconds:.2f} s."),
-    )))
-
-    rows = tuple(
-        (i.id, i.title, i.status.value, "yes" if i.required else "", i.figure or "", i.detail)
-        for i in result.items if not i.id.startswith("report.")
-    )
-    sections.append(Section("Checklist", (
-        Table(("id", "what it checks", "status", "required", "figure", "detail"), rows),
-    )))
-
-    # certified / unknown / refuted ranges
-    ranges = []
-    mx_data = result.item("max-interval").data if any(i.id == "max-interval" for i in result.items) else {}
-    mx, mn = mx_data.get("rho_U_max"), mx_data.get("rho_L_min")
-    frozen_data = result.item("frozen").data if any(i.id == "frozen" for i in result.items) else {}
-    pieces = frozen_data.get("pieces")
-    threshold = result.raw.get("refutation_threshold")
-    if result.verdict.name.value == "certified":
-        ranges.append(f"certified: the configured interval [{decimal_text(lo)}, {decimal_text(hi)}] (exactly verified common quadratic P).")
-    if mx is not None:
-        ranges.append(f"certified: [{decimal_text(lo)}, {_num(mx, 8)}] for rho_L = {decimal_text(lo)} (maximal exactly verified rho_U*).")
-    if mn is not None:
-        ranges.append(f"certified: [{_num(mn, 8)}, {decimal_text(hi)}] for rho_U = {decimal_text(hi)} (minimal exactly verified rho_L*).")
-    if threshold is not None:
-        ranges.append(
-            f"refuted by switching: every [{decimal_text(lo)}, rho_U] with rho_U >= {_num(threshold.rho_hi, 8)} "
-            f"(an endpoint switching product with spectral radius {_num(threshold.witness.spectral_radius, 10)} > 1, proved exactly)."
-        )
-    if pieces is not None:
-        stable = " U ".join(f"({_num(a)}, {_num(b)})" for a, b in pieces) or "nowhere"
-        ranges.append(f"refuted for frozen rho outside {stable}: A_d(rho) is not Schur stable there, so no interval reaching it has any certificate.")
-    if mx is not None:
-        upper_unknown = threshold.rho_hi if threshold is not None else (pieces[0][1] if pieces else None)
-        if upper_unknown is not None:
-            ranges.append(f"unknown: rho_U in ({_num(mx, 8)}, {_num(upper_unknown, 8)}) for rho_L = {decimal_text(lo)}: "
-                          "beyond the common quadratic certificate, not refuted by the search.")
-    if ranges:
-        sections.append(Section("Certified, unknown and refuted ranges of rho", (BulletList(tuple(ranges)),)))
-
-    cert_blocks: list[Any] = []
-    if cert_doc is not None:
-        cert_blocks.append(Paragraph(f"SHA-256 ({cert_doc['sha256_covers']}): `{cert_doc['sha256']}`"))
-        cert_blocks.append(Paragraph("P (exact rationals, as in `certificate.json`; check it with `certify verify certificate.json`):"))
-        cert_blocks.append(Code("\n".join("  ".join(row) for row in cert_doc["P"])))
-        audit = cert_doc.get("audit", {})
-        if audit.get("lambda_min_P_lower") is not None:
-            ends = audit.get("endpoint_margin_lower") or []
-            cert_blocks.append(BulletList((
-                f"lambda_min(P) >= {_num(Fraction(audit['lambda_min_P_lower']))} (rigorous lower bound)",
-                *(f"lambda_min(P - A_d^T P A_d) at rho = {decimal_text(r)} >= {_num(Fraction(m))}" for r, m in zip((lo, hi), ends)),
-            )))
-        prov = cert_doc.get("provenance", {})
-        cert_blocks.append(Paragraph(
-            f"Solver: {prov.get('solver')} (status {prov.get('solver_status')}); libraries: "
-            + ", ".join(f"{k} {v}" for k, v in prov.get("libraries", {}).items()) + "."
-        ))
-    else:
-        cert_blocks.append(Paragraph("No certificate was produced for the configured interval."))
-    sections.append(Section("Certificate", tuple(cert_blocks)))
-
-    fig_blocks = tuple(
-        Figure(path, caption, reason) for name, (path, caption, reason) in figures.items()
-    )
+    sections = [_verdict(result), _checklist(result), _ranges(result), _certificate(result, cert_doc)]
+    fig_blocks = tuple(Figure(path, caption, reason) for name, (path, caption, reason) in figures.items())
     if fig_blocks:
         sections.append(Section("Figures", fig_blocks))
-
     sections.append(Section("Assumptions of Theorem 1", (
         Paragraph("The certificate proves uniform exponential stability of xi_{k+1} = A_d(rho_k) xi_k (augrec) "
                   "for every sequence rho_k in the interval, under these assumptions:"),
         BulletList(ASSUMPTIONS),
     )))
     sections.append(Section("What is not proved", (BulletList(NOT_PROVED),)))
-
-    rep_rows = tuple(
-        (i.id.removeprefix("report."), i.title.removeprefix("reporting: "), "answered" if i.status.value == "pass" else "MISSING", i.detail)
-        for i in result.items if i.id.startswith("report.")
-    )
-    sections.append(Section("Reporting checklist (paper appendix, 'Recommended reporting checklist')", (
-        Table(("item", "what", "status", "answer"), rep_rows),
-    )))
-    return Document(title=f"certify audit: {cfg.title}", sections=tuple(sections))
+    sections.append(_reporting(result))
+    return Document(title=f"certify audit: {result.config.title}", sections=tuple(s for s in sections if s is not None))
 
 
 __all__ = ["Document", "Section", "Paragraph", "BulletList", "Table", "Code", "Figure", "build_document", "ASSUMPTIONS", "NOT_PROVED"]

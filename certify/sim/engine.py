@@ -25,13 +25,16 @@ from typing import Sequence
 
 import numpy as np
 
+from certify.console import progress as bar
 from certify.errors import ParameterError
 from certify.numbers import finite_float
 from certify.sim.cases import Case
 from certify.sim.controllers import CallablePolicy, Controller, Expert, MLPPolicy, Observer, Student
 from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstimator
 from certify.sim.features import DELAYS, HISTORY, N_FEATURES
+from certify.sim.laws import law_functions
 from certify.sim.metrics import DIVERGENCE_E1, DIVERGENCE_SATURATION, WindowMetrics
+from certify.sim.plant import plant_functions
 from certify.sim.schedules import held_values
 from certify.tolerances import SIM_WINDOW_EDGE
 
@@ -53,8 +56,6 @@ def _kernel():
     """Compile the step loop once per process (the generated laws are inlined)."""
     import numba
 
-    from certify.sim.laws import law_functions
-    from certify.sim.plant import plant_functions
 
     x1_next, x2_next = plant_functions()
     laws = law_functions()
@@ -438,8 +439,6 @@ def simulate(
         bounds = [(k, min(k + chunk, N)) for k in range(0, N, chunk)]
     iterator = bounds
     if progress:
-        from certify.console import progress as bar
-
         iterator = bar(bounds, total=len(bounds), desc=f"simulate {B} runs")
     for k_lo, k_hi in iterator:
         for ctrl, items in callable_items:

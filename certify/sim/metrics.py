@@ -31,9 +31,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# the divergence thresholds are named tolerances (reasons in certify.tolerances)
-from certify.tolerances import SIM_DIVERGENCE_E1 as DIVERGENCE_E1
-from certify.tolerances import SIM_DIVERGENCE_SATURATION as DIVERGENCE_SATURATION
+# the divergence thresholds are named tolerances (reasons in certify.tolerances), re-exported here
+from certify.tolerances import SIM_DIVERGENCE_E1 as DIVERGENCE_E1  # noqa: F401
+from certify.tolerances import SIM_DIVERGENCE_SATURATION as DIVERGENCE_SATURATION  # noqa: F401
 
 #: Window RMSE(e1) beyond which a run is a task failure (see module docstring).
 FAILURE_RMSE = 0.1

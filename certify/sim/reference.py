@@ -14,15 +14,14 @@ from certify.sim.cases import Case
 from certify.sim.controllers import Expert, Observer, Student
 from certify.sim.engine import PlantConfig
 from certify.sim.estimators import ConstantEstimator, OracleEstimator
+from certify.sim.laws import law_source
+from certify.sim.plant import plant_source
 from certify.sim.schedules import held_values
 from certify.tolerances import SIM_WINDOW_EDGE
 
 
 def reference_run(case: Case, controller, config: PlantConfig = PlantConfig()) -> dict:
     """Window metrics of one (case, controller) by a scalar Python loop."""
-    from certify.sim.laws import law_source
-    from certify.sim.plant import plant_source
-
     x1_next, x2_next = plant_source()
     laws = law_source()
     Tc, k1, k2, u_max = config.Tc, config.k1, config.k2, config.u_max

@@ -11,7 +11,7 @@ from certify.errors import ParameterError
 from certify.numbers import finite_float
 from certify.sim.cases import Case
 from certify.sim.controllers import Controller, Expert
-from certify.sim.engine import PlantConfig, REC_U, REC_X1, REC_X1M, REC_X2, REC_X2M, simulate
+from certify.sim.engine import REC_U, REC_X1, REC_X1M, REC_X2, REC_X2M, PlantConfig, simulate
 from certify.sim.features import history_features
 from certify.sim.scenarios import random_cases
 

@@ -1,0 +1,73 @@
+"""The Python API: what a notebook user calls (re-exported by ``certify``).
+
+>>> import certify
+>>> result = certify.audit()                      # the paper's configuration
+>>> result.verdict
+<Verdict.CERTIFIED: 'certified'>
+>>> certify.audit(rho=("0.2", "3"), Tc="1e-5")    # overrides, exact from strings
+>>> certify.max_interval("0.1")                   # largest exactly verified rho_U
+>>> certify.verify("build/audit/certificate.json")
+
+Every number is read exactly: strings ("1e-4" is 1/10000), ints and Fractions as
+they are, and a float through its shortest decimal repr (0.1 -> 1/10, what was typed).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from certify.auditing.config import AuditConfig, apply_overrides, load_audit_config
+from certify.auditing.run import AuditResult, run_audit
+from certify.engine import decide, exact, interval
+from certify.engine.certificate import Certificate, load
+from certify.engine.decide import CertifyResult
+from certify.engine.exact import ExactVerification
+from certify.engine.interval import IntervalSearch
+from certify.engine.system import PAPER_GAINS, SampledSystem
+from certify.errors import ParameterError
+
+_OVERRIDES = ("k1", "k2", "Tc", "rho")
+
+
+def load_config(path: str | os.PathLike | None = None) -> AuditConfig:
+    """An audit config from a TOML file, or the embedded paper config when ``path`` is None."""
+    return load_audit_config(path)
+
+
+def audit(config: AuditConfig | str | os.PathLike | None = None, *, figures: bool = False, **overrides: Any) -> AuditResult:
+    """Run the audit checklist.  ``config``: None (the paper's), a TOML path or an :class:`AuditConfig`;
+    ``overrides``: k1, k2, Tc, rho=(lo, hi), as on the command line; ``figures`` also computes the report's figure data."""
+    unknown = sorted(set(overrides) - set(_OVERRIDES))
+    if unknown:
+        raise ParameterError(f"audit: unknown override {unknown[0]!r} (allowed: {', '.join(_OVERRIDES)})")
+    cfg = config if isinstance(config, AuditConfig) else load_audit_config(config)
+    rho = overrides.get("rho")
+    cfg = apply_overrides(cfg, k1=overrides.get("k1"), k2=overrides.get("k2"), Tc=overrides.get("Tc"),
+                          rho=tuple(rho) if rho is not None else None)
+    return run_audit(cfg, figures=figures)
+
+
+def _system(system: SampledSystem | None, k1: Any, k2: Any, Tc: Any) -> SampledSystem:
+    return system if system is not None else SampledSystem(k1, k2, Tc)
+
+
+def certify_interval(rho_lo: Any, rho_hi: Any, *, k1: Any = PAPER_GAINS["k1"], k2: Any = PAPER_GAINS["k2"],
+                     Tc: Any = PAPER_GAINS["Tc"], system: SampledSystem | None = None) -> CertifyResult:
+    """Decide [rho_lo, rho_hi] (Theorem 1, eq. lmi): certified only by the exact check."""
+    return decide.certify_interval(_system(system, k1, k2, Tc), rho_lo, rho_hi)
+
+
+def max_interval(rho_lo: Any = "0.1", *, k1: Any = PAPER_GAINS["k1"], k2: Any = PAPER_GAINS["k2"],
+                 Tc: Any = PAPER_GAINS["Tc"], system: SampledSystem | None = None) -> IntervalSearch:
+    """The largest rho_U with an exactly verified common quadratic certificate on [rho_lo, rho_U]."""
+    return interval.max_upper(_system(system, k1, k2, Tc), rho_lo)
+
+
+def verify(cert_or_path: Certificate | str | os.PathLike) -> ExactVerification:
+    """Re-check a certificate (object or file) exactly, without any solver."""
+    cert = cert_or_path if isinstance(cert_or_path, Certificate) else load(Path(cert_or_path))
+    return exact.verify(cert)
+
+
+__all__ = ["audit", "certify_interval", "max_interval", "verify", "load_config"]

@@ -1,0 +1,363 @@
+"""The audit configuration (``audits/*.toml``), parsed into frozen, validated dataclasses.
+
+Every number that reaches a certificate (k1, k2, Tc, rho) is held as an exact
+``Fraction`` parsed from its decimal text ("1e-4" is 1/10000).  TOML floats are
+read through their shortest repr, so ``Tc = 1e-4`` and ``Tc = "1e-4"`` give the
+same exact value; strings are preferred and used throughout ``audits/``.
+
+Validation is strict: an unknown table or key, a wrong type, a non-finite or
+non-positive value, or a reversed interval raises :class:`ConfigError` whose
+one-line message names the key (``system.Tc``) or the flag (``--Tc``).  The
+format, with every key, unit and default, is documented in ``audits/README.md``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+from certify.engine.certificate import Certificate
+from certify.engine.certificate import load as load_certificate
+from certify.engine.system import SampledSystem
+from certify.errors import CertificateFormatError, ConfigError, ParameterError
+from certify.numbers import decimal_text, format_exact, parse_exact
+from certify.tomlfile import (
+    check_top_level,
+    exact_value,
+    list_value,
+    positive_value,
+    read_toml,
+    rho_interval,
+    string_value,
+    table_of,
+    where,
+)
+
+#: The paper's "Recommended reporting checklist" (appendix), in its order.
+#: ``certificate_interval`` is answered from ``[certificate] rho`` and
+#: ``empirical_fraction`` from a measured coverage when one is available;
+#: every other item is answered by the ``[reporting]`` table or marked missing.
+REPORTING_ITEMS: tuple[tuple[str, str], ...] = (
+    ("information_set", "exact student information set"),
+    ("timing", "timing and delay conventions"),
+    ("regime_ranges", "regime ranges and switching/rate limits"),
+    ("conflict_diagnostics", "conflict diagnostics"),
+    ("splits", "trajectory-level splits"),
+    ("label_threshold", "latent-label conditioning threshold"),
+    ("saturation_noise", "saturation and noise rules"),
+    ("observer_tuning", "observer tuning protocol"),
+    ("certificate_interval", "certificate interval"),
+    ("empirical_fraction", "empirical fraction inside that interval"),
+    ("failures", "every failure"),
+)
+_REPORTING_KEYS = tuple(key for key, _ in REPORTING_ITEMS if key != "certificate_interval")
+
+#: The a values of the paper's observer scan (Section 7), the default a grid of the map.
+PAPER_OBSERVER_A: tuple[str, ...] = ("0.1", "0.2", "0.4", "0.5", "0.6", "0.8", "1", "1.2", "1.5", "2")
+
+
+# --------------------------------------------------------------------------- audit config
+@dataclass(frozen=True)
+class ObserverConfig:
+    """The nominal DOB of (dobcontrol)-(dob): gains L [1/s] to check and the a grid of the map."""
+
+    L: tuple[Fraction, ...]
+    a: tuple[Fraction, ...]
+
+    def __post_init__(self) -> None:
+        if not self.L or any(x <= 0 for x in self.L):
+            raise ConfigError("observer.L must be a non-empty list of positive gains")
+        if not self.a or any(x <= 0 for x in self.a):
+            raise ConfigError("observer.a must be a non-empty list of positive plant gains")
+
+
+@dataclass(frozen=True)
+class ResidualBounds:
+    """Bounds for the ultimate bound of (iss) through (g): |nu| <= nu_bar [1/s units of delta x1],
+    |eps_u| <= eps_u_bar [units of u], a <= a_max [-]."""
+
+    nu_bar: Fraction
+    eps_u_bar: Fraction
+    a_max: Fraction
+
+    def __post_init__(self) -> None:
+        for name in ("nu_bar", "eps_u_bar"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"residuals.{name} must be >= 0")
+        if self.a_max <= 0:
+            raise ConfigError("residuals.a_max must be > 0")
+
+
+@dataclass(frozen=True)
+class StudentConfig:
+    """A trained student folder and (optionally) a dataset for the empirical rho coverage."""
+
+    model: str | None = None
+    dataset: str | None = None
+
+
+@dataclass(frozen=True)
+class AuditConfig:
+    """One audit: the system, the claimed rho interval, and what the report must answer."""
+
+    system: SampledSystem
+    rho: tuple[Fraction, Fraction]
+    u_max: Fraction | None = None
+    observer: ObserverConfig | None = None
+    residuals: ResidualBounds | None = None
+    student: StudentConfig = field(default_factory=StudentConfig)
+    reporting: tuple[tuple[str, str], ...] = ()
+    supplied_P: str | None = None
+    title: str = "audit"
+    source: str = "<flags>"
+    overrides: tuple[str, ...] = ()
+    supplied_P_label: str | None = None  # how the user named the file (never this machine's absolute path)
+
+    def __post_init__(self) -> None:
+        """Validate like the TOML loader, so a hand-built config is as safe as a file.
+
+        ``system`` is a :class:`SampledSystem` or a mapping with k1, k2, Tc; numbers are
+        exact from strings ("1e-4"), ints and Fractions, and a float is read through its
+        shortest decimal repr (0.1 -> 1/10, what was typed).  Errors name the argument and the value.
+        """
+        if isinstance(self.system, Mapping):
+            missing = [k for k in ("k1", "k2", "Tc") if k not in self.system]
+            if missing:
+                raise ConfigError(f"system: missing {', '.join(missing)} (expected k1, k2, Tc), got {dict(self.system)!r}")
+            object.__setattr__(self, "system", SampledSystem(self.system["k1"], self.system["k2"], self.system["Tc"]))
+        if not isinstance(self.system, SampledSystem):
+            raise ConfigError(f"system: expected a SampledSystem or a mapping with k1, k2, Tc, got {self.system!r}")
+        object.__setattr__(self, "rho", _rho_pair(self.rho))
+        if self.u_max is not None:
+            u_max = parse_exact(self.u_max, "u_max")
+            if u_max <= 0:
+                raise ConfigError(f"actuator.u_max must be > 0, got {format_exact(u_max)}")
+            object.__setattr__(self, "u_max", u_max)
+        unknown = [k for k, _ in self.reporting if k not in _REPORTING_KEYS]
+        if unknown:
+            raise ConfigError(f"reporting.{unknown[0]}: unknown key")
+        if self.supplied_P is not None and self.supplied_P_label is None:
+            object.__setattr__(self, "supplied_P_label", str(self.supplied_P))
+
+    def load_supplied_certificate(self) -> Certificate | None:
+        """The ``[certificate] P`` file, strictly parsed (a malformed file raises, naming the key), or None."""
+        if self.supplied_P is None:
+            return None
+        try:
+            return load_certificate(self.supplied_P)
+        except CertificateFormatError as exc:
+            raise CertificateFormatError(f"certificate.P {self.supplied_P_label}: {exc}") from None
+
+    @property
+    def reporting_answers(self) -> dict[str, str]:
+        return dict(self.reporting)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Exact strings, for reports and the JSON output (round-trips through :func:`audit_config_from_dict`)."""
+        out: dict[str, Any] = {
+            "title": self.title,
+            "system": self.system.as_dict(),
+            "certificate": {"rho": [format_exact(self.rho[0]), format_exact(self.rho[1])]},
+        }
+        if self.supplied_P is not None:
+            out["certificate"]["P"] = self.supplied_P
+        if self.u_max is not None:
+            out["actuator"] = {"u_max": format_exact(self.u_max)}
+        if self.observer is not None:
+            out["observer"] = {"L": [format_exact(x) for x in self.observer.L], "a": [format_exact(x) for x in self.observer.a]}
+        if self.residuals is not None:
+            out["residuals"] = {k: format_exact(getattr(self.residuals, k)) for k in ("nu_bar", "eps_u_bar", "a_max")}
+        student = {k: v for k, v in (("model", self.student.model), ("dataset", self.student.dataset)) if v is not None}
+        if student:
+            out["student"] = student
+        if self.reporting:
+            out["reporting"] = dict(self.reporting)
+        return out
+
+    def describe(self) -> str:
+        """One line naming the config, for figure captions and report headers."""
+        s = self.system
+        extra = f" (overridden: {', '.join(self.overrides)})" if self.overrides else ""
+        d = decimal_text
+        return (
+            f"{self.source}{extra}: k1={d(s.k1)} 1/s, k2={d(s.k2)} 1/s, "
+            f"Tc={d(s.Tc)} s, rho in [{d(self.rho[0])}, {d(self.rho[1])}]"
+        )
+
+
+def _rho_pair(rho: Any) -> tuple[Fraction, Fraction]:
+    """(lo, hi) exactly, 0 < lo < hi; the error names rho and shows what was given."""
+    if isinstance(rho, (str, bytes)) or not isinstance(rho, (tuple, list)) or len(rho) != 2:
+        raise ConfigError(f"rho: expected two numbers lo < hi, got {rho!r}")
+    try:
+        lo, hi = parse_exact(rho[0], "rho lower end"), parse_exact(rho[1], "rho upper end")
+    except ParameterError as exc:
+        raise ConfigError(f"rho: {exc}") from None
+    if lo <= 0 or hi <= lo:
+        shown = tuple(x if isinstance(x, (str, int)) else decimal_text(Fraction(x)) if isinstance(x, Fraction) else x for x in rho)
+        raise ConfigError(f"rho: expected two numbers 0 < lo < hi, got {shown!r}")
+    return lo, hi
+
+
+_AUDIT_TABLES = ("title", "system", "certificate", "actuator", "observer", "residuals", "student", "reporting")
+
+
+def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) -> AuditConfig:
+    """Validate a parsed TOML document; see ``audits/README.md`` for the keys."""
+    check_top_level(doc, _AUDIT_TABLES, source)
+    title = string_value(doc["title"], "title", source) if "title" in doc else (Path(source).stem if source else "audit")
+
+    sys_t = table_of(doc, "system", ("k1", "k2", "Tc"), source)
+    for key in ("k1", "k2", "Tc"):
+        if key not in sys_t:
+            raise ConfigError(f"{where(source, f'system.{key}')}: missing (required)")
+    k1 = positive_value(sys_t["k1"], "system.k1", source)
+    k2 = positive_value(sys_t["k2"], "system.k2", source)
+    Tc = positive_value(sys_t["Tc"], "system.Tc", source)
+
+    cert_t = table_of(doc, "certificate", ("rho", "P"), source)
+    supplied_P = string_value(cert_t["P"], "certificate.P", source) if "P" in cert_t else None
+    if "rho" not in cert_t:
+        raise ConfigError(f"{where(source, 'certificate.rho')}: missing (required, e.g. rho = [\"0.1\", \"4\"])")
+    rho_raw = list_value(cert_t["rho"], "certificate.rho", source, 2)
+    if len(rho_raw) != 2:
+        raise ConfigError(f"{where(source, 'certificate.rho')} must be [rho_L, rho_U], got {len(rho_raw)} values")
+    rho = rho_interval(
+        exact_value(rho_raw[0], "certificate.rho[0]", source),
+        exact_value(rho_raw[1], "certificate.rho[1]", source),
+        where(source, "certificate.rho"),
+    )
+
+    act_t = table_of(doc, "actuator", ("u_max",), source)
+    u_max = positive_value(act_t["u_max"], "actuator.u_max", source) if "u_max" in act_t else None
+
+    observer = None
+    if "observer" in doc:
+        obs_t = table_of(doc, "observer", ("L", "a"), source)
+        if "L" not in obs_t:
+            raise ConfigError(f"{where(source, 'observer.L')}: missing (required when [observer] is given)")
+        L = tuple(positive_value(x, f"observer.L[{i}]", source) for i, x in enumerate(list_value(obs_t["L"], "observer.L", source)))
+        a_raw = obs_t.get("a", list(PAPER_OBSERVER_A))
+        a = tuple(positive_value(x, f"observer.a[{i}]", source) for i, x in enumerate(list_value(a_raw, "observer.a", source)))
+        observer = ObserverConfig(L=L, a=a)
+
+    residuals = None
+    if "residuals" in doc:
+        res_t = table_of(doc, "residuals", ("nu_bar", "eps_u_bar", "a_max"), source)
+        vals = {}
+        for key in ("nu_bar", "eps_u_bar", "a_max"):
+            if key not in res_t:
+                raise ConfigError(f"{where(source, f'residuals.{key}')}: missing (required when [residuals] is given)")
+            x = exact_value(res_t[key], f"residuals.{key}", source)
+            if x < 0 or (key == "a_max" and x == 0):
+                raise ConfigError(f"{where(source, f'residuals.{key}')} must be {'> 0' if key == 'a_max' else '>= 0'}, got {format_exact(x)}")
+            vals[key] = x
+        residuals = ResidualBounds(**vals)
+
+    stu_t = table_of(doc, "student", ("model", "dataset"), source)
+    student = StudentConfig(
+        model=string_value(stu_t["model"], "student.model", source) if "model" in stu_t else None,
+        dataset=string_value(stu_t["dataset"], "student.dataset", source) if "dataset" in stu_t else None,
+    )
+    if student.dataset is not None and student.model is None:
+        raise ConfigError(f"{where(source, 'student.dataset')}: given without student.model")
+
+    rep_t = table_of(doc, "reporting", _REPORTING_KEYS, source)
+    reporting = tuple((key, string_value(rep_t[key], f"reporting.{key}", source)) for key in _REPORTING_KEYS if key in rep_t)
+
+    return AuditConfig(
+        system=SampledSystem(k1, k2, Tc),
+        rho=rho,
+        u_max=u_max,
+        observer=observer,
+        residuals=residuals,
+        student=student,
+        reporting=reporting,
+        supplied_P=supplied_P,
+        title=title,
+        source=source or "<dict>",
+    )
+
+
+def load_audit_config(path: str | Path | None = None) -> AuditConfig:
+    """Load ``path`` or, when None, the embedded ``certify.audits/paper.toml``.
+
+    Relative paths (``[student]``, ``[certificate] P``) are taken relative to the
+    config file's folder (for the embedded default: the ``certify.audits`` package).
+    Every named file must exist, and a supplied P must parse, before any work starts.
+    """
+    doc, source = read_toml(path)
+    config = audit_config_from_dict(doc, source)
+    base = Path(path).resolve().parent if path is not None else Path(str(resources.files("certify.audits")))
+
+    def resolve(p: str | None) -> str | None:
+        return p if p is None or Path(p).is_absolute() else str(base / p)
+
+    given = {"student.model": config.student.model, "student.dataset": config.student.dataset, "certificate.P": config.supplied_P}
+    if any(given.values()):
+        config = replace(
+            config,
+            student=StudentConfig(model=resolve(config.student.model), dataset=resolve(config.student.dataset)),
+            supplied_P=resolve(config.supplied_P),
+            supplied_P_label=config.supplied_P if path is not None or config.supplied_P is None else f"audits/{config.supplied_P}",
+        )
+    resolved = {"student.model": config.student.model, "student.dataset": config.student.dataset, "certificate.P": config.supplied_P}
+    for key, value in resolved.items():
+        if value is not None and not Path(value).exists():
+            raise ConfigError(f"{source}: {key} {given[key]}: no such file or folder")
+    config.load_supplied_certificate()  # a malformed P file is bad input, reported before any work
+    return config
+
+
+def _flag_number(raw: Any, flag: str) -> Fraction:
+    try:
+        x = parse_exact(raw, flag)
+    except ParameterError as exc:
+        raise ParameterError(str(exc)) from None
+    return x
+
+
+def apply_overrides(
+    config: AuditConfig,
+    k1: Any = None,
+    k2: Any = None,
+    Tc: Any = None,
+    rho: tuple[Any, Any] | None = None,
+) -> AuditConfig:
+    """Flags override the file: ``--k1``, ``--k2``, ``--Tc``, ``--rho LO HI``; errors name the flag."""
+    changed = []
+    values = {"k1": config.system.k1, "k2": config.system.k2, "Tc": config.system.Tc}
+    for name, raw in (("k1", k1), ("k2", k2), ("Tc", Tc)):
+        if raw is None:
+            continue
+        x = _flag_number(raw, f"--{name}")
+        if x <= 0:
+            raise ParameterError(f"--{name} must be > 0, got {format_exact(x)}")
+        values[name] = x
+        changed.append(f"--{name} {format_exact(x)}")
+    new_rho = config.rho
+    if rho is not None:
+        lo = _flag_number(rho[0], "--rho LO")
+        hi = _flag_number(rho[1], "--rho HI")
+        if lo <= 0:
+            raise ParameterError(f"--rho LO must be > 0, got {format_exact(lo)}")
+        if hi <= lo:
+            raise ParameterError(f"--rho must satisfy LO < HI, got [{format_exact(lo)}, {format_exact(hi)}]")
+        new_rho = (lo, hi)
+        changed.append(f"--rho {format_exact(lo)} {format_exact(hi)}")
+    if not changed:
+        return config
+    return replace(
+        config,
+        system=SampledSystem(values["k1"], values["k2"], values["Tc"]),
+        rho=new_rho,
+        overrides=config.overrides + tuple(changed),
+    )
+
+
+__all__ = [
+    "AuditConfig", "ObserverConfig", "ResidualBounds", "StudentConfig", "REPORTING_ITEMS", "PAPER_OBSERVER_A",
+    "load_audit_config", "audit_config_from_dict", "apply_overrides",
+]

@@ -1,0 +1,192 @@
+"""The engine results of one audit, each computed once, on first use by a checklist item.
+
+:class:`AuditContext` is what every item function of :mod:`certify.auditing.items`
+receives.  Each property runs one engine computation (the certificate search, the
+exact verification, gamma, the frozen interval, ...) the first time an item asks
+for it and remembers the outcome, an exception included, so an engine failure is
+reported by every item that needs it and computed only once.  Bad input
+(:class:`certify.errors.CertifyError`) is never swallowed: it reaches the CLI as exit 2.
+
+The exact verification is its own step (:attr:`verification`): it calls
+:func:`certify.engine.exact.verify` on the certificate the engine returned,
+looked up on the module at call time, so the verdict rests on that call alone.
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Callable, TypeVar
+
+from certify.auditing.config import AuditConfig
+from certify.engine import contraction, decide, exact, frozen, interval, supplied, switching
+from certify.engine.certificate import Certificate
+from certify.engine.contraction import BoundResult
+from certify.engine.decide import CertifyResult
+from certify.engine.exact import ExactVerification
+from certify.engine.frozen import FrozenInterval
+from certify.engine.interval import IntervalSearch
+from certify.engine.supplied import MatrixAudit
+from certify.engine.switching import SwitchingWitness
+from certify.errors import CertifyError
+from certify.learn import coverage as learn_coverage
+from certify.observer import stability_map
+
+T = TypeVar("T")
+
+#: The derivations Theorem 1 rests on, in the paper's order: the sampled timing,
+#: the student law in (e, w) coordinates, A_d of (Ad) and the convexity lemma.
+#: The audit re-derives these (about half a second of sympy); the rest of the
+#: registry is checked by ``certify derive`` and the test suite.
+THEOREM_CHAIN = ("x1d", "x2d", "dxid", "dreplace", "x2rfact", "factor", "qdelta", "wrho", "erec", "au", "wrec", "Ad", "convexity")
+
+
+def engine_result(method: Callable[[Any], T]) -> T:
+    """A read-only property computed once; a raised non-input exception is remembered and re-raised."""
+    name = method.__name__
+
+    @functools.wraps(method)
+    def get(self):
+        if name not in self._memo:
+            try:
+                self._memo[name] = (True, method(self))
+            except CertifyError:
+                raise
+            except Exception as exc:  # noqa: BLE001 - remembered; every item that needs it reports it
+                self._memo[name] = (False, exc)
+        ok, value = self._memo[name]
+        if not ok:
+            raise value
+        return value
+
+    return property(get)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class ObserverGrid:
+    """Stability of the sampled DOB loop at each configured (a, L), by the exact Jury test."""
+
+    a: tuple[Fraction, ...]
+    L: tuple[Fraction, ...]
+    state: tuple[tuple[str, ...], ...]  # state[i][j] for a[i], L[j]: "stable" | "marginal" | "unstable"
+
+
+class AuditContext:
+    """The configured system and interval, and every engine result an item may need."""
+
+    def __init__(self, config: AuditConfig, *, search_max: bool = True) -> None:
+        self.config = config
+        self.system = config.system
+        self.rho = config.rho
+        self.search_max = search_max
+        self._memo: dict[str, tuple[bool, Any]] = {}
+
+    # --- Theorem 1 -----------------------------------------------------------------
+    @engine_result
+    def derivation_checks(self) -> tuple[tuple[str, bool], ...]:
+        """(label, derived form equals the paper's) for every derivation of :data:`THEOREM_CHAIN`."""
+        from certify import derivations  # deferred on purpose: sympy (0.3 s) only for the item that re-derives
+
+        return tuple((label, derivations.get(label).holds()) for label in THEOREM_CHAIN)
+
+    @engine_result
+    def certify_result(self) -> CertifyResult:
+        return decide.certify_interval(self.system, *self.rho)
+
+    @property
+    def certificate(self) -> Certificate | None:
+        return self.certify_result.certificate
+
+    @engine_result
+    def verification(self) -> ExactVerification | None:
+        """The exact check of the engine's certificate, run here again: the only source of "valid"."""
+        return None if self.certificate is None else exact.verify(self.certificate)
+
+    @engine_result
+    def supplied_certificate(self) -> Certificate | None:
+        return self.config.load_supplied_certificate()
+
+    @engine_result
+    def supplied_audit(self) -> MatrixAudit | None:
+        """The appendix audit of the supplied P on the configured interval (validity from the exact check)."""
+        cert = self.supplied_certificate
+        return None if cert is None else supplied.audit_matrix(self.system, self.rho, cert.P)
+
+    # --- contraction and residuals ---------------------------------------------------
+    @engine_result
+    def gamma_estimate(self) -> float | None:
+        return None if self.certificate is None else contraction.gamma_of(self.system, self.rho, self.certificate.P)
+
+    @engine_result
+    def iss_estimate(self) -> float | None:
+        return None if self.certificate is None else contraction.iss_constant(self.system, self.rho, self.certificate.P)
+
+    @engine_result
+    def iss_proved(self) -> float | None:
+        """An upper bound on the (iss) constant of the certificate's P, from its proved bounds."""
+        if self.certificate is None or self.verification is None:
+            return None
+        return contraction.proved_iss_constant(self.verification, self.certificate.P)
+
+    @engine_result
+    def ultimate_bound(self) -> BoundResult | None:
+        r = self.config.residuals
+        if r is None:
+            return None
+        return contraction.ultimate_bound(self.system, self.rho, r.nu_bar, r.eps_u_bar, r.a_max)
+
+    # --- necessary conditions --------------------------------------------------------
+    @engine_result
+    def frozen(self) -> FrozenInterval:
+        return frozen.frozen_interval(self.system)
+
+    @engine_result
+    def frozen_ends(self) -> tuple[bool, bool]:
+        """Exactly: is A_d Schur at rho_L, at rho_U?"""
+        return tuple(frozen.frozen_schur_exact(self.system, r) for r in self.rho)  # type: ignore[return-value]
+
+    @engine_result
+    def witness(self) -> SwitchingWitness | None:
+        return switching.refute_switching(self.system, *self.rho)
+
+    # --- how far the class goes ----------------------------------------------------
+    @engine_result
+    def max_upper(self) -> IntervalSearch:
+        return interval.max_upper(self.system, self.rho[0])
+
+    @engine_result
+    def min_lower(self) -> IntervalSearch:
+        return interval.min_lower(self.system, self.rho[1])
+
+    # --- observer and student -------------------------------------------------------
+    @engine_result
+    def observer_grid(self) -> ObserverGrid | None:
+        obs = self.config.observer
+        if obs is None:
+            return None
+        s = self.system
+        state = []
+        for a in obs.a:
+            row = []
+            for L in obs.L:
+                strict, marginal = stability_map.jury(a, L, s.k1, s.k2, s.Tc)
+                row.append("stable" if strict else "marginal" if marginal else "unstable")
+            state.append(tuple(row))
+        return ObserverGrid(obs.a, obs.L, tuple(state))
+
+    @engine_result
+    def coverage(self) -> Any:
+        """Empirical rho coverage of the configured student (``certify.learn.coverage.CoverageResult``)."""
+        student = self.config.student
+        if student.model is None:
+            return None
+
+        return learn_coverage.measure_coverage(student.model, dataset=student.dataset, rho=self.rho, show=False)
+
+    def computed(self, name: str) -> Any:
+        """The result of ``name`` if it was computed without error, else None (never computes)."""
+        ok, value = self._memo.get(name, (False, None))
+        return value if ok else None
+
+
+__all__ = ["AuditContext", "ObserverGrid", "THEOREM_CHAIN", "engine_result"]

@@ -1,0 +1,272 @@
+"""The checklist items of ``certify audit``: one small function per item, and the registry.
+
+Each function takes the :class:`~certify.auditing.context.AuditContext` and returns a
+:class:`Finding` (status, detail, data); :data:`ITEMS` says for each one its id,
+title, whether the verdict depends on it and which figure shows it.  Adding an item
+is one function plus one line in :data:`ITEMS`.  Bounds shown to a person are
+rounded in their safe direction (a lower bound down, an upper bound up).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from certify.auditing.checklist import Status, exactly_verified
+from certify.auditing.config import REPORTING_ITEMS
+from certify.auditing.context import THEOREM_CHAIN, AuditContext
+from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value
+from certify.tolerances import AUDIT_FROZEN_NEAR, AUDIT_MIN_COVERAGE
+
+# Figure file names, shared with certify.report.figures.
+FIG_FROZEN = "frozen_spectral_radius.png"
+FIG_MARGIN = "endpoint_margin.png"
+FIG_FRONTIER = "frontier.png"
+FIG_ELLIPSOID = "lyapunov_ellipsoid.png"
+FIG_OBSERVER = "observer_map.png"
+
+
+@dataclass(frozen=True)
+class Finding:
+    """What one item found: its status, why, and the data its figure or the report uses."""
+
+    status: Status
+    detail: str
+    data: dict[str, Any] = field(default_factory=dict)
+
+
+def _interval_text(ctx: AuditContext) -> str:
+    lo, hi = ctx.rho
+    return f"[{decimal_text(lo)}, {decimal_text(hi)}]"
+
+
+# --- Theorem 1 ------------------------------------------------------------------------
+def derivations(ctx: AuditContext) -> Finding:
+    bad = [label for label, ok in ctx.derivation_checks if not ok]
+    if bad:
+        return Finding(Status.FAIL, f"derived form differs from the paper's for: {', '.join(bad)}")
+    return Finding(Status.PASS, f"{len(THEOREM_CHAIN)} derivations behind Theorem 1 hold in sympy: {', '.join(THEOREM_CHAIN)} "
+                                "(every other identity: `certify derive`)")
+
+
+def lmi(ctx: AuditContext) -> Finding:
+    sol = ctx.certify_result.lmi
+    if sol is None:
+        return Finding(Status.INCONCLUSIVE, f"no LMI solved ({ctx.certify_result.reason or 'solver returned nothing'})")
+    detail = (f"solver {sol.solver} status {sol.status}, maximised margin {sol.margin:.6g} (normalised P, Tc-scaled) "
+              f"in {sol.seconds:.3g} s; a hint only, the exact check decides")
+    ok = math.isfinite(sol.margin) and sol.margin > 0
+    return Finding(Status.PASS if ok else Status.FAIL, detail, {"margin": sol.margin, "status": sol.status})
+
+
+def exact_check(ctx: AuditContext) -> Finding:
+    cert = ctx.certificate
+    if cert is None:
+        result = ctx.certify_result
+        reason = f": {result.reason}" if result.reason else ""
+        return Finding(Status.INCONCLUSIVE, f"no exactly valid candidate certificate (engine: {result.verdict.value}{reason})")
+    ok, why = exactly_verified(ctx.verification, cert, ctx.system, ctx.rho)
+    if ok:
+        return Finding(Status.PASS, "P rationalised and checked in exact rational arithmetic at both endpoints; "
+                                    f"certificate sha256 {cert.sha256()[:16]}...")
+    return Finding(Status.INCONCLUSIVE, why)
+
+
+def margins(ctx: AuditContext) -> Finding:
+    ver = ctx.verification
+    if ver is None:
+        return Finding(Status.INCONCLUSIVE, "no exact verification result")
+    lam, ends = ver.lambda_min_P_lower, ver.endpoint_margin_lower
+    ok = ver.valid is True and lam > 0 and all(m > 0 for m in ends)
+    lo, hi = ctx.rho
+    detail = (f"rigorous lower bounds: lambda_min(P) >= {format_lower_bound(lam, 6)}, lambda_min(P - A^T P A) >= "
+              f"{format_lower_bound(ends[0], 6)} at rho = {decimal_text(lo)} and >= {format_lower_bound(ends[1], 6)} "
+              f"at rho = {decimal_text(hi)}")
+    return Finding(Status.PASS if ok else Status.INCONCLUSIVE, detail, {"lambda_min_P": lam, "endpoint_margins": ends})
+
+
+def supplied_p(ctx: AuditContext) -> Finding:
+    cert = ctx.supplied_certificate
+    if cert is None:
+        return Finding(Status.SKIP, "no supplied P ([certificate] P)")
+    name = ctx.config.supplied_P_label
+    if cert.system.as_dict() != ctx.system.as_dict():
+        return Finding(Status.FAIL, f"{name}: the supplied certificate is for {cert.system!r}, not the configured system")
+    audit = ctx.supplied_audit
+    # validity from the exact check of this P on the configured interval (the file's own interval may differ)
+    ver = audit.verification
+    ok = ver.valid is True
+    detail = f"{name}: " + ("exactly valid on the configured interval" if ok else "NOT valid: " + "; ".join(ver.reasons))
+    ends = audit.endpoint_min_eigs
+    detail += (f"; symmetric {audit.symmetric}, lambda_min(P) = {audit.lambda_min_P:.5g}, endpoint minima of P - A^T P A "
+               f"{ends[0]:.5g} and {ends[1]:.5g}, gamma = {format_value(audit.gamma, 8)} (appendix 'Numerical certificate audit')")
+    return Finding(Status.PASS if ok else Status.FAIL, detail, {"valid": ok})
+
+
+# --- contraction and residuals ----------------------------------------------------------
+def gamma(ctx: AuditContext) -> Finding:
+    if ctx.certificate is None or ctx.verification is None:
+        return Finding(Status.SKIP, "no certificate")
+    value, ver = ctx.gamma_estimate, ctx.verification
+    if value is None:
+        return Finding(Status.INCONCLUSIVE, "gamma not available for this P")
+    detail = (f"gamma = {value:.10g} (certify.engine.contraction.gamma_of: smallest gamma with A^T P A <= gamma^2 P "
+              "at both endpoints, this P)")
+    upper = ver.gamma_upper
+    if upper is not None:
+        detail += f"; gamma <= {format_upper_bound(ver.gamma_upper_exact, 10)} proved exactly (A^T P A < g2 P in rationals)"
+    ok = 0 < value < 1 and (upper is None or upper < 1)
+    return Finding(Status.PASS if ok else Status.FAIL, detail, {"gamma": value, "gamma_upper": upper})
+
+
+def iss(ctx: AuditContext) -> Finding:
+    if ctx.certificate is None or ctx.verification is None:
+        return Finding(Status.SKIP, "no certificate")
+    value = ctx.iss_estimate
+    if value is None:
+        return Finding(Status.FAIL, "no ISS constant: gamma >= 1 or P not > 0 for this P")
+    data: dict[str, Any] = {"iss_constant": value}
+    detail = f"ultimate-bound constant sqrt(B^T P B)/(sqrt(lambda_min P)(1 - gamma)) = {value:.6g} (iss), this P"
+    proved = ctx.iss_proved
+    if proved is not None:
+        detail += f"; <= {format_upper_bound(proved, 6)} from the exactly proved lambda_min(P) and gamma bounds"
+        data["iss_constant_upper"] = float(proved)
+    r = ctx.config.residuals
+    if r is not None:
+        ub = ctx.ultimate_bound
+        where = f"nu_bar={decimal_text(r.nu_bar)}, eps_u_bar={decimal_text(r.eps_u_bar)}, a_max={decimal_text(r.a_max)}"
+        if ub is None:
+            detail += f"; no ultimate bound for {where} (no optimised ISS constant)"
+        else:
+            detail += (f"; limsup |xi|_2 <= {format_upper_bound(ub.bound, 6)} for {where} (g_bar = {format_value(ub.g_bar)} "
+                       f"from (g), best ISS constant {format_value(ub.constant)})")
+            data["ultimate_bound"] = ub.bound
+    ok = math.isfinite(value) and value > 0
+    return Finding(Status.PASS if ok else Status.FAIL, detail, data)
+
+
+# --- necessary conditions --------------------------------------------------------------
+def frozen(ctx: AuditContext) -> Finding:
+    fi = ctx.frozen
+    pieces = [tuple(p) for p in fi.pieces_float]
+    data = {"frozen": (0.0, fi.upper_float), "pieces": pieces}
+    text = ("A_d(rho) Schur stable for frozen rho in " + (" U ".join(f"({a:.6g}, {b:.6g})" for a, b in pieces) or "no rho > 0")
+            + " (Jury conditions, closed form)")
+    # the endpoints are decided exactly; the float pieces only tell whether an unstable gap lies between them
+    lo, hi = ctx.rho
+    if not all(ctx.frozen_ends):
+        bad = [decimal_text(r) for r, ok in zip(ctx.rho, ctx.frozen_ends) if not ok]
+        return Finding(Status.FAIL, f"{text}; A_d is not Schur stable at rho = {', '.join(bad)} (exact Jury test), "
+                                    "so no certificate can exist", data)
+    if any(a < float(lo) and float(hi) < b for a, b in pieces):
+        return Finding(Status.PASS, f"{text}; contains {_interval_text(ctx)}", data)
+    near = any(abs(e - float(r)) <= AUDIT_FROZEN_NEAR * max(1.0, abs(float(r)))
+               for p in pieces for e in p for r in ctx.rho if math.isfinite(e))
+    if near:
+        return Finding(Status.INCONCLUSIVE, f"{text}; an interval end is within float precision of a piece end", data)
+    return Finding(Status.FAIL, f"{text}; a constant rho inside {_interval_text(ctx)} is unstable, so no certificate can exist", data)
+
+
+def switching(ctx: AuditContext) -> Finding:
+    witness = ctx.witness
+    if witness is None:
+        return Finding(Status.PASS, "no endpoint switching sequence with spectral radius > 1 found (search bounded; absence is not a proof)")
+    seq = " ".join(f"A({decimal_text(r)})^{n}" for r, n in reversed(witness.blocks))
+    detail = (f"switching witness: the product {seq} has spectral radius {witness.spectral_radius:.10g} >= "
+              f"{format_lower_bound(witness.radius, 10)} > 1 (proved exactly), so no certificate of any kind exists for this interval")
+    return Finding(Status.FAIL, detail, {"witness": witness.to_json()})
+
+
+def max_interval(ctx: AuditContext) -> Finding:
+    if not ctx.search_max:
+        return Finding(Status.SKIP, "maximal-interval search disabled")
+    lo, hi = ctx.rho
+    search = ctx.max_upper
+    if search.rho_hi is None:
+        return Finding(Status.INCONCLUSIVE, f"no certifiable rho_U found for rho_L = {decimal_text(lo)}")
+    rho_u = search.rho_hi
+    bracket = f"[{format_value(search.bracket[0], 8)}, {format_value(search.bracket[1], 8)}]" if search.bracket else "n/a"
+    detail = f"rho_U* = {format_value(rho_u, 8)} exactly verified for rho_L = {decimal_text(lo)} (bracket {bracket})"
+    status = Status.PASS if rho_u >= hi else Status.FAIL
+    detail += (f"; below the configured rho_U = {decimal_text(hi)}" if status is Status.FAIL
+               else f"; {float(rho_u / hi):.3g} x the configured rho_U")
+    data: dict[str, Any] = {"rho_U_max": rho_u}
+    low = ctx.min_lower
+    if low.rho_lo is not None:
+        data["rho_L_min"] = low.rho_lo
+        detail += f"; in the other direction, rho_L* = {format_value(low.rho_lo, 8)} for rho_U = {decimal_text(hi)}"
+    return Finding(status, detail, data)
+
+
+# --- observer and student -----------------------------------------------------------------
+def observer(ctx: AuditContext) -> Finding:
+    grid = ctx.observer_grid
+    if grid is None:
+        return Finding(Status.SKIP, "no [observer] table in the config")
+    parts = []
+    for j, L in enumerate(grid.L):
+        text = []
+        for kind in ("unstable", "marginal"):
+            hit = [a for i, a in enumerate(grid.a) if grid.state[i][j] == kind]
+            if hit:
+                text.append(f"{kind} for a in {{{', '.join(decimal_text(a) for a in hit)}}}")
+        parts.append(f"L={decimal_text(L)}: " + ("stable for every a" if not text else ", ".join(text)))
+    any_bad = any(v != "stable" for row in grid.state for v in row)
+    detail = ("; ".join(parts) + " (sampled nominal DOB of (dobcontrol)-(dob), constant a, d; exact Jury test; "
+              "marginal: a root on the unit circle)")
+    return Finding(Status.FAIL if any_bad else Status.PASS, detail, {"state": [list(r) for r in grid.state]})
+
+
+def coverage(ctx: AuditContext) -> Finding:
+    if ctx.config.student.model is None:
+        return Finding(Status.SKIP, "no trained student given ([student] model)")
+    res = ctx.coverage
+    frac = float(res.coverage)
+    detail = (f"{100 * frac:.4f}% of {res.n_valid} valid histories ({res.source}) have rho in {_interval_text(ctx)}; "
+              f"{len(res.leaving)} trajectories leave it (evidence, not proof; meaningful only on data independent of "
+              "the training set)")
+    return Finding(Status.PASS if frac >= AUDIT_MIN_COVERAGE else Status.FAIL, detail, {"coverage": frac})
+
+
+@dataclass(frozen=True)
+class Item:
+    """One registry line: id, title (may name {lo} and {hi}), required for the verdict, figure, check."""
+
+    id: str
+    title: str
+    required: bool
+    figure: str | None
+    check: Callable[[AuditContext], Finding]
+
+
+#: The checklist, in report order.  The reporting items of the paper's appendix follow (:func:`reporting`).
+ITEMS: tuple[Item, ...] = (
+    Item("derivations", "timing convention (x1d, x2d, dxid) and derivation consistency of A_d (Ad)", True, None, derivations),
+    Item("lmi", "endpoint LMIs (lmi) feasible at rho = {lo} and {hi} (cvxpy + Clarabel)", False, FIG_MARGIN, lmi),
+    Item("exact", "exact rational re-verification of P > 0 and P - A_d^T P A_d > 0 at both endpoints", True, None, exact_check),
+    Item("margins", "lambda_min(P) and endpoint margins (rigorous lower bounds)", True, FIG_ELLIPSOID, margins),
+    Item("supplied-P", "audit of a supplied P file (appendix, 'Numerical certificate audit')", False, None, supplied_p),
+    Item("gamma", "contraction factor gamma < 1 of the certified P", False, None, gamma),
+    Item("iss", "ISS / ultimate-bound constant of (iss) is finite", False, None, iss),
+    Item("frozen", "frozen-rho necessary condition: A_d(rho) Schur stable on the whole interval", True, FIG_FROZEN, frozen),
+    Item("switching", "arbitrary-switching refutation search between the endpoints", True, FIG_FROZEN, switching),
+    Item("max-interval", "maximal certifiable rho_U for rho_L = {lo}", False, FIG_FRONTIER, max_interval),
+    Item("observer", "observer (DOB) stability for the configured L over the a grid", False, FIG_OBSERVER, observer),
+    Item("coverage", "empirical rho coverage of the trained student on its dataset", False, None, coverage),
+)
+
+
+def reporting(ctx: AuditContext, key: str, coverage_finding: Finding | None) -> Finding:
+    """One item of the paper's "Recommended reporting checklist": answered by the config, measured, or MISSING."""
+    if key == "certificate_interval":
+        return Finding(Status.PASS, f"rho in {_interval_text(ctx)} from [certificate] rho")
+    if key == "empirical_fraction" and coverage_finding is not None and "coverage" in coverage_finding.data:
+        return Finding(Status.PASS, f"measured: {coverage_finding.detail}")  # measured: the answer, whatever its value
+    answers = ctx.config.reporting_answers
+    if key in answers:
+        return Finding(Status.PASS, answers[key])
+    return Finding(Status.FAIL, f"MISSING: add reporting.{key} to the config")
+
+
+__all__ = ["Finding", "Item", "ITEMS", "REPORTING_ITEMS", "reporting", "FIG_FROZEN", "FIG_MARGIN", "FIG_FRONTIER",
+           "FIG_ELLIPSOID", "FIG_OBSERVER"]

@@ -1,0 +1,1 @@
+"""The ``certify`` command line: one module per subcommand, dispatched by :mod:`certify.cli.main`."""

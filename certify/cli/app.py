@@ -1,0 +1,73 @@
+"""The ``certify`` command line: parse, call the library, render, map verdicts
+to exit codes (:class:`certify.errors.ExitCode`).
+
+Subcommands live one per module in :mod:`certify.cli` (listed in :data:`COMMANDS`);
+each defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args) -> int``.
+Heavy third-party libraries (cvxpy, torch, matplotlib, dask) are imported only
+where they are used, so ``certify --help`` stays fast.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+
+from certify import __version__
+from certify.cli import ablate, audit, coverage, derive, evaluate, interval, paper_check, simulate, sweep, train, verify
+from certify.errors import CertifyError, ExitCode
+
+#: Every subcommand, in the order ``certify --help`` lists them.
+COMMANDS = (audit, sweep, verify, interval, derive, simulate, train, coverage, ablate, evaluate, paper_check)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``certify CMD: error: ...`` and exit 2 (bad input)."""
+
+    def error(self, message: str):  # noqa: D401 - argparse's hook
+        self.exit(int(ExitCode.BAD_INPUT), f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="certify",
+        description="Formal verification and certificate auditing of a learned sampled-data controller.",
+        epilog="Exit codes: 0 certified/valid, 1 refuted/invalid, 2 bad input, 3 inconclusive, 101 internal error.",
+    )
+    parser.add_argument("--version", action="version", version=f"certify {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for mod in COMMANDS:
+        p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP))
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)  # argparse exits 2 on bad flags, as the contract says
+    if not getattr(args, "_run", None):
+        parser.print_help(sys.stderr)
+        return int(ExitCode.BAD_INPUT)
+    try:
+        code = args._run(args)
+    except CertifyError as exc:
+        print(f"certify {args.command}: error: {exc}", file=sys.stderr)
+        return int(ExitCode.BAD_INPUT)
+    except KeyboardInterrupt:
+        print(f"certify {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception as exc:  # noqa: BLE001 - an uncaught error must not read as "refuted" (exit 1)
+        traceback.print_exc(file=sys.stderr)
+        print(f"certify {args.command}: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return int(ExitCode.INTERNAL_ERROR)
+    return int(code)
+
+
+def entry() -> None:  # pragma: no cover - console-script shim
+    sys.exit(main())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    entry()

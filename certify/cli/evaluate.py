@@ -1,0 +1,53 @@
+"""``certify evaluate``: the trained student against expert and tuned observer on
+the grid, the hard transition, the eight 60-s trials and the noise sweep."""
+from __future__ import annotations
+
+import json
+
+from certify.atomic import atomic_dir
+from certify.errors import ExitCode, ParameterError
+from certify.learn.evaluation import SCENARIOS, evaluate, format_evaluation, grid_figure, hard_figure, omega_validation
+from certify.learn.model import load_student
+
+NAME = "evaluate"
+HELP = "evaluate a trained student on the Section 7 scenarios (grid, hard, trials60, noise)"
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("model", metavar="DIR", help="model folder written by certify train")
+    parser.add_argument("--scenarios", default="grid,hard,trials60,noise", help="comma-separated subset (default all four)")
+    parser.add_argument("--out", help="folder for evaluation.json, grid.png and hard.png")
+    parser.add_argument("--json", action="store_true", help="print the summaries as JSON")
+    parser.add_argument("--validation", action="store_true",
+                        help="instead of the Section 7 test scenarios, run the Omega validation suite "
+                             "(random transitions, drops to low a, 20-s trials; the suite training designs are chosen on)")
+
+
+def run(args) -> int:
+    names = [s.strip() for s in args.scenarios.split(",") if s.strip()]
+    bad = [s for s in names if s not in SCENARIOS]
+    if bad or not names:
+        raise ParameterError(f"--scenarios must name some of {', '.join(SCENARIOS)}, got {args.scenarios!r}")
+    load_student(args.model)  # refuse a bad model before simulating
+    if args.validation:
+        scores = omega_validation(args.model)
+        if args.json:
+            print(json.dumps(scores, indent=2))
+        else:
+            for group, s in scores.items():
+                print(f"validation {group:<5} ({s['n']} cases): expert {s['expert']:.5f}  student {s['student']:.5f}  "
+                      f"ratio {s['ratio']:.3f}  student failures {s['student_failures']}")
+        return int(ExitCode.CERTIFIED)
+    result = evaluate(args.model, names)
+    if args.out:
+        with atomic_dir(args.out) as tmp:
+            (tmp / "evaluation.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
+            if "grid" in result:
+                grid_figure(result, tmp / "grid.png")
+            if "hard" in result:
+                hard_figure(args.model, tmp / "hard.png")
+    if args.json:
+        print(json.dumps({k: v["summary"] for k, v in result.items()}, indent=2))
+    else:
+        print(format_evaluation(result))
+    return int(ExitCode.CERTIFIED)

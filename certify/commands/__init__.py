@@ -1,1 +1,0 @@
-"""certify subcommands, one per module (see certify.cli)."""

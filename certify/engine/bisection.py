@@ -1,0 +1,60 @@
+"""Bisection on a bracket of exact rationals with short decimal midpoints (a leaf: no certify imports).
+
+Used by the interval searches (:mod:`certify.engine.interval`) and the refutation
+thresholds (:mod:`certify.engine.switching`).  A probe returns a value (a verified
+certificate, a proved witness) or None; only the probe decides, the bisection
+only chooses where to look next.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from typing import Any, Callable, Sequence
+
+
+def round_digits(x: float, digits: int) -> Fraction:
+    return Fraction(f"{x:.{digits - 1}e}")
+
+
+def _midpoint(a: Fraction, b: Fraction, digits: int, kind: str) -> Fraction:
+    """A short decimal strictly between a and b: geometric, arithmetic, or "mixed" (geometric while hi > 2 lo)."""
+    lo, hi = min(a, b), max(a, b)
+    geometric = kind == "geometric" or (kind == "mixed" and hi > 2 * lo)
+    mid = round_digits(math.sqrt(float(lo) * float(hi)) if geometric else float(lo + hi) / 2, digits)
+    return mid if lo < mid < hi else (lo + hi) / 2
+
+
+def bracket_outwards(candidates: Sequence[Fraction], probe: Callable[[Fraction], Any], missing: Fraction):
+    """Probe ``candidates`` in order until the first failure: (last success or None, its value, first failure
+    or ``missing``, probes made)."""
+    found = value = None
+    for steps, x in enumerate(candidates, 1):
+        result = probe(x)
+        if result is None:
+            return found, value, x, steps
+        found, value = x, result
+    return found, value, missing, len(candidates)
+
+
+def bisect(found: Fraction, missing: Fraction, probe: Callable[[Fraction], Any], *, rel_width: float, digits: int,
+           midpoint: str = "mixed", steps: int = 0, max_steps: int = 80) -> tuple[Fraction, Fraction, Any, int]:
+    """Shrink the bracket between ``found`` (probe succeeded) and ``missing`` (it did not), in either order.
+
+    ``probe(x)`` returns a value (e.g. a verified certificate or a proved witness) or None.  Stops when
+    |found - missing| <= rel_width * max(found, missing) or after ``max_steps`` probes counted from
+    ``steps``.  Returns (found, missing, value of the last successful probe or None, steps).
+    """
+    value = None
+    while abs(found - missing) > rel_width * max(found, missing) and steps < max_steps:
+        mid = _midpoint(found, missing, digits, midpoint)
+        steps += 1
+        result = probe(mid)
+        if result is not None:
+            found, value = mid, result
+        else:
+            missing = mid
+    return found, missing, value, steps
+
+
+
+__all__ = ["bisect", "bracket_outwards", "round_digits"]

@@ -1,0 +1,292 @@
+"""The certificate file: an exact quadratic Lyapunov matrix P for (lmi) on [rho_L, rho_U].
+
+A :class:`Certificate` is *data*, not a verdict: it holds the system (k1, k2,
+Tc), the interval and a symmetric 3x3 rational P, all exact.  Whether it proves
+Theorem 1 is decided only by :func:`certify.exact.verify`.
+
+Schema ``certify.certificate/1`` (JSON)::
+
+    {"schema": "certify.certificate/1",
+     "system": {"k1": "10", "k2": "100", "Tc": "1/10000"},
+     "rho": ["1/10", "4"],
+     "P": [["a", "b", "c"], ["b", "d", "e"], ["c", "e", "f"]],
+     "meta": {...free-form: solver, status, float margins, versions...}}
+
+Every number of ``system``, ``rho`` and ``P`` is an exact rational written as a
+string that ``fractions.Fraction`` parses ("1e-4", "1/10000", "0.1"); bare JSON
+numbers are accepted too and read exactly from their decimal text (``0.1`` is
+1/10, ``0.1000000000000000000001`` is not rounded to the float 0.1).  Files with
+duplicate keys, ``NaN``/``Infinity`` or numbers beyond :data:`MAX_DIGITS` digits
+(numerator, denominator or decimal exponent) are malformed.  ``meta`` is informative only and never read by the
+verifier.  :meth:`Certificate.canonical_json` and :meth:`Certificate.sha256`
+cover the mathematical content (schema, system, rho, P) and not ``meta``, so
+re-solving with another solver version that yields the same P gives the same hash.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Mapping
+
+from certify.atomic import atomic_write_text
+from certify.engine.linalg import ExactMatrix
+from certify.engine.system import SampledSystem
+from certify.errors import CertificateFormatError, CertifyError
+from certify.numbers import MAX_DIGITS, format_exact, interval, parse_exact
+from certify.numbers import check_size as _check_text_size
+from certify.tolerances import ROUND_DIGITS
+
+SCHEMA = "certify.certificate/1"
+DIMENSION = 3
+# Bound on the size of every exact number (digits of numerator and denominator, |decimal exponent|).
+# Without it "1e999999999" makes Fraction build a 10^9-digit integer (a hang), and numbers past ~4300
+# digits cannot even be printed back (Python's int-to-str limit).  400 digits is far beyond any solver
+# output (14 significant digits) and keeps every exact product of the check printable.
+
+
+def check_size(value: Any, where: str) -> None:
+    """Reject oversized numbers before they are parsed (see certify.numbers.MAX_DIGITS)."""
+    if isinstance(value, str):
+        _check_text_size(value, where, CertificateFormatError)
+
+
+def _check_parsed_size(x: Fraction, where: str) -> Fraction:
+    limit = 10**MAX_DIGITS
+    if abs(x.numerator) >= limit or x.denominator >= limit:
+        raise CertificateFormatError(f"{where} has more than {MAX_DIGITS} digits in its numerator or denominator")
+    return x
+
+
+def _exact_field(value: Any, where: str) -> Fraction:
+    """Parse one exact number of the file; bad values become CertificateFormatError."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise CertificateFormatError(f"{where} must be finite, got {value!r}")
+    if isinstance(value, Fraction):
+        return _check_parsed_size(value, where)
+    if not isinstance(value, (str, int, float)) or isinstance(value, bool):
+        raise CertificateFormatError(f"{where} must be an exact rational string such as '1/10000', got {value!r}")
+    check_size(value, where)
+    try:
+        return _check_parsed_size(parse_exact(value, where), where)
+    except CertifyError as exc:
+        raise CertificateFormatError(str(exc)) from None
+
+
+def _validate_matrix(P: Any, where: str = "P") -> ExactMatrix:
+    if not isinstance(P, (list, tuple)) or len(P) != DIMENSION:
+        found = len(P) if isinstance(P, (list, tuple)) else type(P).__name__
+        raise CertificateFormatError(f"{where} must be a {DIMENSION}x{DIMENSION} matrix, found {found} rows")
+    rows = []
+    for i, row in enumerate(P):
+        if not isinstance(row, (list, tuple)) or len(row) != DIMENSION:
+            found = len(row) if isinstance(row, (list, tuple)) else type(row).__name__
+            raise CertificateFormatError(f"{where} must be {DIMENSION}x{DIMENSION}: row {i} has {found} entries")
+        rows.append(tuple(_exact_field(x, f"{where}[{i}][{j}]") for j, x in enumerate(row)))
+    for i in range(DIMENSION):
+        for j in range(i + 1, DIMENSION):
+            if rows[i][j] != rows[j][i]:
+                raise CertificateFormatError(
+                    f"{where} must be symmetric: {where}[{i}][{j}] = {format_exact(rows[i][j])} but "
+                    f"{where}[{j}][{i}] = {format_exact(rows[j][i])}"
+                )
+    return tuple(rows)
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """An exact candidate certificate of Theorem 1 (eq. lmi) on ``rho = (rho_L, rho_U)``."""
+
+    system: SampledSystem
+    rho: tuple[Fraction, Fraction]
+    P: ExactMatrix
+    meta: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.system, SampledSystem):
+            raise CertificateFormatError(f"system must be a SampledSystem, got {type(self.system).__name__}")
+        if not isinstance(self.rho, (tuple, list)) or len(self.rho) != 2:
+            raise CertificateFormatError(f"rho must be a pair [rho_L, rho_U], got {self.rho!r}")
+        try:
+            lo, hi = interval(self.rho[0], self.rho[1], "rho")
+        except CertifyError as exc:
+            raise CertificateFormatError(str(exc)) from None
+        object.__setattr__(self, "rho", (lo, hi))
+        object.__setattr__(self, "P", _validate_matrix(self.P))
+        object.__setattr__(self, "meta", dict(self.meta))
+
+    # JSON ----------------------------------------------------------------
+    def core(self) -> dict:
+        """The mathematical content: what the hash covers and the verifier reads."""
+        return {
+            "schema": SCHEMA,
+            "system": self.system.as_dict(),
+            "rho": [format_exact(self.rho[0]), format_exact(self.rho[1])],
+            "P": [[format_exact(x) for x in row] for row in self.P],
+        }
+
+    def to_json(self) -> dict:
+        """The file content: :meth:`core` plus ``meta`` (informative, not verified)."""
+        out = self.core()
+        if self.meta:
+            out["meta"] = _jsonable(self.meta)
+        return out
+
+    def canonical_json(self) -> str:
+        """Sorted keys, no whitespace, over :meth:`core` only."""
+        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
+
+    def sha256(self) -> str:
+        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
+
+    @classmethod
+    def from_json(cls, obj: Any) -> "Certificate":
+        """Parse a decoded JSON object; any defect raises CertificateFormatError with one line."""
+        if not isinstance(obj, dict):
+            raise CertificateFormatError(f"a certificate must be a JSON object, got {type(obj).__name__}")
+        for key in ("schema", "system", "rho", "P"):
+            if key not in obj:
+                raise CertificateFormatError(f"missing field {key!r}")
+        if obj["schema"] != SCHEMA:
+            raise CertificateFormatError(f"schema must be {SCHEMA!r}, got {obj['schema']!r}")
+        system_obj = obj["system"]
+        if not isinstance(system_obj, dict):
+            raise CertificateFormatError("system must be an object with k1, k2, Tc")
+        values = {}
+        for key in ("k1", "k2", "Tc"):
+            if key not in system_obj:
+                raise CertificateFormatError(f"missing field 'system.{key}'")
+            values[key] = _exact_field(system_obj[key], f"system.{key}")
+        try:
+            system = SampledSystem(values["k1"], values["k2"], values["Tc"])
+        except CertifyError as exc:
+            raise CertificateFormatError(f"system: {exc}") from None
+        rho = obj["rho"]
+        if not isinstance(rho, list) or len(rho) != 2:
+            raise CertificateFormatError(f"rho must be a list [rho_L, rho_U], got {rho!r}")
+        rho_exact = (_exact_field(rho[0], "rho[0]"), _exact_field(rho[1], "rho[1]"))
+        meta = obj.get("meta", {})
+        if not isinstance(meta, dict):
+            raise CertificateFormatError("meta must be an object")
+        return cls(system=system, rho=rho_exact, P=obj["P"], meta=meta)
+
+    # files -----------------------------------------------------------------
+    def dump(self, path: str | os.PathLike) -> None:
+        """Write the certificate atomically (nothing half-written)."""
+        atomic_write_text(path, json.dumps(self.to_json(), indent=2, sort_keys=False) + "\n", flag="certificate")
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "Certificate":
+        return load(path)
+
+    def P_float(self):
+        import numpy as np
+
+        return np.array([[float(x) for x in row] for row in self.P], dtype=float)
+
+
+def load(path: str | os.PathLike) -> Certificate:
+    """Read and parse a certificate file; unreadable or malformed files raise CertificateFormatError."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CertificateFormatError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise CertificateFormatError(f"{path} is not UTF-8 text") from None
+    return loads(text, str(path))
+
+
+def loads(text: str, source: str = "certificate") -> Certificate:
+    """Parse certificate text (strict :func:`decode`); ``source`` names it in error messages."""
+    obj = decode(text, source)
+    if isinstance(obj, dict) and isinstance(obj.get("meta"), dict):
+        obj["meta"] = _plain_numbers(obj["meta"])
+    return Certificate.from_json(obj)
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
+    obj: dict = {}
+    for key, value in pairs:
+        if key in obj:
+            raise CertificateFormatError(f"duplicate key {key!r} (which one counts would be ambiguous)")
+        obj[key] = value
+    return obj
+
+
+def _json_number(text: str) -> Fraction:
+    """A bare JSON number, read exactly from its decimal text (no float round trip)."""
+    check_size(text, f"JSON number {text[:40]}")  # bounds the integer Fraction builds; digits are checked per field
+    return Fraction(text)
+
+
+def _no_constant(name: str) -> Any:
+    raise CertificateFormatError(f"{name} is not a number a certificate may contain (every number must be finite)")
+
+
+def decode(text: str, source: str = "certificate") -> Any:
+    """Strict JSON decoding of a certificate file: exact numbers, no duplicate keys, no NaN/Infinity."""
+    try:
+        return json.loads(
+            text, object_pairs_hook=_unique_keys, parse_float=_json_number, parse_int=_json_number,
+            parse_constant=_no_constant,
+        )
+    except json.JSONDecodeError as exc:
+        raise CertificateFormatError(f"{source} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise CertificateFormatError(f"{source} is nested too deeply") from None
+
+
+def dump(cert: Certificate, path: str | os.PathLike) -> None:
+    cert.dump(path)
+
+
+def rationalize(value: float, digits: int | None = None) -> Fraction:
+    """A float as the exact decimal rational with ``digits`` significant digits (ROUND_DIGITS by default)."""
+    d = ROUND_DIGITS if digits is None else digits
+    if not math.isfinite(value):
+        raise CertificateFormatError(f"cannot rationalise non-finite value {value!r}")
+    return Fraction(f"{value:.{d - 1}e}")
+
+
+def rationalize_symmetric(P, digits: int | None = None) -> ExactMatrix:
+    """Round the upper triangle of a float matrix to decimals and mirror it (exactly symmetric)."""
+    n = len(P)
+    upper = {(i, j): rationalize(float(P[i][j] + P[j][i]) / 2, digits) for i in range(n) for j in range(i, n)}
+    return tuple(tuple(upper[(min(i, j), max(i, j))] for j in range(n)) for i in range(n))
+
+
+def _plain_numbers(value: Any) -> Any:
+    """meta as plain JSON values again: the strict decoder reads every bare number as a Fraction, but meta is
+    informative only, so its numbers go back to int / float (a load + dump round trip keeps them numbers)."""
+    if isinstance(value, Fraction):
+        return int(value) if value.denominator == 1 else float(value)
+    if isinstance(value, dict):
+        return {k: _plain_numbers(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain_numbers(v) for v in value]
+    return value
+
+
+def _jsonable(value: Any) -> Any:
+    """meta values as JSON: Fractions become exact strings, numpy scalars plain numbers."""
+    if isinstance(value, Fraction):
+        return format_exact(value)
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (str, int, bool)) or value is None:
+        return value
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    return x if math.isfinite(x) else str(x)
+
+
+__all__ = ["SCHEMA", "MAX_DIGITS", "Certificate", "check_size", "load", "loads", "decode", "dump", "rationalize", "rationalize_symmetric"]

@@ -1,0 +1,78 @@
+"""The verdict on one interval: a solver proposes, the exact check proves, a witness refutes.
+
+:func:`certify_interval` implements Theorem 1 (eq. lmi) for [rho_L, rho_U]:
+
+* **refuted** -- an endpoint A_d(rho_i) is not Schur stable (exact Jury test of
+  (charpoly)/(jury)), so no P can satisfy (lmi);
+* **certified** -- the solver's maximised-margin P, rounded to rationals, passes
+  :func:`certify.engine.exact.verify` (the only way to this verdict);
+* **inconclusive** -- anything else (solver trouble, margin <= 0, rounding broke it).
+
+A :class:`CertifyResult` refuses to be built as certified without an exactly
+valid verification.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from certify.engine import exact, lmi
+from certify.engine.certificate import Certificate
+from certify.engine.exact import ExactVerification
+from certify.engine.frozen import frozen_schur_exact
+from certify.engine.lmi import LmiSolution
+from certify.engine.system import SampledSystem
+from certify.numbers import format_exact, interval
+from certify.verdict import Verdict
+
+
+@dataclass(frozen=True)
+class CertifyResult:
+    """Verdict on [rho_L, rho_U]: "certified" only with an exactly valid certificate."""
+
+    verdict: Verdict
+    rho: tuple[Fraction, Fraction]
+    certificate: Certificate | None
+    verification: ExactVerification | None
+    lmi: LmiSolution | None
+    reason: str = ""
+    refutation: Any | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "verdict", Verdict(self.verdict))
+        if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
+            raise ValueError("a 'certified' result needs an exactly valid verification")
+
+
+def certify_interval(system: SampledSystem, rho_lo: Any, rho_hi: Any, refute: bool = True) -> CertifyResult:
+    """Solve (lmi) on [rho_lo, rho_hi], round, and decide by the exact check.
+
+    "certified": the rounded P passes :func:`certify.exact.verify`.
+    "refuted": an endpoint is frozen-unstable (exact Jury test), so no P can exist.
+    "inconclusive": anything else (solver trouble, margin <= 0, rounding broke it).
+    """
+    lo, hi = interval(rho_lo, rho_hi, "rho")
+    if refute:
+        for r in (lo, hi):
+            if not frozen_schur_exact(system, r):
+                return CertifyResult(
+                    Verdict.REFUTED, (lo, hi), None, None, None,
+                    reason=f"A_d(rho) is not Schur stable at the endpoint rho = {format_exact(r)} (exact Jury test)",
+                    refutation={"kind": "frozen", "rho": format_exact(r)},
+                )
+    solution = lmi.solve_endpoint_lmi(system, lo, hi)
+    if not solution.ok:
+        return CertifyResult(Verdict.INCONCLUSIVE, (lo, hi), None, None, solution, reason=f"solver returned no candidate ({solution.status})")
+    cert = lmi.candidate_certificate(system, solution)
+    check = exact.verify(cert)
+    if check.valid:
+        return CertifyResult(Verdict.CERTIFIED, (lo, hi), cert, check, solution)
+    return CertifyResult(
+        Verdict.INCONCLUSIVE, (lo, hi), None, check, solution,
+        reason=f"exact check failed (normalised margin {solution.margin:.3g}): " + "; ".join(check.reasons),
+    )
+
+
+
+__all__ = ["CertifyResult", "certify_interval"]

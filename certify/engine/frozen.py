@@ -1,0 +1,154 @@
+"""The frozen-rho necessary condition of Theorem 1: the Schur interval of A_d(rho) in closed form.
+
+* **Frozen interval.**  A common Lyapunov matrix at both endpoints forces
+  A_d(rho_i) to be Schur at each endpoint, and by the Lemma at every rho in
+  between.  The set of rho > 0 where A_d(rho) is Schur follows in closed form
+  from the five Jury inequalities of its characteristic polynomial, derived in
+  ``certify.derivations.jury`` (labels ``charpoly``, ``jury``).  For given
+  k1, k2, Tc each inequality is a polynomial in rho with rational
+  coefficients; its real roots are exact algebraic numbers (sympy), and the
+  stable set is the union of the pieces between roots where all five hold.
+Exact Jury tests decide; float spectral radii are diagnostics.
+
+:func:`has_root_outside` (Jury's test on p(r z)) is the exact step behind every switching
+witness of :mod:`certify.engine.switching`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from certify import derived
+from certify.engine.linalg import ExactMatrix
+from certify.engine.system import SampledSystem
+from certify.numbers import positive
+
+
+def frozen_schur_exact(system: SampledSystem, rho: Any) -> bool:
+    """Exactly: is A_d(rho) Schur stable (all eigenvalues in the open unit disc)?"""
+    r = positive(rho, "rho")
+    return all(v > 0 for v in derived.frozen_jury(system.k1, system.k2, system.Tc, r))
+
+
+def spectral_radius(system: SampledSystem, rho: float) -> float:
+    """max |eig A_d(rho)| in floating point (a diagnostic, not a proof)."""
+    return float(max(abs(np.linalg.eigvals(system.A(rho)))))
+
+
+def cubic_is_schur_exact(coefficients: tuple[Fraction, Fraction, Fraction]) -> bool:
+    """Jury's test on z^3 + c2 z^2 + c1 z + c0 with exact rational coefficients."""
+    return all(v > 0 for v in derived.cubic_jury(*coefficients))
+
+
+def charpoly_coefficients(M: ExactMatrix) -> tuple[Fraction, Fraction, Fraction]:
+    """(c2, c1, c0) of det(z I - M) for a 3x3 M: c2 = -tr M, c1 = sum of principal 2x2 minors, c0 = -det M."""
+    tr = M[0][0] + M[1][1] + M[2][2]
+    minors = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) + (M[0][0] * M[2][2] - M[0][2] * M[2][0]) + (M[1][1] * M[2][2] - M[1][2] * M[2][1])
+    det = (
+        M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1])
+        - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+        + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])
+    )
+    return (-tr, minors, -det)
+
+
+def has_root_outside(M: ExactMatrix, radius: Fraction) -> bool:
+    """Exactly: does M have an eigenvalue of modulus >= radius?  (Jury's test fails for p(radius z).)"""
+    c2, c1, c0 = charpoly_coefficients(M)
+    # p(r z) / r^3 = z^3 + (c2/r) z^2 + (c1/r^2) z + c0/r^3
+    return not cubic_is_schur_exact((c2 / radius, c1 / radius**2, c0 / radius**3))
+
+
+# frozen interval ---------------------------------------------------------------
+@dataclass(frozen=True)
+class FrozenInterval:
+    """{rho > 0 : A_d(rho) Schur} as a union of open intervals with exact algebraic ends.
+
+    ``pieces`` holds (lo, hi) as sympy-printable strings (``"oo"`` for no upper
+    end), ``pieces_float`` the same as floats.  ``upper``/``upper_float``: the
+    end of the piece starting at rho = 0 (rho = 0 itself is on the boundary:
+    p(1) = Tc^2 k1 k2 rho).
+    """
+
+    system: SampledSystem
+    pieces: tuple[tuple[str, str], ...]
+    pieces_float: tuple[tuple[float, float], ...]
+    boundary_conditions: tuple[str, ...]  # which Jury condition vanishes at each piece's upper end
+
+    @property
+    def upper(self) -> str | None:
+        first = self.pieces[0] if self.pieces else None
+        return first[1] if first and self.pieces_float[0][0] == 0.0 else None
+
+    @property
+    def upper_float(self) -> float | None:
+        return self.pieces_float[0][1] if self.pieces and self.pieces_float[0][0] == 0.0 else None
+
+    def to_json(self) -> dict:
+        return {
+            "pieces": [list(p) for p in self.pieces],
+            # an unbounded piece ends at "oo" in ``pieces`` and null here (JSON has no infinity)
+            "pieces_float": [[lo, hi if math.isfinite(hi) else None] for lo, hi in self.pieces_float],
+            "upper": self.upper,
+            "upper_float": self.upper_float,
+            "boundary_conditions": list(self.boundary_conditions),
+        }
+
+
+def frozen_interval(system: SampledSystem) -> FrozenInterval:
+    """The frozen-rho Schur set of A_d(rho), in closed form from the Jury conditions."""
+    import sympy as sp
+
+    from certify.derivations.jury import CONDITION_NAMES, frozen_conditions_in_rho
+    from certify.derivations.symbols import Tc, k1, k2, rho
+
+    values = {k1: sp.Rational(system.k1.numerator, system.k1.denominator),
+              k2: sp.Rational(system.k2.numerator, system.k2.denominator),
+              Tc: sp.Rational(system.Tc.numerator, system.Tc.denominator)}
+    conditions = [sp.expand(c.subs(values)) for c in frozen_conditions_in_rho()]
+    roots: dict = {}
+    for index, cond in enumerate(conditions):
+        if cond.free_symbols:
+            for factor, _ in sp.factor_list(cond, rho)[1]:
+                for root in sp.Poly(factor, rho).real_roots():
+                    if root > 0:
+                        roots.setdefault(sp.nsimplify(root) if root.is_Rational else root, set()).add(index)
+    ordered = sorted(roots, key=lambda x: float(x))
+    cuts = [sp.Integer(0)] + ordered + [sp.oo]
+    frozen = derived.frozen_jury
+
+    def rational_inside(lo, hi) -> Fraction:
+        # a rational sample point strictly inside (lo, hi), checked exactly
+        guess = Fraction(float(lo) + 1) if hi == sp.oo else Fraction((float(lo) + float(hi)) / 2)
+        if not (lo < sp.Rational(guess.numerator, guess.denominator) and (hi == sp.oo or sp.Rational(guess.numerator, guess.denominator) < hi)):
+            mid = sp.nsimplify((lo + hi) / 2) if hi != sp.oo else lo + 1
+            guess = Fraction(str(sp.Rational(mid)))  # exact fallback for very thin pieces
+        return guess
+
+    pieces: list = []
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        q = rational_inside(lo, hi)
+        if all(v > 0 for v in frozen(system.k1, system.k2, system.Tc, q)):
+            if pieces and pieces[-1][1] == lo:  # a root that is not a sign change: merge
+                pieces[-1] = (pieces[-1][0], hi)
+            else:
+                pieces.append((lo, hi))
+    names = tuple(
+        "none" if hi == sp.oo else ", ".join(CONDITION_NAMES[i] for i in sorted(roots.get(hi, ()))) for _, hi in pieces
+    )
+    return FrozenInterval(
+        system=system,
+        pieces=tuple((sp.sstr(sp.radsimp(lo)), sp.sstr(sp.radsimp(hi))) for lo, hi in pieces),
+        pieces_float=tuple((float(lo), float(hi) if hi != sp.oo else math.inf) for lo, hi in pieces),
+        boundary_conditions=names,
+    )
+
+
+__all__ = [
+    "FrozenInterval", "frozen_interval", "frozen_schur_exact", "spectral_radius", "cubic_is_schur_exact",
+    "charpoly_coefficients", "has_root_outside",
+]

@@ -1,0 +1,173 @@
+"""Maximal certifiable intervals for the endpoint certificate class of Theorem 1 (eq. lmi).
+
+For fixed rho_L the set of rho_U for which (lmi) has a solution is an interval
+(a certificate of [rho_L, rho_U] certifies every sub-interval, by the Lemma),
+so the largest rho_U is found by bisection on the sign of the maximised
+normalised margin of :func:`certify.lmi.solve_endpoint_lmi`.  A bisection point
+counts as certified only when its rounded P passes :func:`certify.exact.verify`;
+the reported end carries that exactly verified certificate and the bracket
+(certified, failed) where the bisection stopped.  The frozen-rho Schur limit
+(:func:`certify.necessary.frozen_interval`) caps the search: past it no
+certificate can exist.  Symmetrically for the smallest rho_L given rho_U
+(bisection in log rho, since rho = 0 is always on the stability boundary), and
+the frontier rho_U*(rho_L) is max_upper over a list of rho_L.
+
+Bisection points are rounded to RHO_DIGITS significant digits so certificates
+carry short exact decimals.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Callable, Sequence
+
+from certify.engine import exact, lmi
+from certify.engine.bisection import bisect, bracket_outwards, round_digits
+from certify.engine.frozen import frozen_interval, frozen_schur_exact
+from certify.engine.system import SampledSystem
+from certify.numbers import format_exact, positive
+from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
+
+
+@dataclass(frozen=True)
+class IntervalSearch:
+    """The result of one bisection.  ``rho_lo``/``rho_hi`` is the reported certified interval.
+
+    ``bracket = (certified, failed)``: the moving end was exactly certified at the
+    first value and not at the second (None if nothing was certified).
+    ``limit`` is the frozen-rho Schur limit in the searched direction (float).
+    """
+
+    direction: str  # "upper" (rho_L fixed) or "lower" (rho_U fixed)
+    rho_lo: Fraction | None
+    rho_hi: Fraction | None
+    certificate: Any | None
+    verification: Any | None
+    bracket: tuple[Fraction, Fraction] | None
+    iterations: int
+    limit: float | None
+    seconds: float
+
+    @property
+    def certified(self) -> bool:
+        return self.certificate is not None and self.verification is not None and self.verification.valid
+
+    def to_json(self) -> dict:
+        f = lambda x: None if x is None else format_exact(x)  # noqa: E731
+        return {
+            "direction": self.direction,
+            "rho_L": f(self.rho_lo),
+            "rho_U": f(self.rho_hi),
+            "rho_L_float": None if self.rho_lo is None else float(self.rho_lo),
+            "rho_U_float": None if self.rho_hi is None else float(self.rho_hi),
+            "bracket": None if self.bracket is None else [f(self.bracket[0]), f(self.bracket[1])],
+            "iterations": self.iterations,
+            "limit": self.limit if self.limit is not None and math.isfinite(self.limit) else None,  # JSON has no inf
+            "seconds": self.seconds,
+            "certificate_sha256": None if self.certificate is None else self.certificate.sha256(),
+        }
+
+
+def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
+    """(certificate, verification) if [lo, hi] is exactly certified by the maximised-margin P, else None."""
+    cert = _candidate(system, lo, hi)
+    if cert is None:
+        return None
+    check = exact.verify(cert)
+    return (cert, check) if check.valid else None
+
+
+def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
+    """The rationalised maximised-margin P for [lo, hi] if the solver reports a positive margin (a hint only)."""
+    solution = lmi.solve_endpoint_lmi(system, lo, hi)
+    if not solution.ok or not solution.margin > 0:
+        return None
+    return lmi.candidate_certificate(system, solution)
+
+
+def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fraction, Fraction]], good: Fraction,
+            best, bad: Fraction, *, width: float, digits: int, midpoint: str, steps: int):
+    """Bisect between ``good`` (exactly verified, ``best`` = (certificate, verification)) and ``bad``.
+
+    The bisection is steered by the solver's margin; the exact check runs once, on the end it reaches.
+    Successful probes move monotonically towards ``bad``, so if that end fails the exact check (the
+    rounded P can lose a margin of solver size near the edge), the search resumes with an exact check
+    at every probe from the last exactly verified end.  The result is always exactly verified.
+    """
+    g, b, cert, steps = bisect(good, bad, lambda x: _candidate(system, *interval_of(x)), rel_width=width,
+                               digits=digits, midpoint=midpoint, steps=steps)
+    if cert is not None:
+        check = exact.verify(cert)
+        if check.valid:
+            return g, b, (cert, check), steps
+        # the hinted end is not exactly certified: it bounds the search from the bad side
+        g, b, found, steps = bisect(good, g, lambda x: _attempt(system, *interval_of(x)), rel_width=width,
+                                    digits=digits, midpoint=midpoint, steps=steps)
+        return g, b, (found if found is not None else best), steps
+    return g, b, best, steps
+
+
+def _frozen_upper(system: SampledSystem) -> float:
+    upper = frozen_interval(system).upper_float
+    return math.inf if upper is None else upper
+
+
+def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None, rel_width: float | None = None) -> IntervalSearch:
+    """The largest rho_U with an exactly verified certificate on [rho_lo, rho_U] (bisection)."""
+    start = time.perf_counter()
+    lo = positive(rho_lo, "rho_lo")
+    width = BISECTION_REL_WIDTH if rel_width is None else rel_width
+    limit = _frozen_upper(system)
+    cap = limit if rho_hi_max is None else min(limit, float(positive(rho_hi_max, "rho_hi_max")))
+    if not math.isfinite(cap):
+        cap = 1e6 * float(lo)  # no frozen limit: search a wide but finite range
+    if cap <= float(lo):
+        return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
+    # bracket from the fixed end outwards: the certifiable range may be very short (small rho_lo)
+    steps = [float(lo) * 1e-6, float(lo) * 1e-4, float(lo) * 1e-2, float(lo) * 0.3]
+    steps += [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
+    candidates = [h for h in (round_digits(float(lo) + step, RHO_DIGITS + 4) for step in sorted(steps)) if lo < h < cap]
+    good, best, bad, iterations = bracket_outwards(candidates, lambda hi: _attempt(system, lo, hi), Fraction(cap))
+    if good is None:
+        return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
+    # geometric midpoints while the bracket spans more than a factor 2, then arithmetic
+    good, bad, best, iterations = _search(system, lambda mid: (lo, mid), good, best, bad, width=width,
+                                          digits=RHO_DIGITS, midpoint="mixed", steps=iterations)
+    return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
+
+
+def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width: float | None = None) -> IntervalSearch:
+    """The smallest rho_L with an exactly verified certificate on [rho_L, rho_hi] (bisection in log rho).
+
+    ``floor`` bounds the search from below; if it is certified the result says so (bracket (floor, 0)).
+    """
+    start = time.perf_counter()
+    hi = positive(rho_hi, "rho_hi")
+    fl = positive(floor, "floor")
+    width = BISECTION_REL_WIDTH if rel_width is None else rel_width
+    limit = 0.0  # rho = 0 is always on the frozen boundary (p(1) = Tc^2 k1 k2 rho)
+    if not frozen_schur_exact(system, hi) or fl >= hi:
+        return IntervalSearch("lower", None, hi, None, None, None, 0, limit, time.perf_counter() - start)
+    # bracket from the fixed end outwards (nearest first), stop at the first failure
+    fractions = (Fraction(1) - Fraction(1, 10**6), Fraction(1) - Fraction(1, 10**4), Fraction(99, 100), Fraction(9, 10), Fraction(1, 2))
+    candidates = [c for c in (round_digits(float(hi * frac), RHO_DIGITS + 4) for frac in fractions) if c < hi]
+    good, best, bad, iterations = bracket_outwards(candidates, lambda lo: _attempt(system, lo, hi), fl)
+    if good is None:
+        return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start)
+    if bad == fl:  # every bracketing point was certified: try the floor itself
+        iterations += 1
+        if (result := _attempt(system, fl, hi)) is not None:
+            return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
+    good, bad, best, iterations = _search(system, lambda mid: (mid, hi), good, best, bad, width=width,
+                                          digits=RHO_DIGITS, midpoint="geometric", steps=iterations)
+    return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
+
+
+def frontier(system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: float | None = None) -> list[IntervalSearch]:
+    """rho_U*(rho_L) for each rho_L: the curve along which the two ends trade against each other."""
+    return [max_upper(system, r, rel_width=rel_width) for r in rho_lo_values]
+
+
+__all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier"]

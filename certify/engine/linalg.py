@@ -1,0 +1,146 @@
+"""Exact linear algebra on small ``Fraction`` matrices, and rigorous eigenvalue bounds.
+
+Positive definiteness of a symmetric M is decided by the pivots of its LDL^T
+factorisation without pivoting (Sylvester: all leading minors > 0 iff every
+pivot > 0).  A rigorous lower bound t on lambda_min(M) is a rational for which
+M - t I > 0 is proved exactly this way.  Float helpers (:func:`scaled_float`,
+:func:`min_eig_estimate`) only steer the search for t; they never decide.
+
+No solver is imported here.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from typing import Sequence
+
+import numpy as np
+
+Matrix = Sequence[Sequence[Fraction]]
+ExactMatrix = tuple[tuple[Fraction, ...], ...]
+
+
+def matmul(X: Matrix, Y: Matrix) -> ExactMatrix:
+    n, m, p = len(X), len(Y), len(Y[0])
+    return tuple(tuple(sum((X[i][k] * Y[k][j] for k in range(m)), Fraction(0)) for j in range(p)) for i in range(n))
+
+
+def transpose(X: Matrix) -> ExactMatrix:
+    return tuple(tuple(X[i][j] for i in range(len(X))) for j in range(len(X[0])))
+
+
+def congruence(A: Matrix, P: Matrix) -> ExactMatrix:
+    """A^T P A, exactly."""
+    return matmul(transpose(A), matmul(P, A))
+
+
+def subtract(X: Matrix, Y: Matrix) -> ExactMatrix:
+    return tuple(tuple(X[i][j] - Y[i][j] for j in range(len(X[0]))) for i in range(len(X)))
+
+
+def shift(M: Matrix, t: Fraction) -> ExactMatrix:
+    """M - t I."""
+    return tuple(tuple(M[i][j] - (t if i == j else 0) for j in range(len(M))) for i in range(len(M)))
+
+
+def ldl_pivots(M: Matrix) -> tuple[Fraction, ...]:
+    """Pivots d_1..d_k of M = L D L^T (no pivoting), stopping at the first pivot <= 0.
+
+    M is symmetric positive definite iff all n pivots are returned and are > 0.
+    """
+    n = len(M)
+    work = [list(map(Fraction, row)) for row in M]
+    pivots = []
+    for k in range(n):
+        d = work[k][k]
+        pivots.append(d)
+        if d <= 0:
+            break
+        for i in range(k + 1, n):
+            factor = work[i][k] / d
+            if factor:
+                for j in range(k + 1, i + 1):
+                    work[i][j] -= factor * work[k][j]
+                    work[j][i] = work[i][j]
+    return tuple(pivots)
+
+
+def is_positive_definite(M: Matrix) -> bool:
+    """Exact test of M > 0 for a symmetric rational M."""
+    if any(M[i][j] != M[j][i] for i in range(len(M)) for j in range(i)):
+        return False
+    pivots = ldl_pivots(M)
+    return len(pivots) == len(M) and all(d > 0 for d in pivots)
+
+
+def to_float(M: Matrix) -> np.ndarray:
+    """M rounded to floats entrywise (raises OverflowError beyond the float range; see :func:`scaled_float`)."""
+    return np.array([[float(x) for x in row] for row in M], dtype=float)
+
+
+def safe_float(x: Fraction) -> float:
+    """float(x), or +-inf when |x| is beyond the float range (for printing estimates and bounds)."""
+    try:
+        return float(x)
+    except OverflowError:
+        return math.inf if x > 0 else -math.inf
+
+
+def scaled_float(M: Matrix) -> tuple[np.ndarray, int]:
+    """(M 2^-e as floats, e) with max |entry| of M 2^-e in [1/2, 2]: no overflow for any rational M.
+
+    Scaling by a power of two is exact, so eigenvalue estimates of M are
+    2^e times those of the returned matrix; entries far below the largest
+    underflow to 0, which only costs accuracy relative to |M|.
+    """
+    biggest = max(abs(Fraction(x)) for row in M for x in row)
+    if biggest == 0:
+        return np.zeros((len(M), len(M[0]))), 0
+    e = biggest.numerator.bit_length() - biggest.denominator.bit_length()
+    factor = Fraction(1, 2**e) if e >= 0 else Fraction(2 ** (-e))
+    return to_float([[Fraction(x) * factor for x in row] for row in M]), e
+
+
+def _ldexp(x: float, e: int) -> float:
+    try:
+        return math.ldexp(x, e)
+    except OverflowError:
+        return math.copysign(math.inf, x)
+
+
+def _scaled_min_eig(M: Matrix) -> tuple[float, int]:
+    Ms, e = scaled_float(M)
+    return float(np.linalg.eigvalsh(Ms)[0]), e
+
+
+def min_eig_estimate(M: Matrix) -> float:
+    """lambda_min of the exact symmetric M as a float (an estimate, not a proof; +-inf beyond the float range)."""
+    lam, e = _scaled_min_eig(M)
+    return _ldexp(lam, e)
+
+
+def min_eig_lower_bound(M: Matrix, digits: int = 12) -> Fraction:
+    """A t with M - t I > 0 proved exactly, so lambda_min(M) > t.
+
+    Tries t just below the float estimate first (relative backoffs 1e-9 .. 1),
+    so the bound is tight when the estimate is good and rigorous always.  The
+    search runs on M 2^-e (:func:`scaled_float`), so huge or tiny M neither
+    overflow nor lose the bound; t = t_s 2^e is exact.
+    """
+    estimate, e = _scaled_min_eig(M)
+    power = Fraction(2) ** e
+    for backoff in (1e-9, 1e-6, 1e-3, 1e-1, 1.0):
+        # step below the estimate; at least a 1e-12 fraction of |M| (= 1 after scaling) so a zero estimate still moves
+        delta = max(abs(estimate), 1e-12) * backoff
+        t = Fraction(f"{estimate - delta:.{digits - 1}e}") * power
+        if is_positive_definite(shift(M, t)):
+            return t
+    # Gershgorin: lambda_min >= min_i (m_ii - sum_j |m_ij|); minus 1 so the inequality is strict.
+    return min(M[i][i] - sum(abs(M[i][j]) for j in range(len(M)) if j != i) for i in range(len(M))) - 1
+
+
+
+__all__ = [
+    "Matrix", "ExactMatrix", "matmul", "transpose", "congruence", "subtract", "shift", "ldl_pivots",
+    "is_positive_definite", "to_float", "safe_float", "scaled_float", "min_eig_estimate", "min_eig_lower_bound",
+]

@@ -1,0 +1,196 @@
+"""Endpoint LMIs of Theorem 1 (eq. lmi), solved with cvxpy + Clarabel in a Tc-scaled form.
+
+Implements (lmi): find P > 0 with A_d(rho_i)^T P A_d(rho_i) - P <= -Q at rho_L and rho_U.
+
+Modelling decisions
+-------------------
+* **Coordinates.**  The state of (augrec) is xi = [e_k, w_k, w_{k-1}].  The
+  solver works in eta = S xi = [e_k, w_k, w_k - w_{k-1}] (S integer, exact).
+  There A~ = S A_d S^{-1} = J + Tc G(rho) with J = diag(1, 1, 0) and G affine in
+  rho with entries of size k1 k2, bounded as Tc -> 0 (in xi, F = (A_d - I)/Tc
+  has the shift row [0, 1/Tc, -1/Tc], which is what breaks an I + Tc F scaling).
+* **Tc scaling.**  With A~ = J + Tc G the identity
+  (P - A~^T P A~)/Tc = (P - J P J)/Tc - (G^T P J + J P G) - Tc G^T P G
+  is imposed directly, so the margin is O(1) instead of O(Tc) of |P|; the
+  unscaled LMI has margins ~1e-6 of the entries of P and fails as Tc shrinks.
+* **Normalisation.**  trace P~ = 1 and the margin t of
+  (P~ - A~_i^T P~ A~_i)/Tc >= t I is maximised, so t > 0 means a strictly
+  feasible certificate with room for rounding, and t <= 0 means this
+  normalised class has no certificate (up to solver accuracy).  The problem is
+  always feasible and bounded (P~ = I/3 with very negative t), so a solver
+  "infeasible" is itself a sign of numerical trouble.
+* **Contraction.**  The same problem with a parameter c imposes
+  (P~ - A~^T P~ A~)/Tc >= c P~ + t I, i.e. A^T P A <= (1 - c Tc) P, which is
+  the gamma^2 = 1 - c Tc contraction used by (iss).
+* **DPP.**  The problem is built once per system with cvxpy Parameters for
+  rho_i, rho_i^2 and c (G(rho) = G0 + rho G1, so every term is a parameter times
+  an affine expression of P~) and re-solved; interval searches reuse it.
+
+Strict definiteness cannot be imposed numerically; the solver's P is only a
+candidate.  :func:`candidate_certificate` rounds it to rationals and maps it back
+to xi (P = S^T P~ S, exact); :func:`certify.engine.decide.certify_interval` hands
+it to :func:`certify.engine.exact.verify`, the only source of a "certified" verdict.
+"""
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from certify.engine.certificate import Certificate, rationalize_symmetric
+from certify.engine.linalg import ExactMatrix, matmul, subtract, transpose
+from certify.engine.system import SampledSystem
+from certify.numbers import interval
+from certify.tolerances import LMI_SOLVER_EPS, ROUND_DIGITS
+
+#: eta = S xi = [e_k, w_k, w_k - w_{k-1}]; integer, so P = S^T P~ S stays exact.
+SCALING = ((1, 0, 0), (0, 1, 0), (0, 1, -1))
+SCALING_INV = ((1, 0, 0), (0, 1, 0), (0, 1, -1))  # S is an involution: S S = I
+#: the Tc -> 0 limit of A~ in eta: e and w hold, the difference state is reset
+SHIFT_LIMIT = ((1, 0, 0), (0, 1, 0), (0, 0, 0))
+
+
+def _exact_matrix(rows) -> ExactMatrix:
+    return tuple(tuple(Fraction(x) for x in row) for row in rows)
+
+
+def scaled_generator(system: SampledSystem, rho: Any) -> ExactMatrix:
+    """G(rho) = (S A_d(rho) S^{-1} - J)/Tc, exactly (the Tc-scaled dynamics in eta)."""
+    A_tilde = matmul(matmul(_exact_matrix(SCALING), system.A_exact(rho)), _exact_matrix(SCALING_INV))
+    # G = (A~ - J)/Tc
+    return tuple(tuple(x / system.Tc for x in row) for row in subtract(A_tilde, _exact_matrix(SHIFT_LIMIT)))
+
+
+def to_original(P_scaled: ExactMatrix) -> ExactMatrix:
+    """P = S^T P~ S: the Lyapunov matrix of xi from the one of eta (exact)."""
+    S = _exact_matrix(SCALING)
+    return matmul(transpose(S), matmul(P_scaled, S))
+
+
+def to_original_float(P_scaled: np.ndarray) -> np.ndarray:
+    S = np.array(SCALING, dtype=float)
+    return S.T @ P_scaled @ S
+
+
+@dataclass(frozen=True)
+class LmiSolution:
+    """A solver's candidate: P (in xi, float), its eta form, the maximised margin t, and status."""
+
+    P: np.ndarray | None
+    P_scaled: np.ndarray | None
+    margin: float
+    status: str
+    solver: str
+    seconds: float
+    rho: tuple[Fraction, Fraction]
+    contraction: float = 0.0  # c of gamma^2 = 1 - c Tc imposed (0: plain (lmi))
+    solution_present: bool = False  # status in cvxpy.settings.SOLUTION_PRESENT
+
+    @property
+    def ok(self) -> bool:
+        """The solver returned a candidate (a hint: only the exact check can certify it)."""
+        return self.P is not None and self.solution_present
+
+
+class EndpointProblem:
+    """The parametrised (DPP) cvxpy problem of one system; re-solve with :meth:`solve`."""
+
+    def __init__(self, system: SampledSystem):
+        import cvxpy as cp  # deferred on purpose: certify verify and the exact checker never load a solver
+
+        self.system = system
+        Tc = float(system.Tc)
+        # G is affine in rho (Ad): G1 = G(2) - G(1), G0 = G(1) - G1 (A_d is only evaluated at rho > 0)
+        G_one, G_two = scaled_generator(system, 1), scaled_generator(system, 2)
+        G1_exact = tuple(tuple(b - a for a, b in zip(r1, r2)) for r1, r2 in zip(G_one, G_two))
+        G0_exact = tuple(tuple(a - b for a, b in zip(r1, rg)) for r1, rg in zip(G_one, G1_exact))
+        G0 = np.array(G0_exact, dtype=float)
+        G1 = np.array(G1_exact, dtype=float)
+        J = np.array(SHIFT_LIMIT, dtype=float)
+        self.P = cp.Variable((3, 3), symmetric=True, name="P_scaled")
+        self.t = cp.Variable(name="margin")
+        self.rho = [cp.Parameter(nonneg=True, name=f"rho{i}") for i in range(2)]
+        self.rho_sq = [cp.Parameter(nonneg=True, name=f"rho{i}_sq") for i in range(2)]
+        self.c = cp.Parameter(nonneg=True, name="contraction")
+        P = self.P
+        # rho-independent, linear and quadratic parts of (P - A~^T P A~)/Tc with A~ = J + Tc (G0 + rho G1)
+        base = (P - J @ P @ J) / Tc - (G0.T @ P @ J + J @ P @ G0) - Tc * (G0.T @ P @ G0)
+        linear = -(G1.T @ P @ J + J @ P @ G1) - Tc * (G0.T @ P @ G1 + G1.T @ P @ G0)
+        quadratic = -Tc * (G1.T @ P @ G1)
+        constraints = [cp.trace(P) == 1, P >> 0]
+        for r, r2 in zip(self.rho, self.rho_sq):
+            M = base + r * linear + r2 * quadratic - self.c * P
+            constraints.append((M + M.T) / 2 >> self.t * np.eye(3))
+        self.problem = cp.Problem(cp.Maximize(self.t), constraints)
+        assert self.problem.is_dpp()
+
+    def solve(self, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
+        import cvxpy as cp  # deferred on purpose: certify verify and the exact checker never load a solver
+
+        lo, hi = interval(rho_lo, rho_hi, "rho")
+        for p, p2, r in zip(self.rho, self.rho_sq, (lo, hi)):
+            p.value = float(r)
+            p2.value = float(r * r)
+        self.c.value = float(contraction)
+        start = time.perf_counter()
+        try:
+            with warnings.catch_warnings():  # "solution may be inaccurate": the status says so, the exact check decides
+                warnings.simplefilter("ignore", UserWarning)
+                self.problem.solve(
+                    solver=cp.CLARABEL, tol_gap_abs=LMI_SOLVER_EPS, tol_gap_rel=LMI_SOLVER_EPS, tol_feas=LMI_SOLVER_EPS, max_iter=200,
+                    warm_start=False,  # a reused Clarabel solver made results depend on the solve history
+                )
+            status = str(self.problem.status)
+        except cp.error.SolverError as exc:
+            status = f"solver_error: {exc}"
+        seconds = time.perf_counter() - start
+        Ps = self.P.value
+        t = self.t.value
+        present = status in cp.settings.SOLUTION_PRESENT
+        if Ps is None or t is None or not np.all(np.isfinite(Ps)):
+            return LmiSolution(None, None, float("-inf"), status, "CLARABEL", seconds, (lo, hi), float(contraction), present)
+        Ps = (Ps + Ps.T) / 2
+        return LmiSolution(to_original_float(Ps), Ps, float(t), status, "CLARABEL", seconds, (lo, hi), float(contraction), present)
+
+
+@lru_cache(maxsize=32)
+def endpoint_problem(system: SampledSystem) -> EndpointProblem:
+    """One DPP problem per system (SampledSystem is frozen and hashable)."""
+    return EndpointProblem(system)
+
+
+def solve_endpoint_lmi(system: SampledSystem, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
+    """Maximise the normalised margin of (lmi) on [rho_lo, rho_hi] (optionally with gamma^2 = 1 - c Tc)."""
+    return endpoint_problem(system).solve(rho_lo, rho_hi, contraction)
+
+
+def candidate_certificate(system: SampledSystem, solution: LmiSolution):
+    """Round the solver's P~ to decimals, map to xi exactly, and wrap it as a Certificate."""
+    import clarabel  # deferred on purpose (see EndpointProblem): the versions go into the certificate's meta
+    import cvxpy
+
+
+    P_exact = to_original(rationalize_symmetric(solution.P_scaled, ROUND_DIGITS))
+    meta = {
+        "generator": "certify.lmi",
+        "solver": solution.solver,
+        "status": solution.status,
+        "normalised_margin": solution.margin,
+        "contraction_c": solution.contraction,
+        "coordinates": "P is for xi = [e_k, w_k, w_{k-1}]; solved in eta = [e_k, w_k, w_k - w_{k-1}]",
+        "tolerances": {"LMI_SOLVER_EPS": LMI_SOLVER_EPS, "ROUND_DIGITS": ROUND_DIGITS},
+        "versions": {"cvxpy": cvxpy.__version__, "clarabel": getattr(clarabel, "__version__", "?"), "numpy": np.__version__},
+        "seconds": solution.seconds,
+    }
+    return Certificate(system=system, rho=solution.rho, P=P_exact, meta=meta)
+
+
+__all__ = [
+    "LmiSolution", "EndpointProblem", "endpoint_problem", "solve_endpoint_lmi", "candidate_certificate",
+    "scaled_generator", "to_original", "to_original_float", "SCALING",
+]

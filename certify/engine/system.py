@@ -1,0 +1,86 @@
+"""The sampled closed loop of the structured student: A_d(rho) of (Ad).
+
+A :class:`SampledSystem` holds the exact gains k1, k2 and sample period Tc and
+evaluates A_d(rho) = I + Tc F(rho) (eq. Ad) from the sympy derivation in
+``certify.derivations.recursion``, shipped as ``certify.derived``: the matrix is never typed in here.  Exact
+evaluation (``Fraction`` in, ``Fraction`` out) feeds the certificate checks;
+float evaluation feeds solvers and plots.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from certify import derived
+from certify.engine.linalg import ExactMatrix
+from certify.numbers import format_exact, positive
+
+
+def _reshape3(entries: tuple) -> tuple:
+    return tuple(tuple(entries[3 * i : 3 * i + 3]) for i in range(3))
+
+
+def _exact3(entries: tuple) -> ExactMatrix:
+    # sympy prints integer entries as int literals; make every entry a Fraction.
+    return _reshape3(tuple(Fraction(x) for x in entries))
+
+#: The paper's gains and sample period (Section 6), as exact decimal text: the one place they are typed.
+PAPER_GAINS = {"k1": "10", "k2": "100", "Tc": "1e-4"}
+
+
+@dataclass(frozen=True)
+class SampledSystem:
+    """Gains k1, k2 > 0 and sample period Tc > 0, held exactly.
+
+    Construct from decimal strings to keep them exact:
+    ``SampledSystem("10", "100", "1e-4")``.  Floats are read through their
+    shortest repr (0.1 -> 1/10).
+    """
+
+    k1: Fraction
+    k2: Fraction
+    Tc: Fraction
+
+    def __init__(self, k1: Any, k2: Any, Tc: Any):
+        object.__setattr__(self, "k1", positive(k1, "k1"))
+        object.__setattr__(self, "k2", positive(k2, "k2"))
+        object.__setattr__(self, "Tc", positive(Tc, "Tc"))
+
+    @classmethod
+    def paper(cls) -> "SampledSystem":
+        """k1 = 10, k2 = 100, Tc = 1e-4 s (Section 6)."""
+        return cls(PAPER_GAINS["k1"], PAPER_GAINS["k2"], PAPER_GAINS["Tc"])
+
+    # exact -------------------------------------------------------------
+    def A_exact(self, rho: Any) -> ExactMatrix:
+        """A_d(rho) of (Ad) with exact rational entries."""
+        r = positive(rho, "rho")
+        return _exact3(derived.A_d_entries(self.k1, self.k2, self.Tc, r))
+
+    def F_exact(self, rho: Any) -> ExactMatrix:
+        """F(rho) = (A_d(rho) - I)/Tc with exact rational entries."""
+        r = positive(rho, "rho")
+        return _exact3(derived.F_entries(self.k1, self.k2, self.Tc, r))
+
+    # float -------------------------------------------------------------
+    def A(self, rho: float) -> np.ndarray:
+        """A_d(rho) in floating point (for solvers and plots, never for verdicts)."""
+        r = float(rho)
+        return np.array(derived.A_d_entries(float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
+
+    def F(self, rho: float) -> np.ndarray:
+        r = float(rho)
+        return np.array(derived.F_entries(float(self.k1), float(self.k2), float(self.Tc), r), dtype=float).reshape(3, 3)
+
+    def as_dict(self) -> dict[str, str]:
+        """Exact strings, as the certificate schema stores them."""
+        return {"k1": format_exact(self.k1), "k2": format_exact(self.k2), "Tc": format_exact(self.Tc)}
+
+    def __repr__(self) -> str:
+        return f"SampledSystem(k1={format_exact(self.k1)}, k2={format_exact(self.k2)}, Tc={format_exact(self.Tc)})"
+
+
+__all__ = ["SampledSystem", "ExactMatrix", "PAPER_GAINS"]

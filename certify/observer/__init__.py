@@ -1,0 +1,1 @@
+"""The nominal disturbance observer (DOB) of (dobcontrol)-(dob): its exact sampled stability map."""

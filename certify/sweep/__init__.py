@@ -1,0 +1,1 @@
+"""Parameter sweeps over k1, k2, Tc and rho_L: grid config, per-point evaluation, executors, heatmaps."""

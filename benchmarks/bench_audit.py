@@ -61,7 +61,7 @@ def main() -> None:
 
     rows = [
         ("plain cvxpy + Clarabel endpoint LMI (baseline)", baseline, ""),
-        ("paper audit, first in process (after import)", audit_cold, f"verdict {first.verdict.name.value}"),
+        ("paper audit, first in process (after import)", audit_cold, f"verdict {first.verdict.value}"),
         ("paper audit, warm (median of 3)", audit_warm, ""),
         ("max-interval search, paper gains, rho_L = 0.1", search_time,
          f"rho_U* = {float(search.rho_hi):.6g}, {search.iterations} iterations"),
@@ -78,7 +78,7 @@ def main() -> None:
             sweep_time = time.perf_counter() - t0
         counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
         rows.append((f"sweep of {len(res.rows)} configurations, {args.workers} workers (+ heatmaps)", sweep_time, counts))
-    print(f"import of certify.audit + cvxpy: {t_import:.2f} s (not counted below)")
+    print(f"import of certify.auditing + cvxpy: {t_import:.2f} s (not counted below)")
     print(f"{'what':58s} {'seconds':>9s} {'x baseline':>11s}  notes")
     for what, secs, note in rows:
         print(f"{what:58s} {secs:9.3f} {secs / baseline:11.1f}  {note}")

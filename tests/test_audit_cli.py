@@ -90,10 +90,8 @@ def test_paper_audit_json_is_one_document_and_certified(paper_json):
             "observer", "coverage", "report.certificate_interval", "report.empirical_fraction"} <= ids
     status = {c["id"]: c["status"] for c in doc["checks"]}
     assert status["coverage"] == "skip"  # no trained student in the paper config
-    observer = {c["id"]: c for c in doc["checks"]}["observer"]["detail"]
-    # the paper's claim (Section 7): L = 19000 stable for every tested a, L = 20000 diverges for every a < 1
-    assert "L=19000: stable for every a" in observer
-    assert "L=20000: unstable for a in {0.1, 0.2, 0.4, 0.5, 0.6, 0.8}" in observer
+    # the observer's typed Jury grid is asserted in tests/test_api.py; here: an informative item, not required
+    assert not {c["id"]: c for c in doc["checks"]}["observer"]["required"]
     from certify.engine.certificate import Certificate
     from certify.engine.exact import verify
 
@@ -226,7 +224,7 @@ def test_supplied_P_is_checked_exactly(capsys, tmp_path):
         statuses[name] = {c["id"]: c for c in doc["checks"]}["supplied-P"]
         assert doc["verdict"] == "certified"  # the verdict rests on the audit's own exactly verified P
     assert statuses["good_P.json"]["status"] == "pass"
-    assert statuses["bad_P.json"]["status"] == "fail" and "NOT valid" in statuses["bad_P.json"]["detail"]
+    assert statuses["bad_P.json"]["status"] == "fail"
     cfg = tmp_path / "broken.toml"
     cfg.write_text(base + 'P = "broken_P.json"\n')
     code, stdout, stderr = run([str(cfg)], capsys)

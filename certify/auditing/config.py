@@ -23,6 +23,7 @@ from certify.engine.certificate import load as load_certificate
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, ConfigError, ParameterError
 from certify.numbers import decimal_text, format_exact, parse_exact
+from certify.observer.stability_map import PAPER_OBSERVER_A
 from certify.tomlfile import (
     check_top_level,
     exact_value,
@@ -54,8 +55,6 @@ REPORTING_ITEMS: tuple[tuple[str, str], ...] = (
 )
 _REPORTING_KEYS = tuple(key for key, _ in REPORTING_ITEMS if key != "certificate_interval")
 
-#: The a values of the paper's observer scan (Section 7), the default a grid of the map.
-PAPER_OBSERVER_A: tuple[str, ...] = ("0.1", "0.2", "0.4", "0.5", "0.6", "0.8", "1", "1.2", "1.5", "2")
 
 
 # --------------------------------------------------------------------------- audit config

@@ -18,7 +18,7 @@ from certify.engine.decide import certify_interval
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.interval import max_upper, min_lower
 from certify.engine.switching import refutation_threshold, refutation_threshold_lower, refute_switching
-from certify.engine.system import SampledSystem
+from certify.engine.system import PAPER_GAINS, SampledSystem
 from certify.errors import ExitCode, ParameterError
 from certify.numbers import format_exact, positive
 from certify.numbers import interval as exact_interval
@@ -28,9 +28,9 @@ HELP = "maximal certifiable rho interval, frozen-rho limit and switching refutat
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--k1", default="10", help="gain k1 (default 10)")
-    parser.add_argument("--k2", default="100", help="gain k2 (default 100)")
-    parser.add_argument("--Tc", default="1e-4", help="sample period Tc in s (default 1e-4)")
+    parser.add_argument("--k1", default=PAPER_GAINS["k1"], help=f"outer gain k1 [1/s] (default {PAPER_GAINS['k1']})")
+    parser.add_argument("--k2", default=PAPER_GAINS["k2"], help=f"inner gain k2 [1/s] (default {PAPER_GAINS['k2']})")
+    parser.add_argument("--Tc", default=PAPER_GAINS["Tc"], help=f"sample period Tc [s] (default {PAPER_GAINS['Tc']})")
     parser.add_argument("--rho-lo", default="0.1", help="lower interval end rho_L (default 0.1)")
     parser.add_argument("--rho-hi", default=None, help="decide [rho_L, rho_U] for this rho_U instead of searching the largest one")
     parser.add_argument("--lower", action="store_true", help="with --rho-hi: search the smallest certified rho_L instead (the other direction)")

@@ -8,6 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from certify.atomic import atomic_dir
+from certify.engine.system import PAPER_GAINS
 from certify.errors import ModelError, ParameterError
 from certify.learn import model
 from certify.numbers import finite_float
@@ -36,7 +37,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print the rows as JSON instead of a table")
     parser.add_argument("--out", metavar="DIR", help="folder for figures and metrics.json (default build/simulate/SCENARIO)")
     parser.add_argument("--no-figures", action="store_true", help="skip figures (only metrics.json is written)")
-    parser.add_argument("--Tc", default="1e-4", help="sample period in s (default 1e-4)")
+    parser.add_argument("--Tc", default=PAPER_GAINS["Tc"], help=f"sample period Tc [s] (default {PAPER_GAINS['Tc']})")
     parser.add_argument("--horizon", default=None, help="override every case's horizon (s)")
     parser.add_argument("--noise", default=None, help="override sigma_x1 of every case (sigma_x2 = 10 sigma_x1)")
     parser.add_argument("--L", default=None, help="observer gain(s), comma list (default: the scenario's)")

@@ -37,7 +37,7 @@ from certify.atomic import atomic_write_text
 from certify.engine.linalg import ExactMatrix
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, CertifyError
-from certify.numbers import MAX_DIGITS, format_exact, interval, parse_exact
+from certify.numbers import MAX_DIGITS, decimal_text, format_exact, interval, parse_exact
 from certify.numbers import check_size as _check_text_size
 from certify.tolerances import ROUND_DIGITS
 
@@ -142,6 +142,10 @@ class Certificate:
 
     def sha256(self) -> str:
         return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
+
+    def __repr__(self) -> str:
+        lo, hi = self.rho
+        return f"<Certificate {self.system!r} rho in [{decimal_text(lo)}, {decimal_text(hi)}], sha256 {self.sha256()[:12]}>"
 
     @classmethod
     def from_json(cls, obj: Any) -> "Certificate":

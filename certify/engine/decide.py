@@ -23,7 +23,7 @@ from certify.engine.exact import ExactVerification
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.lmi import LmiSolution
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact, interval
+from certify.numbers import decimal_text, format_exact, format_lower_bound, interval
 from certify.verdict import Verdict
 
 
@@ -43,6 +43,16 @@ class CertifyResult:
         object.__setattr__(self, "verdict", Verdict(self.verdict))
         if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
             raise ValueError("a 'certified' result needs an exactly valid verification")
+
+    def __repr__(self) -> str:
+        lo, hi = self.rho
+        head = f"<CertifyResult {self.verdict.value} on [{decimal_text(lo)}, {decimal_text(hi)}]"
+        if self.verdict is Verdict.CERTIFIED:
+            return head + f": lambda_min(P) >= {format_lower_bound(self.verification.lambda_min_P_lower, 6)}>"
+        return head + (f": {self.reason}>" if self.reason else ">")
+
+    def _repr_markdown_(self) -> str:
+        return "**" + repr(self)[1:-1].replace("CertifyResult ", "", 1).replace(" on ", "** on ", 1)
 
 
 def certify_interval(system: SampledSystem, rho_lo: Any, rho_hi: Any, refute: bool = True) -> CertifyResult:

@@ -36,7 +36,7 @@ from certify.engine.linalg import (
     to_float,
 )
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact
+from certify.numbers import format_exact, format_lower_bound, format_upper_bound
 
 
 def endpoint_matrices(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> tuple[ExactMatrix, ExactMatrix]:
@@ -96,6 +96,16 @@ class ExactVerification:
             "gamma_squared_upper": None if self.gamma_squared_upper is None else format_exact(self.gamma_squared_upper),
             "seconds": self.seconds,
         }
+
+    def __repr__(self) -> str:
+        if not self.valid:
+            return f"<ExactVerification INVALID: {'; '.join(self.reasons)}>"
+        ends = ", ".join(format_lower_bound(m, 6) for m in self.endpoint_margin_lower)
+        gamma = f"; gamma <= {format_upper_bound(self.gamma_upper_exact, 10)}" if self.gamma_squared_upper is not None else ""
+        return f"<ExactVerification VALID: lambda_min(P) >= {format_lower_bound(self.lambda_min_P_lower, 6)}, endpoint margins >= {ends}{gamma}>"
+
+    def _repr_markdown_(self) -> str:
+        return repr(self)[1:-1].replace("ExactVerification ", "**exact check** ", 1)
 
 
 def _finite_or_none(x: float) -> float | None:

@@ -27,7 +27,7 @@ from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact, positive
+from certify.numbers import format_exact, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
@@ -68,6 +68,16 @@ class IntervalSearch:
             "seconds": self.seconds,
             "certificate_sha256": None if self.certificate is None else self.certificate.sha256(),
         }
+
+    def __repr__(self) -> str:
+        lo = "?" if self.rho_lo is None else format_value(self.rho_lo, 8)
+        hi = "?" if self.rho_hi is None else format_value(self.rho_hi, 8)
+        state = "exactly verified" if self.certified else "nothing certified"
+        bracket = f", bracket ({format_value(self.bracket[0], 8)}, {format_value(self.bracket[1], 8)})" if self.bracket else ""
+        return f"<IntervalSearch {self.direction}: [{lo}, {hi}] {state}{bracket}, {self.iterations} probes, {self.seconds:.2f} s>"
+
+    def _repr_markdown_(self) -> str:
+        return repr(self)[1:-1]
 
 
 def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):

@@ -16,7 +16,7 @@ import numpy as np
 
 from certify import derived
 from certify.engine.linalg import ExactMatrix
-from certify.numbers import format_exact, positive
+from certify.numbers import decimal_text, format_exact, positive
 
 
 def _reshape3(entries: tuple) -> tuple:
@@ -80,7 +80,8 @@ class SampledSystem:
         return {"k1": format_exact(self.k1), "k2": format_exact(self.k2), "Tc": format_exact(self.Tc)}
 
     def __repr__(self) -> str:
-        return f"SampledSystem(k1={format_exact(self.k1)}, k2={format_exact(self.k2)}, Tc={format_exact(self.Tc)})"
+        # decimal text parses back exactly: SampledSystem(k1="10", k2="100", Tc="0.0001") is this system
+        return f'SampledSystem(k1="{decimal_text(self.k1)}", k2="{decimal_text(self.k2)}", Tc="{decimal_text(self.Tc)}")'
 
 
 __all__ = ["SampledSystem", "ExactMatrix", "PAPER_GAINS"]

@@ -28,11 +28,12 @@ from typing import Sequence
 import numpy as np
 
 from certify import derived
+from certify.engine.system import PAPER_GAINS
 from certify.errors import ParameterError
 from certify.numbers import parse_exact, positive
 
 
-def boundary_closed_form(a, k1="10", k2="100", Tc="1e-4") -> Fraction:
+def boundary_closed_form(a, k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"]) -> Fraction:
     """The L at which the sampled DOB loop has an eigenvalue at z = -1, exactly (derived by sympy):
 
     L_-1(a) = 2 (Tc^2 a k1 k2 - 2 Tc k2 + 4) / (Tc (Tc^2 a k1 k2 - 2 Tc a k2 + 4)),
@@ -44,23 +45,23 @@ def boundary_closed_form(a, k1="10", k2="100", Tc="1e-4") -> Fraction:
     return Fraction(derived.observer_L_minus_1(*(positive(v, n) for v, n in ((a, "a"), (k1, "k1"), (k2, "k2"), (Tc, "Tc")))))
 
 
-def matrix(a, L, k1=10.0, k2=100.0, Tc=1e-4) -> np.ndarray:
+def matrix(a, L, k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"]) -> np.ndarray:
     """M(a, L) in floating point (3x3)."""
     return np.array(derived.observer_M(float(a), float(L), float(k1), float(k2), float(Tc)), dtype=float).reshape(3, 3)
 
 
-def matrix_exact(a, L, k1="10", k2="100", Tc="1e-4") -> tuple:
+def matrix_exact(a, L, k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"]) -> tuple:
     """M(a, L) with exact rational entries (decimal strings are read exactly)."""
     vals = derived.observer_M(*(positive(v, n) for v, n in ((a, "a"), (L, "L"), (k1, "k1"), (k2, "k2"), (Tc, "Tc"))))
     vals = tuple(Fraction(v) for v in vals)
     return tuple(vals[3 * i : 3 * i + 3] for i in range(3))
 
 
-def spectral_radius(a, L, k1=10.0, k2=100.0, Tc=1e-4) -> float:
+def spectral_radius(a, L, k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"]) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(matrix(a, L, k1, k2, Tc)))))
 
 
-def jury(a, L, k1="10", k2="100", Tc="1e-4") -> tuple[bool, bool]:
+def jury(a, L, k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"]) -> tuple[bool, bool]:
     """(strictly Schur stable, marginal) from the exact Jury conditions.
 
     ``marginal`` is True when every strict inequality but p(-1) or p(1) holds with
@@ -75,12 +76,12 @@ def jury(a, L, k1="10", k2="100", Tc="1e-4") -> tuple[bool, bool]:
     return strict, marginal
 
 
-def radius_grid(a_values: Sequence[float], L_values: Sequence[float], k1=10.0, k2=100.0, Tc=1e-4) -> np.ndarray:
+def radius_grid(a_values: Sequence[float], L_values: Sequence[float], k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"]) -> np.ndarray:
     """Spectral radius of M(a, L), shape (len(a_values), len(L_values))."""
     return np.array([[spectral_radius(a, L, k1, k2, Tc) for L in L_values] for a in a_values])
 
 
-def boundary(a, L_lo="1", L_hi="1e6", k1="10", k2="100", Tc="1e-4", tol="1e-3") -> tuple[Fraction, Fraction]:
+def boundary(a, L_lo="1", L_hi="1e6", k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"], tol="1e-3") -> tuple[Fraction, Fraction]:
     """A bracket [L_stable, L_unstable] of width <= tol around L*(a), by exact bisection.
 
     Requires M(a, L_lo) strictly stable and M(a, L_hi) not; the boundary is the
@@ -115,7 +116,11 @@ class ClaimCheck:
     summary: str
 
 
-def check_paper_claim(a_values: Sequence = ("0.1", "0.2", "0.4", "0.5", "0.6", "0.8", "1", "1.2", "1.5", "2")) -> ClaimCheck:
+#: The a values of the paper's observer scan (Section 7), the default a grid of the map.
+PAPER_OBSERVER_A: tuple[str, ...] = ("0.1", "0.2", "0.4", "0.5", "0.6", "0.8", "1", "1.2", "1.5", "2")
+
+
+def check_paper_claim(a_values: Sequence = PAPER_OBSERVER_A) -> ClaimCheck:
     """L = 20000 unstable for every a < 1, stable (or marginal, at a = 1) for a >= 1; L = 19000 stable for all."""
     a_exact = tuple(parse_exact(a, "a") for a in a_values)
     s19 = tuple(jury(a, 19000)[0] for a in a_exact)

@@ -1,0 +1,75 @@
+"""The Python API a notebook user lives in: certify.audit, certify_interval, max_interval, verify, load_config."""
+from fractions import Fraction
+
+import pytest
+
+import certify
+from certify import AuditConfig, SampledSystem, Verdict
+from certify.auditing.checklist import Status
+from certify.errors import CertifyError, ConfigError, ExitCode
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return certify.audit()
+
+
+def test_audit_of_the_paper_is_certified_with_typed_results(paper):
+    assert paper.verdict is Verdict.CERTIFIED and paper.exit_code == ExitCode.CERTIFIED
+    assert paper.item("exact").status is Status.PASS and paper.item("exact").required
+    assert paper.verification.valid is True and paper.certificate.rho == (Fraction(1, 10), Fraction(4))
+    assert paper.engine.max_upper.rho_hi > 66 and paper.engine.frozen.upper_float == pytest.approx(100.9)
+    # the observer item's data is the exact Jury grid: L = 20000 unstable for every a < 1 (Section 7)
+    grid = paper.engine.observer_grid
+    j = list(grid.L).index(20000)
+    assert [grid.state[i][j] for i, a in enumerate(grid.a) if a < 1] == ["unstable"] * 6
+    assert paper.figures is None  # figure data only when asked for
+
+
+def test_reprs_are_one_short_line(paper):
+    for obj in (paper, paper.verification, paper.certificate, paper.engine.max_upper, paper.engine.certify_result,
+                SampledSystem.paper()):
+        text = repr(obj)
+        assert "\n" not in text and len(text) < 250 and "Fraction(" not in text, text
+    assert repr(paper).startswith("<AuditResult certified: rho in [0.1, 4]")
+    assert "| exact | pass | yes |" in paper._repr_markdown_() and "<table>" in paper._repr_html_()
+    assert eval(repr(SampledSystem("10", "100", "1e-4"))) == SampledSystem("10", "100", "1e-4")  # noqa: S307
+
+
+def test_overrides_are_exact_and_named():
+    result = certify.audit(rho=("0.2", "3"))
+    assert result.config.rho == (Fraction(1, 5), Fraction(3)) and result.verdict is Verdict.CERTIFIED
+    assert "[0.2, 3]" in result.config.describe()
+    with pytest.raises(CertifyError, match="unknown override 'kk'"):
+        certify.audit(kk=1)
+
+
+def test_certify_interval_max_interval_and_verify(tmp_path):
+    r = certify.certify_interval("0.1", "4")
+    assert r.verdict is Verdict.CERTIFIED and r.verification.valid
+    assert certify.certify_interval("0.1", "200").verdict is Verdict.REFUTED  # beyond the frozen limit 100.9
+    search = certify.max_interval("0.1", Tc="1e-3")
+    assert search.certified and search.rho_lo == Fraction(1, 10)
+    path = tmp_path / "c.json"
+    r.certificate.dump(path)
+    assert certify.verify(path).valid is True and certify.verify(r.certificate).valid is True
+
+
+def test_hand_built_config_validates_like_the_loader():
+    cfg = AuditConfig(system={"k1": "10", "k2": "100", "Tc": "1e-4"}, rho=("0.1", 4))
+    assert cfg.system == SampledSystem.paper() and cfg.rho == (Fraction(1, 10), Fraction(4))
+    assert AuditConfig(system=SampledSystem.paper(), rho=(0.1, 4)).rho[0] == Fraction(1, 10)  # float via its repr
+    with pytest.raises(ConfigError, match=r"rho: expected two numbers 0 < lo < hi, got \(4, '0.1'\)"):
+        AuditConfig(system=SampledSystem.paper(), rho=(4, "0.1"))
+    with pytest.raises(ConfigError, match="rho: expected two numbers lo < hi"):
+        AuditConfig(system=SampledSystem.paper(), rho="0.1 4")
+    with pytest.raises(ConfigError, match="system: missing Tc"):
+        AuditConfig(system={"k1": "10", "k2": "100"}, rho=("0.1", "4"))
+    with pytest.raises(CertifyError, match="k1 must be > 0, got -1"):
+        AuditConfig(system={"k1": "-1", "k2": "100", "Tc": "1e-4"}, rho=("0.1", "4"))
+    assert certify.audit(cfg).verdict is Verdict.CERTIFIED
+
+
+def test_load_config_is_the_embedded_paper_config():
+    cfg = certify.load_config()
+    assert cfg.system == SampledSystem.paper() and cfg.supplied_P_label == "audits/paper_P.json"

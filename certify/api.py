@@ -19,10 +19,8 @@ from typing import Any
 
 from certify.auditing.config import AuditConfig, apply_overrides, load_audit_config
 from certify.auditing.run import AuditResult, run_audit
-from certify.engine import decide, exact, interval
-from certify.engine.certificate import Certificate, load
+from certify.engine import decide, interval, kinds
 from certify.engine.decide import CertifyResult
-from certify.engine.exact import ExactVerification
 from certify.engine.interval import IntervalSearch
 from certify.engine.system import PAPER_GAINS, SampledSystem
 from certify.errors import ParameterError
@@ -64,10 +62,14 @@ def max_interval(rho_lo: Any = "0.1", *, k1: Any = PAPER_GAINS["k1"], k2: Any = 
     return interval.max_upper(_system(system, k1, k2, Tc), rho_lo)
 
 
-def verify(cert_or_path: Certificate | str | os.PathLike) -> ExactVerification:
-    """Re-check a certificate (object or file) exactly, without any solver."""
-    cert = cert_or_path if isinstance(cert_or_path, Certificate) else load(Path(cert_or_path))
-    return exact.verify(cert)
+def verify(cert_or_path: Any) -> Any:
+    """Re-check a certificate (object or file, any kind certify writes) exactly, without any solver.
+
+    Returns the kind's verification (``ExactVerification`` for a quadratic certificate); ``.valid`` decides.
+    """
+    if isinstance(cert_or_path, (str, os.PathLike)):
+        return kinds.check(kinds.read(Path(cert_or_path))[1])
+    return kinds.check(cert_or_path)
 
 
 __all__ = ["audit", "certify_interval", "max_interval", "verify", "load_config"]

@@ -27,13 +27,14 @@ def progress(items: Iterable[T], total: int | None = None, desc: str = "", enabl
         yield from items
         return
     tty = sys.stderr.isatty()
-    start = time.monotonic()
+    start = last = time.monotonic()
     step = max(1, (total or 10) // 10)
     done = 0
     for item in items:
         yield item
         done += 1
-        elapsed = time.monotonic() - start
+        now = time.monotonic()
+        elapsed = now - start
         if tty:
             if total:
                 filled = int(30 * done / total)
@@ -43,9 +44,11 @@ def progress(items: Iterable[T], total: int | None = None, desc: str = "", enabl
             else:
                 sys.stderr.write(f"\r{desc} {done} {elapsed:5.1f}s")
             sys.stderr.flush()
-        elif done % step == 0 or done == total:
+        elif done % step == 0 or done == total or now - last >= 5.0:  # every tenth, and at least every 5 s
+            last = now
             of = f"/{total}" if total else ""
-            log(f"{desc}: {done}{of} ({elapsed:.1f}s)")
+            eta = f", eta {elapsed / done * (total - done):.0f}s" if total and done < total else ""
+            log(f"{desc}: {done}{of} ({elapsed:.1f}s{eta})")
     if tty:
         sys.stderr.write("\n")
         sys.stderr.flush()

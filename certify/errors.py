@@ -19,7 +19,8 @@ class ExitCode(IntEnum):
     CERTIFIED = 0  #: certified / valid / every claim holds
     REFUTED = 1  #: refuted, invalid, or a required check failed
     BAD_INPUT = 2  #: malformed input: the message names the argument
-    INCONCLUSIVE = 3  #: nothing proved, nothing refuted
+    INCONCLUSIVE = 3  #: nothing proved, nothing refuted (also: a search stopped at its budget)
+    INTERRUPTED = 130  #: SIGINT (Ctrl-C): stopped, completed work kept (128 + SIGINT, the shell convention)
     INTERNAL_ERROR = 101  #: a bug in certify, never a verdict
 
 

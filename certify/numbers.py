@@ -18,20 +18,39 @@ from certify.errors import ParameterError
 
 Exact = Fraction
 
-#: The largest decimal exponent and digit count accepted in exact text.  Fraction("1e-999999999")
-#: would build a billion-digit integer (a hang); 400 digits is far beyond any gain or sample period.
+#: The one size cap of every exact number certify reads (flags, configs, certificates): at most
+#: MAX_DIGITS digits in its numerator and in its denominator, and a decimal exponent of at most
+#: MAX_DIGITS.  Fraction("1e-999999999") would build a billion-digit integer (a hang); 400 digits is
+#: far beyond any solver output (14 significant digits) and keeps every exact product printable.
 MAX_DIGITS = 400
 _EXPONENT = re.compile(r"[eE]\s*([+-]?\d+)")
+_MAX_TEXT = 2 * MAX_DIGITS + 16  # "p/q" with two MAX_DIGITS-digit parts, a sign, a point and an exponent
+
+#: The supported domain of a system parameter (k1, k2, Tc, rho, a, L, u_max, ...): a positive number in
+#: [PARAMETER_MIN, PARAMETER_MAX] with at most PARAMETER_DIGITS digits in its reduced numerator and
+#: denominator.  Outside it the float solvers and plots cannot represent the problem faithfully (1e400
+#: overflows, Tc = 1e-300 underflows Tc^2 k1 k2), and a 1500-digit gain makes exact arithmetic crawl.
+PARAMETER_MIN = Fraction(1, 10**9)
+PARAMETER_MAX = Fraction(10**9)
+PARAMETER_DIGITS = 40
 
 
 def check_size(text: str, name: str, error: type[Exception] = ParameterError) -> None:
     """Reject oversized numeric text before parsing it (see MAX_DIGITS); ``error`` names ``name``."""
     text = text.strip()
-    if len(text) > 4 * MAX_DIGITS:
-        raise error(f"{name} has {len(text)} characters; at most {4 * MAX_DIGITS} are supported")
+    if len(text) > _MAX_TEXT:
+        raise error(f"{name} has {len(text)} characters; at most {_MAX_TEXT} are supported")
     match = _EXPONENT.search(text)
     if match and abs(int(match.group(1))) > MAX_DIGITS:
         raise error(f"{name} has decimal exponent {match.group(1)}; |exponent| <= {MAX_DIGITS} is supported")
+
+
+def check_parsed_size(x: Fraction, name: str, error: type[Exception] = ParameterError) -> Fraction:
+    """``x`` unless its numerator or denominator has more than MAX_DIGITS digits."""
+    limit = 10**MAX_DIGITS
+    if abs(x.numerator) >= limit or x.denominator >= limit:
+        raise error(f"{name} has more than {MAX_DIGITS} digits in its numerator or denominator")
+    return x
 
 
 def parse_exact(value: Any, name: str) -> Fraction:
@@ -55,17 +74,42 @@ def parse_exact(value: Any, name: str) -> Fraction:
         text = value.strip()
         check_size(text, name)
         try:
-            return Fraction(text)
+            x = Fraction(text)
         except (ValueError, ZeroDivisionError):
             raise ParameterError(
-                f"{name} must be a finite decimal or fraction such as '1e-4' or '1/10000', got {value!r}"
+                f"{name} must be a finite decimal or fraction such as '1e-4' or '1/10000', got {_shown(value)!r}"
             ) from None
+        return check_parsed_size(x, name)
     # numpy scalars and the like: go through float, then its repr.
     try:
         as_float = float(value)
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be a number, got {type(value).__name__} {value!r}") from None
     return parse_exact(as_float, name)
+
+
+def _shown(value: Any) -> str:
+    """A value as the user would recognise it, at most 40 characters."""
+    text = value.strip() if isinstance(value, str) else short_text(value) if isinstance(value, Fraction) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def parameter(value: Any, name: str) -> Fraction:
+    """A system parameter, exactly, inside the supported domain (see PARAMETER_MIN ... PARAMETER_DIGITS).
+
+    Every flag, config key and certificate field that names a gain, a sample period, a rho end, a plant
+    gain or an observer gain goes through here, so every entry point rejects the same inputs the same way.
+    """
+    x = parse_exact(value, name)
+    if x <= 0:
+        raise ParameterError(f"{name} must be > 0, got {_shown(value)}")
+    if not PARAMETER_MIN <= x <= PARAMETER_MAX:
+        raise ParameterError(f"{name} = {_shown(value)} is outside the supported range [1e-9, 1e9]")
+    limit = 10**PARAMETER_DIGITS
+    if abs(x.numerator) >= limit or x.denominator >= limit:
+        raise ParameterError(f"{name} = {_shown(value)} has more than {PARAMETER_DIGITS} digits; at most "
+                             f"{PARAMETER_DIGITS} are supported")
+    return x
 
 
 def positive(value: Any, name: str) -> Fraction:
@@ -98,11 +142,13 @@ def finite_float(value: Any, name: str) -> float:
 
 
 def interval(lo: Any, hi: Any, name: str = "rho") -> tuple[Fraction, Fraction]:
-    """An exact interval 0 < lo < hi; reversed or non-positive ends are errors."""
+    """An exact interval 0 < lo < hi inside the supported domain; reversed or non-positive ends are errors."""
     lo_x = parse_exact(lo, f"{name} lower end")
     hi_x = parse_exact(hi, f"{name} upper end")
     if lo_x <= 0:
         raise ParameterError(f"{name} lower end must be > 0, got {format_exact(lo_x)}")
+    parameter(lo_x, f"{name} lower end")
+    parameter(hi_x, f"{name} upper end")
     if hi_x <= lo_x:
         raise ParameterError(
             f"{name} interval must satisfy lower < upper, got [{format_exact(lo_x)}, {format_exact(hi_x)}]"
@@ -209,3 +255,15 @@ def format_value(x: Fraction | float | None, digits: int = 6) -> str:
             return str(x.numerator)
         x = _float_or_inf(x)
     return f"{float(x):.{digits}g}"
+
+
+def short_text(x: Fraction) -> str:
+    """Exact and short, for people: "0.1", "1e-09", "66.4827", or "p/q" when x has no finite decimal.
+
+    Parses back to exactly ``x`` (``Fraction(short_text(x)) == x``).
+    """
+    text = decimal_text(x)
+    if "/" in text or len(text) <= 12:
+        return text
+    significant = len(text.replace("-", "").replace(".", "").strip("0"))
+    return _decimal_string(x, significant)

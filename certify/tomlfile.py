@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from certify.errors import ConfigError, ParameterError
-from certify.numbers import format_exact, parse_exact
+from certify.numbers import format_exact, parameter, parse_exact
 
 
 class TomlDecimal(str):
@@ -40,10 +40,14 @@ def exact_value(raw: Any, key: str, source: str | None) -> Fraction:
 
 
 def positive_value(raw: Any, key: str, source: str | None) -> Fraction:
+    """A system parameter inside the supported domain (:func:`certify.numbers.parameter`); errors name ``key``."""
     x = exact_value(raw, key, source)
     if x <= 0:
         raise ConfigError(f"{where(source, key)} must be > 0, got {format_exact(x)}")
-    return x
+    try:
+        return parameter(x, key)
+    except ParameterError as exc:
+        raise ConfigError(f"{source}: {exc}" if source else str(exc)) from None
 
 
 def string_value(raw: Any, key: str, source: str | None) -> str:

@@ -180,7 +180,7 @@ def test_missing_student_model_is_bad_input_before_any_work(capsys, tmp_path):
     assert not (tmp_path / "r").exists()
 
 
-@pytest.mark.parametrize("fraction, status", [(0.999312, "pass"), (0.5, "fail")])
+@pytest.mark.parametrize("fraction, status", [(0.999312, "pass"), (0.5, "warn")])
 def test_coverage_item_uses_the_measured_fraction(fraction, status, monkeypatch, capsys, tmp_path):
     import certify.learn.coverage as coverage
 
@@ -224,7 +224,7 @@ def test_supplied_P_is_checked_exactly(capsys, tmp_path):
         statuses[name] = {c["id"]: c for c in doc["checks"]}["supplied-P"]
         assert doc["verdict"] == "certified"  # the verdict rests on the audit's own exactly verified P
     assert statuses["good_P.json"]["status"] == "pass"
-    assert statuses["bad_P.json"]["status"] == "fail"
+    assert statuses["bad_P.json"]["status"] == "warn"  # informative: a problem found, not a failed proof
     cfg = tmp_path / "broken.toml"
     cfg.write_text(base + 'P = "broken_P.json"\n')
     code, stdout, stderr = run([str(cfg)], capsys)

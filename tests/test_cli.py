@@ -7,7 +7,7 @@ from certify.errors import ExitCode
 
 
 def test_exit_codes_are_the_documented_numbers():
-    assert [int(c) for c in ExitCode] == [0, 1, 2, 3, 101]
+    assert [int(c) for c in ExitCode] == [0, 1, 2, 3, 130, 101]
 
 
 def test_unknown_command_is_bad_input(capsys):

@@ -66,7 +66,14 @@ def _edit_sidecar(path, fn):
         (lambda p: _edit_sidecar(p, lambda s: s["config"].update(seed=99)), "config_hash"),
         (lambda p: _edit_sidecar(p, lambda s: s.update(delays=[0, 1, 5])), "delays"),
         (lambda p: _edit_sidecar(p, lambda s: s["scaler"].update(center=[0.0] * 26, halfwidth=[1.0] * 26)), "scaler"),
-        (lambda p: _edit_sidecar(p, lambda s: s["scaler"].update(halfwidth=[0.0] * 27)), "halfwidth"),
+        (lambda p: _edit_sidecar(p, lambda s: s["scaler"].update(halfwidth=[0.0] * 27)), "halfwidth|model_sha256"),
+        # every field that changes the network's output is covered by model_sha256 (a shifted center once loaded)
+        (lambda p: _edit_sidecar(p, lambda s: s["scaler"].update(center=[c + 5 for c in s["scaler"]["center"]])), "model_sha256"),
+        (lambda p: _edit_sidecar(p, lambda s: s.update(log_alpha_bounds=[-5.0, 5.0])), "model_sha256"),
+        (lambda p: _edit_sidecar(p, lambda s: s.update(u_scale=2.0)), "model_sha256"),
+        (lambda p: _edit_sidecar(p, lambda s: s.pop("model_sha256")), "no model_sha256"),
+        (lambda p: (p / WEIGHTS).write_bytes((p / WEIGHTS).read_bytes()[:200]), "not a readable .npz file"),
+        (lambda p: (p / WEIGHTS).write_bytes(bytes(b ^ 0xFF for b in (p / WEIGHTS).read_bytes())), "not a readable .npz file"),
     ],
 )
 def test_loading_refuses_mismatch(tmp_path, tamper, match):

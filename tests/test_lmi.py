@@ -80,8 +80,8 @@ def test_frozen_unstable_endpoint_is_refuted_never_certified():
 
 def test_margin_decreases_as_the_interval_widens_and_turns_negative_past_the_frozen_limit():
     s = SampledSystem.paper()
-    problem = endpoint_problem(s)
-    assert endpoint_problem(s) is problem  # one DPP problem per system, re-solved
+    problem = endpoint_problem()
+    assert endpoint_problem() is problem  # one compiled DPP problem for every system, re-solved
     margins = [solve_endpoint_lmi(s, "0.1", hi).margin for hi in ("4", "20", "60")]
     # nested intervals: a certificate of the wider one certifies the narrower (solver accuracy 1e-6)
     assert margins[0] >= margins[1] - 1e-6 >= margins[2] - 2e-6

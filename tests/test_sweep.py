@@ -1,6 +1,7 @@
 """certify.sweep: per-point results are exactly verified, failures are recorded, resume works,
 and a Dask LocalCluster runs the same code path as the local executor."""
 import csv
+import json
 from fractions import Fraction
 
 import pytest
@@ -8,6 +9,7 @@ import pytest
 from certify.cli.app import main
 from certify.errors import ConfigError, ExitCode
 from certify.sweep.config import sweep_config_from_dict
+from certify.sweep.store import read_rows
 
 GRID = {"system": {"k1": "10"}, "certificate": {"rho_L": "0.1"},
         "grid": {"k2": ["100", "1000"], "Tc": ["1e-3", "5e-4"]}}
@@ -26,13 +28,15 @@ def inline_sweep(tmp_path_factory):
 
 
 def test_rows_in_grid_order_with_exactly_verified_rho_U(inline_sweep):
+    from certify.atomic import MARKER
     from certify.engine.decide import certify_interval
     from certify.engine.system import SampledSystem
 
     rows = inline_sweep.rows
     assert [(r["k2"], r["Tc"]) for r in rows] == [("100", "1/1000"), ("100", "1/2000"), ("1000", "1/1000"), ("1000", "1/2000")]
     for r in rows:
-        assert r["status"] == "ok", r
+        assert r["status"] == "certified", r
+        assert Fraction(r["rho_U_float"]) <= Fraction(r["rho_U"])  # the float is rounded down: still certified
         rho_U, limit = Fraction(r["rho_U"]), float(r["frozen_limit"])
         assert Fraction(r["rho_L"]) < rho_U and float(rho_U) < limit  # certified below the necessary limit
         assert float(r["gap"]) == pytest.approx(limit - float(rho_U))  # rounding of two floats only
@@ -42,6 +46,8 @@ def test_rows_in_grid_order_with_exactly_verified_rho_U(inline_sweep):
     with open(inline_sweep.csv_path, newline="") as fh:
         assert [dict(row) for row in csv.DictReader(fh)] == list(rows)
     assert {p.name for p in inline_sweep.figures} == {"heatmap_rho_U.png", "heatmap_ratio.png"}
+    folder = inline_sweep.csv_path.parent
+    assert (folder / MARKER).is_file() and "status" in json.loads((folder / "sweep.json").read_text())["columns"]
     for p in inline_sweep.figures:
         assert p.read_bytes()[:4] == b"\x89PNG"
 
@@ -69,15 +75,20 @@ def test_a_failing_point_does_not_stop_the_sweep(tmp_path, monkeypatch):
     monkeypatch.setattr(interval, "max_upper", flaky)
     grid = {**GRID, "grid": {"k2": ["100", "1000"], "Tc": ["1e-3"]}}
     res = run_sweep(config(grid), tmp_path, workers=1, figures=False, show_progress=False)
-    assert [r["status"] for r in res.rows] == ["ok", "failed"]
+    assert [r["status"] for r in res.rows] == ["certified", "failed"]
     assert "solver exploded" in res.rows[1]["reason"]
 
 
 def test_resume_from_an_interrupted_csv(tmp_path, inline_sweep):
     from certify.sweep.run import run_sweep
 
+    import shutil
+
+    folder = tmp_path / "s"
+    shutil.copytree(inline_sweep.csv_path.parent, folder)
     lines = inline_sweep.csv_path.read_text().splitlines(keepends=True)
-    (tmp_path / "sweep.csv").write_text("".join(lines[:3]) + lines[3][:20])  # header, 2 rows, a torn third row
+    (folder / "sweep.csv").write_text("".join(lines[:3]) + lines[3][:20])  # header, 2 rows, a torn third row
+    tmp_path = folder
     res = run_sweep(config(), tmp_path, workers=1, figures=False, show_progress=False)
     assert (res.resumed, res.computed) == (2, 2)
     assert [r["rho_U"] for r in res.rows] == [r["rho_U"] for r in inline_sweep.rows]
@@ -85,12 +96,100 @@ def test_resume_from_an_interrupted_csv(tmp_path, inline_sweep):
     assert (again.resumed, again.computed) == (4, 0)
 
 
-def test_foreign_csv_is_refused(tmp_path):
+def test_a_folder_certify_did_not_create_is_refused(tmp_path):
+    from certify.errors import ParameterError
     from certify.sweep.run import run_sweep
 
     (tmp_path / "sweep.csv").write_text("a,b\n1,2\n")
-    with pytest.raises(ConfigError, match="not a certify sweep CSV"):
+    with pytest.raises(ParameterError, match="certify did not create"):
         run_sweep(config(), tmp_path, workers=1, figures=False, show_progress=False)
+    assert (tmp_path / "sweep.csv").read_text() == "a,b\n1,2\n"
+
+
+def test_another_grid_in_the_same_folder_is_refused_unless_restart(tmp_path, inline_sweep):
+    import shutil
+
+    from certify.errors import ParameterError
+    from certify.sweep.run import run_sweep
+
+    folder = tmp_path / "s"
+    shutil.copytree(inline_sweep.csv_path.parent, folder)
+    other = config({**GRID, "grid": {"k2": ["100"], "Tc": ["1e-3"]}})
+    with pytest.raises(ParameterError, match="another grid"):
+        run_sweep(other, folder, workers=1, figures=False, show_progress=False)
+    assert len(inline_sweep.rows) == 4 and len(read_rows(folder / "sweep.csv")) == 4  # nothing dropped
+    res = run_sweep(other, folder, workers=1, figures=False, show_progress=False, restart=True)
+    assert len(res.rows) == 1 and len(read_rows(folder / "sweep.csv")) == 1
+
+
+def test_rows_are_on_disk_as_points_complete_and_an_interrupt_keeps_them(tmp_path, monkeypatch):
+    import certify.sweep.point as point
+    from certify.sweep.run import run_sweep
+
+    real, seen = point.evaluate_point, []
+
+    def interrupted_at_the_third(p):
+        if len(seen) == 2:
+            # the first two rows must already be durable on disk when the third point runs
+            assert len(read_rows(tmp_path / "s" / "sweep.csv")) == 2
+            raise KeyboardInterrupt
+        seen.append(p)
+        return real(p)
+
+    monkeypatch.setattr("certify.sweep.run.evaluate_point", interrupted_at_the_third)
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(config(), tmp_path / "s", workers=1, figures=False, show_progress=False)
+    assert len(read_rows(tmp_path / "s" / "sweep.csv")) == 2
+    monkeypatch.setattr("certify.sweep.run.evaluate_point", real)
+    res = run_sweep(config(), tmp_path / "s", workers=1, figures=False, show_progress=False)
+    assert (res.resumed, res.computed) == (2, 2)
+
+
+def test_huge_grids_are_refused_before_any_value_is_generated(tmp_path):
+    import time
+
+    from certify.sweep.config import MAX_POINTS
+
+    start = time.perf_counter()
+    with pytest.raises(ConfigError, match="more than 10000 points"):
+        config({**GRID, "grid": {"k2": {"start": "10", "stop": "1000", "num": 10**12}}})
+    with pytest.raises(ConfigError, match="--max-points"):
+        config({**GRID, "grid": {"k2": {"start": "10", "stop": "1000", "num": 1000}, "Tc": {"start": "1e-6", "stop": "1e-3", "num": 1000}}})
+    assert time.perf_counter() - start < 1.0 and MAX_POINTS == 10_000
+    three = {**GRID, "grid": {"k2": ["10", "100", "1000"], "Tc": ["1e-3"]}}
+    with pytest.raises(ConfigError, match="more than 2 points"):
+        sweep_config_from_dict(three, "g", max_points=2)
+    assert len(sweep_config_from_dict(three, "g", max_points=3)) == 3
+    with pytest.raises(ConfigError, match=r"grid.k2.stop = 1e\+300 is outside the supported range"):
+        config({**GRID, "grid": {"k2": {"start": "10", "stop": "1e300", "num": 3}}})
+    with pytest.raises(ConfigError, match="grid.k2.stop has more than 400 digits"):
+        config({**GRID, "grid": {"k2": {"start": "10", "stop": "1e400", "num": 3}}})
+
+
+def test_sigint_stops_a_two_worker_sweep_within_a_second_and_keeps_rows(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    grid = tmp_path / "g.toml"
+    grid.write_text('[system]\nk1 = "10"\n[certificate]\nrho_L = "0.1"\n[grid]\n'
+                    'k2 = { start = "10", stop = "1000", num = 20 }\nTc = { start = "1e-6", stop = "1e-3", num = 20 }\n')
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "certify", "sweep", str(grid), "--out", str(out), "--workers", "2",
+                             "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not ((out / "sweep.csv").exists() and len(read_rows(out / "sweep.csv")) >= 3):
+        time.sleep(0.1)
+    kept_before = len(read_rows(out / "sweep.csv"))
+    sent = time.monotonic()
+    os.kill(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    stopped = time.monotonic() - sent
+    assert proc.returncode == 130 and stopped < 1.5, (proc.returncode, stopped, err)  # 1 s, plus process teardown
+    assert "interrupted" in err and "Traceback" not in err
+    assert len(read_rows(out / "sweep.csv")) >= kept_before >= 3
 
 
 def test_dask_local_cluster_runs_the_same_code_path(tmp_path, inline_sweep):

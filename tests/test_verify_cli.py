@@ -79,7 +79,7 @@ def test_interval_decides_a_refuted_interval(capsys):
 
 @pytest.mark.parametrize(
     "argv,fragment",
-    [(["--rho-lo", "0"], "--rho-lo"), (["--Tc", "nan"], "Tc"), (["--rho-hi", "0.05"], "lower < upper"), (["--k1", "-1"], "k1"),
+    [(["--rho-lo", "0"], "--rho-lo"), (["--Tc", "nan"], "Tc"), (["--rho-hi", "0.05"], "--rho-hi must be > --rho-lo"), (["--k1", "-1"], "k1"),
      (["--Tc", "1e-999999"], "--Tc has decimal exponent")],  # exact arithmetic on a 10^6-digit integer would hang
 )
 def test_interval_bad_input(capsys, argv, fragment):
@@ -134,7 +134,7 @@ def test_interval_lower_direction(capsys):
     assert code == 0 and data["mode"] == "lower" and 0 < data["rho_L_float"] < 0.1
     assert data["certificate"]["rho"][1] == "4"
     code, _, err = _run(capsys, "interval", "--lower")
-    assert code == 2 and "--lower needs --rho-hi" in err
+    assert code == 2 and "--lower needs an upper end" in err
 
 
 def test_interval_lower_direction_past_the_frozen_limit_is_refuted(capsys):

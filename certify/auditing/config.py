@@ -22,7 +22,7 @@ from certify.engine.certificate import Certificate
 from certify.engine.certificate import load as load_certificate
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, ConfigError, ParameterError
-from certify.numbers import decimal_text, format_exact, parse_exact
+from certify.numbers import decimal_text, format_exact, parameter, parse_exact, short_text
 from certify.observer.stability_map import PAPER_OBSERVER_A
 from certify.tomlfile import (
     check_top_level,
@@ -175,15 +175,15 @@ class AuditConfig:
             out["reporting"] = dict(self.reporting)
         return out
 
+    def values_text(self) -> str:
+        """The values actually audited, overrides applied: "k1=10 1/s, k2=100 1/s, Tc=0.0001 s, rho in [0.1, 4]"."""
+        s, d = self.system, short_text
+        return f"k1={d(s.k1)} 1/s, k2={d(s.k2)} 1/s, Tc={d(s.Tc)} s, rho in [{d(self.rho[0])}, {d(self.rho[1])}]"
+
     def describe(self) -> str:
-        """One line naming the config, for figure captions and report headers."""
-        s = self.system
+        """One line naming the config and the values audited, for figure captions and report headers."""
         extra = f" (overridden: {', '.join(self.overrides)})" if self.overrides else ""
-        d = decimal_text
-        return (
-            f"{self.source}{extra}: k1={d(s.k1)} 1/s, k2={d(s.k2)} 1/s, "
-            f"Tc={d(s.Tc)} s, rho in [{d(self.rho[0])}, {d(self.rho[1])}]"
-        )
+        return f"{self.source}{extra}: {self.values_text()}"
 
 
 def _rho_pair(rho: Any) -> tuple[Fraction, Fraction]:
@@ -310,14 +310,6 @@ def load_audit_config(path: str | Path | None = None) -> AuditConfig:
     return config
 
 
-def _flag_number(raw: Any, flag: str) -> Fraction:
-    try:
-        x = parse_exact(raw, flag)
-    except ParameterError as exc:
-        raise ParameterError(str(exc)) from None
-    return x
-
-
 def apply_overrides(
     config: AuditConfig,
     k1: Any = None,
@@ -325,27 +317,21 @@ def apply_overrides(
     Tc: Any = None,
     rho: tuple[Any, Any] | None = None,
 ) -> AuditConfig:
-    """Flags override the file: ``--k1``, ``--k2``, ``--Tc``, ``--rho LO HI``; errors name the flag."""
+    """Flags override the file: ``--k1``, ``--k2``, ``--Tc``, ``--rho LO HI``; errors name the flag and the value."""
     changed = []
     values = {"k1": config.system.k1, "k2": config.system.k2, "Tc": config.system.Tc}
     for name, raw in (("k1", k1), ("k2", k2), ("Tc", Tc)):
         if raw is None:
             continue
-        x = _flag_number(raw, f"--{name}")
-        if x <= 0:
-            raise ParameterError(f"--{name} must be > 0, got {format_exact(x)}")
-        values[name] = x
-        changed.append(f"--{name} {format_exact(x)}")
+        values[name] = parameter(raw, f"--{name}")
+        changed.append(f"--{name} {short_text(values[name])}")
     new_rho = config.rho
     if rho is not None:
-        lo = _flag_number(rho[0], "--rho LO")
-        hi = _flag_number(rho[1], "--rho HI")
-        if lo <= 0:
-            raise ParameterError(f"--rho LO must be > 0, got {format_exact(lo)}")
+        lo, hi = parameter(rho[0], "--rho LO"), parameter(rho[1], "--rho HI")
         if hi <= lo:
-            raise ParameterError(f"--rho must satisfy LO < HI, got [{format_exact(lo)}, {format_exact(hi)}]")
+            raise ParameterError(f"--rho must satisfy LO < HI, got [{rho[0]}, {rho[1]}]")
         new_rho = (lo, hi)
-        changed.append(f"--rho {format_exact(lo)} {format_exact(hi)}")
+        changed.append(f"--rho {short_text(lo)} {short_text(hi)}")
     if not changed:
         return config
     return replace(

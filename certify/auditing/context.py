@@ -19,6 +19,7 @@ from fractions import Fraction
 from typing import Any, Callable, TypeVar
 
 from certify.auditing.config import AuditConfig
+from certify.engine.budget import Budget
 from certify.engine import contraction, decide, exact, frozen, interval, supplied, switching
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
@@ -74,11 +75,12 @@ class ObserverGrid:
 class AuditContext:
     """The configured system and interval, and every engine result an item may need."""
 
-    def __init__(self, config: AuditConfig, *, search_max: bool = True) -> None:
+    def __init__(self, config: AuditConfig, *, search_max: bool = True, budget: Budget | None = None) -> None:
         self.config = config
         self.system = config.system
         self.rho = config.rho
         self.search_max = search_max
+        self.budget = budget if budget is not None else Budget(label="certify audit", report=True)
         self._memo: dict[str, tuple[bool, Any]] = {}
 
     # --- Theorem 1 -----------------------------------------------------------------
@@ -147,16 +149,16 @@ class AuditContext:
 
     @engine_result
     def witness(self) -> SwitchingWitness | None:
-        return switching.refute_switching(self.system, *self.rho)
+        return switching.refute_switching(self.system, *self.rho, budget=self.budget)
 
     # --- how far the class goes ----------------------------------------------------
     @engine_result
     def max_upper(self) -> IntervalSearch:
-        return interval.max_upper(self.system, self.rho[0])
+        return interval.max_upper(self.system, self.rho[0], budget=self.budget)
 
     @engine_result
     def min_lower(self) -> IntervalSearch:
-        return interval.min_lower(self.system, self.rho[1])
+        return interval.min_lower(self.system, self.rho[1], budget=self.budget)
 
     # --- observer and student -------------------------------------------------------
     @engine_result

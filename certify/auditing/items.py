@@ -169,6 +169,11 @@ def frozen(ctx: AuditContext) -> Finding:
 
 def switching(ctx: AuditContext) -> Finding:
     witness = ctx.witness
+    if witness is None and ctx.budget.spent_in:
+        certified = exactly_verified(ctx.verification, ctx.certificate, ctx.system, ctx.rho)[0]
+        if certified:  # an exact certificate excludes every witness: the unfinished search cannot matter
+            return Finding(Status.PASS, f"search stopped ({ctx.budget.reason()}); none can exist: the interval is exactly certified")
+        return Finding(Status.INCONCLUSIVE, f"switching-witness search stopped: {ctx.budget.reason()}")
     if witness is None:
         return Finding(Status.PASS, "no endpoint switching sequence with spectral radius > 1 found (search bounded; absence is not a proof)")
     seq = " ".join(f"A({decimal_text(r)})^{n}" for r, n in reversed(witness.blocks))
@@ -183,7 +188,8 @@ def max_interval(ctx: AuditContext) -> Finding:
     lo, hi = ctx.rho
     search = ctx.max_upper
     if search.rho_hi is None:
-        return Finding(Status.INCONCLUSIVE, f"no certifiable rho_U found for rho_L = {decimal_text(lo)}")
+        why = f" ({search.stopped})" if search.stopped else ""
+        return Finding(Status.INCONCLUSIVE, f"no certifiable rho_U found for rho_L = {decimal_text(lo)}{why}")
     rho_u = search.rho_hi
     bracket = f"[{format_value(search.bracket[0], 8)}, {format_value(search.bracket[1], 8)}]" if search.bracket else "n/a"
     detail = f"rho_U* = {format_value(rho_u, 8)} exactly verified for rho_L = {decimal_text(lo)} (bracket {bracket})"

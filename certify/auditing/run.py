@@ -21,6 +21,7 @@ from certify.auditing.context import AuditContext, ObserverGrid
 from certify.auditing.figure_data import FigureData, compute_figure_data
 from certify.auditing.items import ITEMS, Finding, Item, reporting
 from certify.console import log
+from certify.engine.budget import Budget
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
 from certify.engine.decide import CertifyResult
@@ -133,18 +134,28 @@ def _run_item(ctx: AuditContext, item: Item) -> CheckResult:
         finding = Finding(Status.INCONCLUSIVE, f"internal error in this check: {type(exc).__name__}: {exc}")
     title = item.title.format(lo=decimal_text(ctx.rho[0]), hi=decimal_text(ctx.rho[1]))
     data = dict(finding.data, seconds=time.perf_counter() - start)
-    return CheckResult(item.id, title, finding.status, finding.detail, figure=item.figure, required=item.required, data=data)
+    return CheckResult(item.id, title, _informative(finding.status, item.required), finding.detail, figure=item.figure,
+                       required=item.required, data=data)
 
 
-def run_audit(config: AuditConfig, *, search_max: bool = True, figures: bool = False) -> AuditResult:
-    """Run every checklist item on ``config``; ``figures`` also computes the report's figure data (about a second)."""
+def _informative(status: Status, required: bool) -> Status:
+    """"fail" is for a required proof obligation; an informative item that finds a problem warns."""
+    return Status.WARN if status is Status.FAIL and not required else status
+
+
+def run_audit(config: AuditConfig, *, search_max: bool = True, figures: bool = False, budget: Budget | None = None) -> AuditResult:
+    """Run every checklist item on ``config``; ``figures`` also computes the report's figure data (about a second).
+
+    ``budget`` bounds the searches (default :data:`certify.engine.budget.DEFAULT_SECONDS`); a search it stops
+    makes its item inconclusive, never a pass it did not earn.
+    """
     t0 = time.perf_counter()
-    ctx = AuditContext(config, search_max=search_max)
+    ctx = AuditContext(config, search_max=search_max, budget=budget)
     results = [_run_item(ctx, item) for item in ITEMS]
     coverage = next((Finding(r.status, r.detail, r.data) for r in results if r.id == "coverage"), None)
     for key, what in REPORTING_ITEMS:
         f = reporting(ctx, key, coverage)
-        results.append(CheckResult(f"report.{key}", f"reporting: {what}", f.status, f.detail))
+        results.append(CheckResult(f"report.{key}", f"reporting: {what}", _informative(f.status, False), f.detail))
     certificate, verification = ctx.computed("certify_result"), ctx.computed("verification")
     certificate = certificate.certificate if certificate is not None else None
     decision = decide(results, exactly_verified(verification, certificate, config.system, config.rho))

@@ -9,6 +9,7 @@ where they are used, so ``certify --help`` stays fast.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import traceback
 
@@ -23,15 +24,26 @@ COMMANDS = (audit, sweep, verify, interval, derive, simulate, train, coverage, a
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors: ``certify CMD: error: ...`` and exit 2 (bad input)."""
 
+    json_errors = False  # set by main() when the command line asks for --json
+
     def error(self, message: str):  # noqa: D401 - argparse's hook
+        if self.json_errors:
+            _json_error(f"{message} (see {self.prog} --help)", ExitCode.BAD_INPUT)
         self.exit(int(ExitCode.BAD_INPUT), f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _json_error(message: str, code: ExitCode) -> None:
+    """With --json, stdout still holds exactly one JSON document, also on error."""
+    sys.stdout.write(json.dumps({"error": message, "exit_code": int(code)}) + "\n")
+    sys.stdout.flush()
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="certify",
         description="Formal verification and certificate auditing of a learned sampled-data controller.",
-        epilog="Exit codes: 0 certified/valid, 1 refuted/invalid, 2 bad input, 3 inconclusive, 101 internal error.",
+        epilog=("Exit codes: 0 certified/valid, 1 refuted/invalid, 2 bad input, 3 inconclusive, 130 interrupted, "
+                "101 internal error."),
     )
     parser.add_argument("--version", action="version", version=f"certify {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -42,7 +54,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _fail(args, message: str, code: ExitCode) -> int:
+    """One line on stderr (and the JSON error document on stdout under --json); the exit code."""
+    line = " ".join(str(message).split())  # one line, whatever the message held
+    if getattr(args, "json", False):
+        _json_error(line, code)
+    print(f"certify {args.command}: {'error' if code == ExitCode.BAD_INPUT else 'stopped'}: {line}", file=sys.stderr)
+    return int(code)
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    _Parser.json_errors = "--json" in argv
     parser = build_parser()
     args = parser.parse_args(argv)  # argparse exits 2 on bad flags, as the contract says
     if not getattr(args, "_run", None):
@@ -51,16 +74,17 @@ def main(argv: list[str] | None = None) -> int:
     try:
         code = args._run(args)
     except CertifyError as exc:
-        print(f"certify {args.command}: error: {exc}", file=sys.stderr)
-        return int(ExitCode.BAD_INPUT)
+        return _fail(args, str(exc), ExitCode.BAD_INPUT)
     except KeyboardInterrupt:
-        print(f"certify {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return _fail(args, "interrupted (SIGINT); completed work was kept", ExitCode.INTERRUPTED)
     except BrokenPipeError:
         return 0
     except Exception as exc:  # noqa: BLE001 - an uncaught error must not read as "refuted" (exit 1)
         traceback.print_exc(file=sys.stderr)
-        print(f"certify {args.command}: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if getattr(args, "json", False):
+            _json_error(f"internal error: {type(exc).__name__}: {exc}", ExitCode.INTERNAL_ERROR)
+        print(f"certify {args.command}: internal error (a bug in certify, please report it): {type(exc).__name__}: {exc}",
+              file=sys.stderr)
         return int(ExitCode.INTERNAL_ERROR)
     return int(code)
 

@@ -17,7 +17,9 @@ from certify.atomic import check_output_dir
 from certify.auditing.checklist import format_table
 from certify.auditing.config import apply_overrides, load_audit_config
 from certify.auditing.run import run_audit
+from certify.cli.arguments import seconds
 from certify.console import log
+from certify.engine.budget import DEFAULT_SECONDS, Budget
 from certify.report.audit_json import audit_document
 from certify.report.certificate_file import certificate_document
 from certify.report.write import write_report
@@ -36,8 +38,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--k1", metavar="X", help="outer gain k1 [1/s] (overrides system.k1)")
     parser.add_argument("--k2", metavar="X", help="inner gain k2 [1/s] (overrides system.k2)")
     parser.add_argument("--Tc", metavar="X", help="sample period Tc [s] (overrides system.Tc)")
-    parser.add_argument("--rho", nargs=2, metavar=("LO", "HI"), help="interval of rho = a * alpha_hat (overrides certificate.rho)")
+    parser.add_argument("--rho", nargs=2, metavar=("LO", "HI"), help="interval of rho = a * alpha_hat [-] (overrides certificate.rho)")
     parser.add_argument("--out", metavar="DIR", help="write report.md, report.html, certificate.json and figures to DIR (atomically)")
+    parser.add_argument("--budget", type=seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
+                        help=f"time budget of the searches [s] (default {DEFAULT_SECONDS:g}); a search it stops is inconclusive")
     parser.add_argument("--json", action="store_true", help="print exactly one JSON document to stdout")
 
 
@@ -47,7 +51,7 @@ def run(args) -> int:
     if args.out:
         check_output_dir(Path(args.out), "--out")  # fail fast (exit 2) before any work on an unwritable --out
     log(f"certify audit: {config.describe()}")
-    result = run_audit(config, figures=bool(args.out))
+    result = run_audit(config, figures=bool(args.out), budget=Budget(args.budget, label="certify audit", report=True))
     cert_doc = certificate_document(result)
     if args.out:
         write_report(result, args.out, cert_doc)

@@ -1,16 +1,24 @@
 """``certify sweep GRID.toml [--out DIR] [--workers N | --scheduler ADDRESS]``.
 
 For each grid point (k1, k2, Tc, rho_L): the maximal exactly verified rho_U,
-the frozen-rho limit and the gap; writes DIR/sweep.csv and heatmaps.  Resumes
-from an existing DIR/sweep.csv.  Exit 0 when every point was evaluated (whatever
-its status), 3 when some point failed, 2 on bad input.
+the frozen-rho limit and the gap; writes DIR/sweep.csv (each row as its point
+completes, durably), DIR/sweep.json (the grid and what each column means) and
+heatmaps.  Rerunning the same grid into the same DIR resumes; another grid is
+refused unless --restart.  Exit 0 when every point was evaluated (whatever its
+status), 3 when some point failed, 2 on bad input, 130 on SIGINT (rows kept).
 """
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
+from certify.cli.arguments import positive_int
 from certify.console import log
 from certify.errors import ExitCode
-from certify.sweep.config import load_sweep_config
+from certify.sweep.config import MAX_POINTS, load_sweep_config
+from certify.sweep.point import FAILED
 from certify.sweep.run import run_sweep
+from certify.sweep.store import CSV_NAME, read_rows
 
 NAME = "sweep"
 HELP = "maximal certifiable rho_U, frozen limit and gap over a grid of k1, k2, Tc, rho_L"
@@ -22,43 +30,38 @@ DESCRIPTION = (
 )
 
 
-def _positive_int(text: str) -> int:
-    import argparse
-
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
-    return n
-
-
 def add_arguments(parser) -> None:
     parser.add_argument("grid", help="sweep TOML (see audits/sweep-example.toml)")
     parser.add_argument("--out", default="build/sweep", metavar="DIR", help="output folder (default: build/sweep)")
     group = parser.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=_positive_int, metavar="N", help="local worker processes (default: number of CPUs)")
+    group.add_argument("--workers", type=positive_int, metavar="N", help="local worker processes (default: number of CPUs)")
     group.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask distributed scheduler, e.g. tcp://host:8786")
     parser.add_argument("--no-figures", action="store_true", help="write the CSV only")
+    parser.add_argument("--max-points", type=positive_int, default=MAX_POINTS, metavar="N",
+                        help=f"refuse grids with more points (default {MAX_POINTS}; about 0.04 s per point per core)")
+    parser.add_argument("--restart", action="store_true", help="replace a sweep folder of another grid instead of refusing it")
 
 
 def run(args) -> int:
-    import os
-
-
-    config = load_sweep_config(args.grid)
+    config = load_sweep_config(args.grid, max_points=args.max_points)
     workers = args.workers or max(1, os.cpu_count() or 1)
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{workers} local worker(s)"
     log(f"certify sweep: {len(config)} points from {config.source} on {where}")
-    result = run_sweep(config, args.out, workers=workers, scheduler=args.scheduler, figures=not args.no_figures)
+    try:
+        result = run_sweep(config, args.out, workers=workers, scheduler=args.scheduler, figures=not args.no_figures,
+                           restart=args.restart)
+    except KeyboardInterrupt:
+        kept = len(read_rows(Path(args.out) / CSV_NAME)) if (Path(args.out) / CSV_NAME).exists() else 0
+        log(f"certify sweep: interrupted: {kept} of {len(config)} points kept in {Path(args.out) / CSV_NAME}; "
+            "rerun the same command to resume")
+        return int(ExitCode.INTERRUPTED)
     counts = result.counts()
     print(f"{len(result.rows)} points ({result.computed} computed, {result.resumed} resumed) in {result.seconds:.1f} s: "
           + ", ".join(f"{k} {v}" for k, v in counts.items()))
-    print(f"csv: {result.csv_path}")
+    print(f"csv: {result.csv_path} (columns explained in sweep.json)")
     for p in result.figures:
         print(f"figure: {p}")
     for r in result.rows:
-        if r["status"] == "failed":
+        if r["status"] == FAILED:
             log(f"certify sweep: failed at k1={r['k1']} k2={r['k2']} Tc={r['Tc']} rho_L={r['rho_L']}: {r['reason']}")
-    return int(ExitCode.INCONCLUSIVE if counts["failed"] else ExitCode.CERTIFIED)
+    return int(ExitCode.INCONCLUSIVE if counts[FAILED] else ExitCode.CERTIFIED)

@@ -1,4 +1,4 @@
-"""Bisection on a bracket of exact rationals with short decimal midpoints (a leaf: no certify imports).
+"""Bisection on a bracket of exact rationals with short decimal midpoints (a leaf beside the budget).
 
 Used by the interval searches (:mod:`certify.engine.interval`) and the refutation
 thresholds (:mod:`certify.engine.switching`).  A probe returns a value (a verified
@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 from typing import Any, Callable, Sequence
+
+from certify.engine.budget import Budget
 
 
 def round_digits(x: float, digits: int) -> Fraction:
@@ -24,11 +26,14 @@ def _midpoint(a: Fraction, b: Fraction, digits: int, kind: str) -> Fraction:
     return mid if lo < mid < hi else (lo + hi) / 2
 
 
-def bracket_outwards(candidates: Sequence[Fraction], probe: Callable[[Fraction], Any], missing: Fraction):
+def bracket_outwards(candidates: Sequence[Fraction], probe: Callable[[Fraction], Any], missing: Fraction,
+                     budget: Budget | None = None):
     """Probe ``candidates`` in order until the first failure: (last success or None, its value, first failure
-    or ``missing``, probes made)."""
+    or ``missing``, probes made).  A spent ``budget`` stops it as if the next probe had failed."""
     found = value = None
     for steps, x in enumerate(candidates, 1):
+        if budget is not None and budget.expired("bracketing"):
+            return found, value, x, steps - 1
         result = probe(x)
         if result is None:
             return found, value, x, steps
@@ -37,15 +42,21 @@ def bracket_outwards(candidates: Sequence[Fraction], probe: Callable[[Fraction],
 
 
 def bisect(found: Fraction, missing: Fraction, probe: Callable[[Fraction], Any], *, rel_width: float, digits: int,
-           midpoint: str = "mixed", steps: int = 0, max_steps: int = 80) -> tuple[Fraction, Fraction, Any, int]:
+           midpoint: str = "mixed", steps: int = 0, max_steps: int = 80,
+           budget: Budget | None = None) -> tuple[Fraction, Fraction, Any, int]:
     """Shrink the bracket between ``found`` (probe succeeded) and ``missing`` (it did not), in either order.
 
     ``probe(x)`` returns a value (e.g. a verified certificate or a proved witness) or None.  Stops when
-    |found - missing| <= rel_width * max(found, missing) or after ``max_steps`` probes counted from
-    ``steps``.  Returns (found, missing, value of the last successful probe or None, steps).
+    |found - missing| <= rel_width * max(found, missing), after ``max_steps`` probes counted from
+    ``steps``, or when ``budget`` is spent (the bracket is then wider, never wrong).  Returns
+    (found, missing, value of the last successful probe or None, steps).
     """
     value = None
     while abs(found - missing) > rel_width * max(found, missing) and steps < max_steps:
+        if budget is not None:
+            if budget.expired("bisection"):
+                break
+            budget.tick(f"bisection step {steps}, bracket [{float(min(found, missing)):.6g}, {float(max(found, missing)):.6g}]")
         mid = _midpoint(found, missing, digits, midpoint)
         steps += 1
         result = probe(mid)
@@ -54,7 +65,6 @@ def bisect(found: Fraction, missing: Fraction, probe: Callable[[Fraction], Any],
         else:
             missing = mid
     return found, missing, value, steps
-
 
 
 __all__ = ["bisect", "bracket_outwards", "round_digits"]

@@ -37,12 +37,15 @@ from certify.atomic import atomic_write_text
 from certify.engine.linalg import ExactMatrix
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, CertifyError
-from certify.numbers import MAX_DIGITS, decimal_text, format_exact, interval, parse_exact
+from certify.numbers import MAX_DIGITS, check_parsed_size, decimal_text, format_exact, interval, parse_exact
 from certify.numbers import check_size as _check_text_size
 from certify.tolerances import ROUND_DIGITS
 
 SCHEMA = "certify.certificate/1"
 DIMENSION = 3
+SHA256_COVERS = "canonical JSON (sorted keys, no whitespace) of {schema, system, rho, P}"
+#: Top-level fields a certificate file may hold: the content, its hash, and what reports add (audit, provenance).
+KNOWN_FIELDS = ("schema", "system", "rho", "P", "meta", "sha256", "sha256_covers", "audit", "provenance")
 # Bound on the size of every exact number (digits of numerator and denominator, |decimal exponent|).
 # Without it "1e999999999" makes Fraction build a 10^9-digit integer (a hang), and numbers past ~4300
 # digits cannot even be printed back (Python's int-to-str limit).  400 digits is far beyond any solver
@@ -56,10 +59,7 @@ def check_size(value: Any, where: str) -> None:
 
 
 def _check_parsed_size(x: Fraction, where: str) -> Fraction:
-    limit = 10**MAX_DIGITS
-    if abs(x.numerator) >= limit or x.denominator >= limit:
-        raise CertificateFormatError(f"{where} has more than {MAX_DIGITS} digits in its numerator or denominator")
-    return x
+    return check_parsed_size(x, where, CertificateFormatError)
 
 
 def _exact_field(value: Any, where: str) -> Fraction:
@@ -105,6 +105,9 @@ class Certificate:
     rho: tuple[Fraction, Fraction]
     P: ExactMatrix
     meta: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
+    #: as read from a file: the ``sha256`` it stored (None: none) and any top-level fields certify does not know
+    stored_sha256: str | None = field(default=None, compare=False, hash=False)
+    unknown_fields: tuple[str, ...] = field(default=(), compare=False, hash=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.system, SampledSystem):
@@ -130,11 +133,18 @@ class Certificate:
         }
 
     def to_json(self) -> dict:
-        """The file content: :meth:`core` plus ``meta`` (informative, not verified)."""
+        """The file content: :meth:`core`, its ``sha256`` and ``meta`` (informative, not verified)."""
         out = self.core()
+        out["sha256"] = self.sha256()
+        out["sha256_covers"] = SHA256_COVERS
         if self.meta:
             out["meta"] = _jsonable(self.meta)
         return out
+
+    @property
+    def sha256_matches(self) -> bool | None:
+        """Does the stored ``sha256`` match the content (None: the file stored none)?  Never part of the verdict."""
+        return None if self.stored_sha256 is None else self.stored_sha256 == self.sha256()
 
     def canonical_json(self) -> str:
         """Sorted keys, no whitespace, over :meth:`core` only."""
@@ -176,7 +186,11 @@ class Certificate:
         meta = obj.get("meta", {})
         if not isinstance(meta, dict):
             raise CertificateFormatError("meta must be an object")
-        return cls(system=system, rho=rho_exact, P=obj["P"], meta=meta)
+        stored = obj.get("sha256")
+        if stored is not None and not isinstance(stored, str):
+            raise CertificateFormatError(f"sha256 must be a hex string, got {stored!r}")
+        unknown = tuple(sorted(k for k in obj if k not in KNOWN_FIELDS))
+        return cls(system=system, rho=rho_exact, P=obj["P"], meta=meta, stored_sha256=stored, unknown_fields=unknown)
 
     # files -----------------------------------------------------------------
     def dump(self, path: str | os.PathLike) -> None:
@@ -207,7 +221,11 @@ def load(path: str | os.PathLike) -> Certificate:
 
 def loads(text: str, source: str = "certificate") -> Certificate:
     """Parse certificate text (strict :func:`decode`); ``source`` names it in error messages."""
-    obj = decode(text, source)
+    return from_decoded(decode(text, source))
+
+
+def from_decoded(obj: Any) -> Certificate:
+    """A certificate from a strictly decoded JSON object (:func:`decode`); meta numbers become plain numbers."""
     if isinstance(obj, dict) and isinstance(obj.get("meta"), dict):
         obj["meta"] = _plain_numbers(obj["meta"])
     return Certificate.from_json(obj)

@@ -168,8 +168,9 @@ class IssProblem:
         import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
 
-        template = EndpointProblem(system)  # reuse its Tc-scaled constraint construction
+        template = EndpointProblem()  # reuse its Tc-scaled constraint construction (its own parameters)
         self.template = template
+        self.system = system
         S = np.array(SCALING, dtype=float)
         B = np.array([float(x) for x in forcing_vector()])
         SB = S @ B
@@ -186,9 +187,7 @@ class IssProblem:
 
 
         t = self.template
-        for p, p2, r in zip(t.rho, t.rho_sq, rho):
-            p.value, p2.value = float(r), float(r * r)
-        t.c.value = float(c)
+        t.set_parameters(self.system, rho[0], rho[1], c)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -99,24 +100,25 @@ class FrozenInterval:
         }
 
 
+@lru_cache(maxsize=256)
 def frozen_interval(system: SampledSystem) -> FrozenInterval:
-    """The frozen-rho Schur set of A_d(rho), in closed form from the Jury conditions."""
-    import sympy as sp
+    """The frozen-rho Schur set of A_d(rho), in closed form from the Jury conditions (cached per system)."""
+    import sympy as sp  # deferred on purpose: only the closed-form roots need sympy (0.3 s to import)
 
-    from certify.derivations.jury import CONDITION_NAMES, frozen_conditions_in_rho
-    from certify.derivations.symbols import Tc, k1, k2, rho
+    from certify.derivations.jury import CONDITION_NAMES
 
-    values = {k1: sp.Rational(system.k1.numerator, system.k1.denominator),
-              k2: sp.Rational(system.k2.numerator, system.k2.denominator),
-              Tc: sp.Rational(system.Tc.numerator, system.Tc.denominator)}
-    conditions = [sp.expand(c.subs(values)) for c in frozen_conditions_in_rho()]
+    rho = sp.Symbol("rho", positive=True)
+    # the shipped Jury conditions (certify.derived) are field arithmetic: on sympy Rationals and a symbol
+    # they give the exact polynomials in rho of this system
+    exact = [sp.Rational(x.numerator, x.denominator) for x in (system.k1, system.k2, system.Tc)]
+    conditions = [sp.expand(c) for c in derived.frozen_jury(*exact, rho)]
     roots: dict = {}
     for index, cond in enumerate(conditions):
         if cond.free_symbols:
             for factor, _ in sp.factor_list(cond, rho)[1]:
                 for root in sp.Poly(factor, rho).real_roots():
                     if root > 0:
-                        roots.setdefault(sp.nsimplify(root) if root.is_Rational else root, set()).add(index)
+                        roots.setdefault(root, set()).add(index)
     ordered = sorted(roots, key=lambda x: float(x))
     cuts = [sp.Integer(0)] + ordered + [sp.oo]
     frozen = derived.frozen_jury

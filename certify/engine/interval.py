@@ -25,9 +25,10 @@ from typing import Any, Callable, Sequence
 
 from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
+from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact, format_value, positive
+from certify.numbers import PARAMETER_MAX, format_exact, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
@@ -49,6 +50,7 @@ class IntervalSearch:
     iterations: int
     limit: float | None
     seconds: float
+    stopped: str = ""  # why the search stopped early (a spent budget), else ""
 
     @property
     def certified(self) -> bool:
@@ -67,6 +69,7 @@ class IntervalSearch:
             "limit": self.limit if self.limit is not None and math.isfinite(self.limit) else None,  # JSON has no inf
             "seconds": self.seconds,
             "certificate_sha256": None if self.certificate is None else self.certificate.sha256(),
+            "stopped": self.stopped or None,
         }
 
     def __repr__(self) -> str:
@@ -98,7 +101,7 @@ def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
 
 
 def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fraction, Fraction]], good: Fraction,
-            best, bad: Fraction, *, width: float, digits: int, midpoint: str, steps: int):
+            best, bad: Fraction, *, width: float, digits: int, midpoint: str, steps: int, budget: Budget | None = None):
     """Bisect between ``good`` (exactly verified, ``best`` = (certificate, verification)) and ``bad``.
 
     The bisection is steered by the solver's margin; the exact check runs once, on the end it reaches.
@@ -107,14 +110,14 @@ def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fract
     at every probe from the last exactly verified end.  The result is always exactly verified.
     """
     g, b, cert, steps = bisect(good, bad, lambda x: _candidate(system, *interval_of(x)), rel_width=width,
-                               digits=digits, midpoint=midpoint, steps=steps)
+                               digits=digits, midpoint=midpoint, steps=steps, budget=budget)
     if cert is not None:
         check = exact.verify(cert)
         if check.valid:
             return g, b, (cert, check), steps
         # the hinted end is not exactly certified: it bounds the search from the bad side
         g, b, found, steps = bisect(good, g, lambda x: _attempt(system, *interval_of(x)), rel_width=width,
-                                    digits=digits, midpoint=midpoint, steps=steps)
+                                    digits=digits, midpoint=midpoint, steps=steps, budget=budget)
         return g, b, (found if found is not None else best), steps
     return g, b, best, steps
 
@@ -124,8 +127,9 @@ def _frozen_upper(system: SampledSystem) -> float:
     return math.inf if upper is None else upper
 
 
-def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None, rel_width: float | None = None) -> IntervalSearch:
-    """The largest rho_U with an exactly verified certificate on [rho_lo, rho_U] (bisection)."""
+def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None, rel_width: float | None = None,
+              budget: Budget | None = None) -> IntervalSearch:
+    """The largest rho_U with an exactly verified certificate on [rho_lo, rho_U] (bisection; ``budget`` bounds it)."""
     start = time.perf_counter()
     lo = positive(rho_lo, "rho_lo")
     width = BISECTION_REL_WIDTH if rel_width is None else rel_width
@@ -133,22 +137,30 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
     cap = limit if rho_hi_max is None else min(limit, float(positive(rho_hi_max, "rho_hi_max")))
     if not math.isfinite(cap):
         cap = 1e6 * float(lo)  # no frozen limit: search a wide but finite range
+    cap = min(cap, float(PARAMETER_MAX))  # beyond the supported domain nothing is searched
     if cap <= float(lo):
         return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
     # bracket from the fixed end outwards: the certifiable range may be very short (small rho_lo)
     steps = [float(lo) * 1e-6, float(lo) * 1e-4, float(lo) * 1e-2, float(lo) * 0.3]
     steps += [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
     candidates = [h for h in (round_digits(float(lo) + step, RHO_DIGITS + 4) for step in sorted(steps)) if lo < h < cap]
-    good, best, bad, iterations = bracket_outwards(candidates, lambda hi: _attempt(system, lo, hi), Fraction(cap))
+    good, best, bad, iterations = bracket_outwards(candidates, lambda hi: _attempt(system, lo, hi), Fraction(cap), budget)
     if good is None:
-        return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start)
+        return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start,
+                              _stopped(budget))
     # geometric midpoints while the bracket spans more than a factor 2, then arithmetic
     good, bad, best, iterations = _search(system, lambda mid: (lo, mid), good, best, bad, width=width,
-                                          digits=RHO_DIGITS, midpoint="mixed", steps=iterations)
-    return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
+                                          digits=RHO_DIGITS, midpoint="mixed", steps=iterations, budget=budget)
+    return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start,
+                          _stopped(budget))
 
 
-def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width: float | None = None) -> IntervalSearch:
+def _stopped(budget: Budget | None) -> str:
+    return budget.reason() if budget is not None and budget.spent_in else ""
+
+
+def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width: float | None = None,
+              budget: Budget | None = None) -> IntervalSearch:
     """The smallest rho_L with an exactly verified certificate on [rho_L, rho_hi] (bisection in log rho).
 
     ``floor`` bounds the search from below; if it is certified the result says so (bracket (floor, 0)).
@@ -163,21 +175,24 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
     # bracket from the fixed end outwards (nearest first), stop at the first failure
     fractions = (Fraction(1) - Fraction(1, 10**6), Fraction(1) - Fraction(1, 10**4), Fraction(99, 100), Fraction(9, 10), Fraction(1, 2))
     candidates = [c for c in (round_digits(float(hi * frac), RHO_DIGITS + 4) for frac in fractions) if c < hi]
-    good, best, bad, iterations = bracket_outwards(candidates, lambda lo: _attempt(system, lo, hi), fl)
+    good, best, bad, iterations = bracket_outwards(candidates, lambda lo: _attempt(system, lo, hi), fl, budget)
     if good is None:
-        return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start)
+        return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start,
+                              _stopped(budget))
     if bad == fl:  # every bracketing point was certified: try the floor itself
         iterations += 1
         if (result := _attempt(system, fl, hi)) is not None:
             return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
     good, bad, best, iterations = _search(system, lambda mid: (mid, hi), good, best, bad, width=width,
-                                          digits=RHO_DIGITS, midpoint="geometric", steps=iterations)
-    return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start)
+                                          digits=RHO_DIGITS, midpoint="geometric", steps=iterations, budget=budget)
+    return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start,
+                          _stopped(budget))
 
 
-def frontier(system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: float | None = None) -> list[IntervalSearch]:
+def frontier(system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: float | None = None,
+             budget: Budget | None = None) -> list[IntervalSearch]:
     """rho_U*(rho_L) for each rho_L: the curve along which the two ends trade against each other."""
-    return [max_upper(system, r, rel_width=rel_width) for r in rho_lo_values]
+    return [max_upper(system, r, rel_width=rel_width, budget=budget) for r in rho_lo_values]
 
 
 __all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier"]

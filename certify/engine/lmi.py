@@ -22,9 +22,10 @@ Modelling decisions
 * **Contraction.**  The same problem with a parameter c imposes
   (P~ - A~^T P~ A~)/Tc >= c P~ + t I, i.e. A^T P A <= (1 - c Tc) P, which is
   the gamma^2 = 1 - c Tc contraction used by (iss).
-* **DPP.**  The problem is built once per system with cvxpy Parameters for
-  rho_i, rho_i^2 and c (G(rho) = G0 + rho G1, so every term is a parameter times
-  an affine expression of P~) and re-solved; interval searches reuse it.
+* **DPP.**  The left side is linear in P~: vec(M_i) = K(rho_i) vec(P~) with the 9 x 9
+  map K(rho) = K0 + rho K1 + rho^2 K2 of the system (G(rho) = G0 + rho G1).  The two
+  maps and c are cvxpy Parameters, so one compiled problem serves every system and
+  every interval: searches and sweep workers compile once and only re-solve.
 
 Strict definiteness cannot be imposed numerically; the solver's P is only a
 candidate.  :func:`candidate_certificate` rounds it to rationals and maps it back
@@ -97,46 +98,68 @@ class LmiSolution:
         return self.P is not None and self.solution_present
 
 
-class EndpointProblem:
-    """The parametrised (DPP) cvxpy problem of one system; re-solve with :meth:`solve`."""
+def endpoint_maps(system: SampledSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(K0, K1, K2): vec((P~ - A~^T P~ A~)/Tc) = (K0 + rho K1 + rho^2 K2) vec(P~), column-major vec.
 
-    def __init__(self, system: SampledSystem):
+    With A~ = J + Tc (G0 + rho G1) (G affine in rho, from (Ad)):
+    base = (P - J P J)/Tc - (G0^T P J + J P G0) - Tc G0^T P G0,
+    linear = -(G1^T P J + J P G1) - Tc (G0^T P G1 + G1^T P G0),  quadratic = -Tc G1^T P G1.
+    The maps are linear in P~, so one compiled problem serves every system (only the maps change).
+    """
+    Tc = float(system.Tc)
+    # G is affine in rho (Ad): G1 = G(2) - G(1), G0 = G(1) - G1 (A_d is only evaluated at rho > 0)
+    G_one, G_two = scaled_generator(system, 1), scaled_generator(system, 2)
+    G1 = np.array([[float(b - a) for a, b in zip(r1, r2)] for r1, r2 in zip(G_one, G_two)])
+    G0 = np.array(G_one, dtype=float) - G1
+    J = np.array(SHIFT_LIMIT, dtype=float)
+    maps = (
+        lambda P: (P - J @ P @ J) / Tc - (G0.T @ P @ J + J @ P @ G0) - Tc * (G0.T @ P @ G0),
+        lambda P: -(G1.T @ P @ J + J @ P @ G1) - Tc * (G0.T @ P @ G1 + G1.T @ P @ G0),
+        lambda P: -Tc * (G1.T @ P @ G1),
+    )
+    basis = [np.eye(9)[j].reshape(3, 3, order="F") for j in range(9)]
+    return tuple(np.column_stack([f(E).reshape(9, order="F") for E in basis]) for f in maps)  # type: ignore[return-value]
+
+
+class EndpointProblem:
+    """The parametrised (DPP) cvxpy problem of (lmi), compiled once for every system; re-solve with :meth:`solve`.
+
+    Parameters: the two endpoint maps K_i (9 x 9, see :func:`endpoint_maps`) and the contraction c.
+    """
+
+    def __init__(self):
         import cvxpy as cp  # deferred on purpose: certify verify and the exact checker never load a solver
 
-        self.system = system
-        Tc = float(system.Tc)
-        # G is affine in rho (Ad): G1 = G(2) - G(1), G0 = G(1) - G1 (A_d is only evaluated at rho > 0)
-        G_one, G_two = scaled_generator(system, 1), scaled_generator(system, 2)
-        G1_exact = tuple(tuple(b - a for a, b in zip(r1, r2)) for r1, r2 in zip(G_one, G_two))
-        G0_exact = tuple(tuple(a - b for a, b in zip(r1, rg)) for r1, rg in zip(G_one, G1_exact))
-        G0 = np.array(G0_exact, dtype=float)
-        G1 = np.array(G1_exact, dtype=float)
-        J = np.array(SHIFT_LIMIT, dtype=float)
         self.P = cp.Variable((3, 3), symmetric=True, name="P_scaled")
         self.t = cp.Variable(name="margin")
-        self.rho = [cp.Parameter(nonneg=True, name=f"rho{i}") for i in range(2)]
-        self.rho_sq = [cp.Parameter(nonneg=True, name=f"rho{i}_sq") for i in range(2)]
+        self.K = [cp.Parameter((9, 9), name=f"K{i}") for i in range(2)]
         self.c = cp.Parameter(nonneg=True, name="contraction")
         P = self.P
-        # rho-independent, linear and quadratic parts of (P - A~^T P A~)/Tc with A~ = J + Tc (G0 + rho G1)
-        base = (P - J @ P @ J) / Tc - (G0.T @ P @ J + J @ P @ G0) - Tc * (G0.T @ P @ G0)
-        linear = -(G1.T @ P @ J + J @ P @ G1) - Tc * (G0.T @ P @ G1 + G1.T @ P @ G0)
-        quadratic = -Tc * (G1.T @ P @ G1)
         constraints = [cp.trace(P) == 1, P >> 0]
-        for r, r2 in zip(self.rho, self.rho_sq):
-            M = base + r * linear + r2 * quadratic - self.c * P
+        for K in self.K:
+            M = cp.reshape(K @ cp.vec(P, order="F"), (3, 3), order="F") - self.c * P
             constraints.append((M + M.T) / 2 >> self.t * np.eye(3))
         self.problem = cp.Problem(cp.Maximize(self.t), constraints)
         assert self.problem.is_dpp()
+        self._maps: dict[SampledSystem, tuple] = {}
 
-    def solve(self, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
+    def set_parameters(self, system: SampledSystem, lo: Fraction, hi: Fraction, contraction: float) -> None:
+        """Load the endpoint maps of ``system`` at rho = lo, hi and the contraction c."""
+        if system not in self._maps:
+            if len(self._maps) > 64:
+                self._maps.clear()
+            self._maps[system] = endpoint_maps(system)
+        K0, K1, K2 = self._maps[system]
+        for K, r in zip(self.K, (lo, hi)):
+            rf = float(r)
+            K.value = K0 + rf * K1 + (rf * rf) * K2
+        self.c.value = float(contraction)
+
+    def solve(self, system: SampledSystem, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
         import cvxpy as cp  # deferred on purpose: certify verify and the exact checker never load a solver
 
         lo, hi = interval(rho_lo, rho_hi, "rho")
-        for p, p2, r in zip(self.rho, self.rho_sq, (lo, hi)):
-            p.value = float(r)
-            p2.value = float(r * r)
-        self.c.value = float(contraction)
+        self.set_parameters(system, lo, hi, contraction)
         start = time.perf_counter()
         try:
             with warnings.catch_warnings():  # "solution may be inaccurate": the status says so, the exact check decides
@@ -158,15 +181,15 @@ class EndpointProblem:
         return LmiSolution(to_original_float(Ps), Ps, float(t), status, "CLARABEL", seconds, (lo, hi), float(contraction), present)
 
 
-@lru_cache(maxsize=32)
-def endpoint_problem(system: SampledSystem) -> EndpointProblem:
-    """One DPP problem per system (SampledSystem is frozen and hashable)."""
-    return EndpointProblem(system)
+@lru_cache(maxsize=1)
+def endpoint_problem() -> EndpointProblem:
+    """The one compiled DPP problem of this process (a sweep worker compiles it once for all its points)."""
+    return EndpointProblem()
 
 
 def solve_endpoint_lmi(system: SampledSystem, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
     """Maximise the normalised margin of (lmi) on [rho_lo, rho_hi] (optionally with gamma^2 = 1 - c Tc)."""
-    return endpoint_problem(system).solve(rho_lo, rho_hi, contraction)
+    return endpoint_problem().solve(system, rho_lo, rho_hi, contraction)
 
 
 def candidate_certificate(system: SampledSystem, solution: LmiSolution):

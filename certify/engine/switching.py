@@ -18,10 +18,11 @@ from typing import Any
 import numpy as np
 
 from certify.engine.bisection import bisect
+from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_interval, has_root_outside, spectral_radius
 from certify.engine.linalg import ExactMatrix, matmul
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact, interval, positive
+from certify.numbers import PARAMETER_MAX, format_exact, interval, positive
 
 
 @dataclass(frozen=True)
@@ -101,7 +102,8 @@ def _block_lengths(max_block: int) -> list[int]:
     return sorted(out)
 
 
-def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length: int = 10, max_block: int | None = None) -> SwitchingWitness | None:
+def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length: int = 10, max_block: int | None = None,
+                     budget: Budget | None = None) -> SwitchingWitness | None:
     """Search endpoint switching sequences for a product with spectral radius > 1; prove it exactly.
 
     Searched: each frozen endpoint; every binary word up to ``max_length``; and
@@ -159,6 +161,8 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
             for n in lengths:
                 consider([(lo, n), (hi, m)], powers[hi][m] @ powers[lo][n])
     for _, blocks, rad in sorted(candidates, key=lambda c: -c[0])[:5]:
+        if budget is not None and budget.expired("the switching-witness search"):
+            return None
         witness = confirm_witness(system, (lo, hi), blocks, rad)
         if witness is not None:
             return witness
@@ -192,7 +196,8 @@ class RefutationThreshold:
         }
 
 
-def refutation_threshold(system: SampledSystem, rho_lo: Any, start: Any, stop: Any | None = None, rel_width: float = 1e-4) -> RefutationThreshold | None:
+def refutation_threshold(system: SampledSystem, rho_lo: Any, start: Any, stop: Any | None = None, rel_width: float = 1e-4,
+                         budget: Budget | None = None) -> RefutationThreshold | None:
     """Bisection on rho_U in (start, stop] for the smallest rho_U with a proved witness.
 
     ``stop`` defaults to just past the frozen limit (where a one-matrix witness exists).
@@ -204,18 +209,20 @@ def refutation_threshold(system: SampledSystem, rho_lo: Any, start: Any, stop: A
         upper = frozen_interval(system).upper_float
         if upper is None:
             return None
-        stop = Fraction(f"{upper * (1 + 1e-3):.6e}")
+        # just past the frozen limit, where A_d(stop) alone is a witness; never beyond the supported domain
+        stop = min(Fraction(f"{upper * (1 + 1e-3):.6e}"), PARAMETER_MAX)
     bad = positive(stop, "stop")
-    witness = refute_switching(system, lo, bad)
+    witness = refute_switching(system, lo, bad, budget=budget)
     if witness is None or not bad > good:
         return None
-    bad, good, found, n = bisect(bad, good, lambda mid: refute_switching(system, lo, mid), rel_width=rel_width,
-                                 digits=7, midpoint="arithmetic", max_steps=60)
+    bad, good, found, n = bisect(bad, good, lambda mid: refute_switching(system, lo, mid, budget=budget),
+                                 rel_width=rel_width, digits=7, midpoint="arithmetic", max_steps=60, budget=budget)
     witness = found if found is not None else witness
     return RefutationThreshold(rho_lo=lo, rho_hi=bad, witness=witness, bracket=(good, bad), iterations=n)
 
 
-def refutation_threshold_lower(system: SampledSystem, rho_hi: Any, start: Any, stop: Any, rel_width: float = 1e-3) -> RefutationThreshold | None:
+def refutation_threshold_lower(system: SampledSystem, rho_hi: Any, start: Any, stop: Any, rel_width: float = 1e-3,
+                               budget: Budget | None = None) -> RefutationThreshold | None:
     """Bisection (in log rho) on rho_L in [stop, start) for the largest rho_L with a proved witness on [rho_L, rho_hi].
 
     ``start``: no witness assumed (e.g. a certified rho_L); ``stop``: a smaller rho_L to try.
@@ -226,11 +233,11 @@ def refutation_threshold_lower(system: SampledSystem, rho_hi: Any, start: Any, s
     bad = positive(stop, "stop")
     if not bad < good < hi:
         return None
-    witness = refute_switching(system, bad, hi)
+    witness = refute_switching(system, bad, hi, budget=budget)
     if witness is None:
         return None
-    bad, good, found, n = bisect(bad, good, lambda mid: refute_switching(system, mid, hi), rel_width=rel_width,
-                                 digits=7, midpoint="geometric", max_steps=60)
+    bad, good, found, n = bisect(bad, good, lambda mid: refute_switching(system, mid, hi, budget=budget),
+                                 rel_width=rel_width, digits=7, midpoint="geometric", max_steps=60, budget=budget)
     witness = found if found is not None else witness
     return RefutationThreshold(rho_lo=bad, rho_hi=hi, witness=witness, bracket=(good, bad), iterations=n)
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from certify import derived
 from certify.engine.linalg import ExactMatrix
-from certify.numbers import decimal_text, format_exact, positive
+from certify.numbers import decimal_text, format_exact, parameter, positive
 
 
 def _reshape3(entries: tuple) -> tuple:
@@ -45,9 +45,9 @@ class SampledSystem:
     Tc: Fraction
 
     def __init__(self, k1: Any, k2: Any, Tc: Any):
-        object.__setattr__(self, "k1", positive(k1, "k1"))
-        object.__setattr__(self, "k2", positive(k2, "k2"))
-        object.__setattr__(self, "Tc", positive(Tc, "Tc"))
+        object.__setattr__(self, "k1", parameter(k1, "k1"))
+        object.__setattr__(self, "k2", parameter(k2, "k2"))
+        object.__setattr__(self, "Tc", parameter(Tc, "Tc"))
 
     @classmethod
     def paper(cls) -> "SampledSystem":

@@ -8,7 +8,9 @@ Layout of ``DIR``::
 
 Loading checks the sidecar against the weights (every shape, the content hash
 of the arrays, the feature count implied by the delays and the scaler length)
-and refuses a mismatch with a one-line :class:`ModelError`.  The folder is
+and ``model_sha256``, a hash over every field that changes the network's output
+(scaler center and halfwidth, clip bounds, delays, kind, weights), and refuses a
+mismatch or an unreadable archive with a one-line :class:`ModelError`.  The folder is
 built by :func:`certify.atomic.atomic_dir`, so a failed run leaves no partial
 model behind.
 """
@@ -17,6 +19,8 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -47,6 +51,16 @@ def weights_digest(arrays: dict) -> str:
         h.update(str(arr.shape).encode())
         h.update(arr.tobytes())
     return h.hexdigest()
+
+
+#: The sidecar fields that change what the network computes; ``model_sha256`` covers all of them.
+OUTPUT_FIELDS = ("kind", "inputs", "delays", "scaler", "log_alpha_bounds", "u_center", "u_scale", "weights_sha256")
+
+
+def model_digest(sidecar: dict) -> str:
+    """SHA-256 over every output-affecting sidecar field (the weights enter through weights_sha256)."""
+    core = {name: sidecar.get(name) for name in OUTPUT_FIELDS}
+    return hashlib.sha256(json.dumps(core, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
 def config_digest(config: dict) -> str:
@@ -122,7 +136,7 @@ class TrainedModel:
         return self.u_center + self.u_scale * self.output(raw)
 
     def sidecar(self) -> dict:
-        return {
+        side = {
             "format": FORMAT,
             "kind": self.kind,
             "inputs": self.inputs,
@@ -140,10 +154,12 @@ class TrainedModel:
             "domain": self.domain,
             "metrics": self.metrics,
         }
+        side["model_sha256"] = model_digest(side)
+        return side
 
     def save(self, directory: str | os.PathLike, flag: str = "--out") -> Path:
         """Write ``weights.npz`` and ``model.json`` into ``directory``, atomically."""
-        with atomic_dir(directory, flag=flag) as tmp:
+        with atomic_dir(directory, flag=flag, what="trained model") as tmp:
             np.savez(tmp / WEIGHTS, **self.arrays)
             (tmp / SIDECAR).write_text(json.dumps(self.sidecar(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
         return Path(directory)
@@ -167,8 +183,10 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
     try:
         with np.load(weights_path, allow_pickle=False) as npz:
             arrays = {k: npz[k] for k in npz.files}
-    except (OSError, ValueError) as exc:
-        raise ModelError(f"{weights_path} is not a readable .npz file: {exc}") from None
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
+        # a truncated or byte-flipped archive: say so in one line, never as numpy's pickle hint
+        reason = "truncated or corrupted archive" if "pickle" in str(exc) else f"{type(exc).__name__}: {exc}"
+        raise ModelError(f"{weights_path} is not a readable .npz file ({reason})") from None
     missing = [n for n in ARRAY_NAMES if n not in arrays]
     if missing:
         raise ModelError(f"{weights_path} lacks {', '.join(missing)}")
@@ -180,6 +198,11 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
             )
     if weights_digest(arrays) != side.get("weights_sha256"):
         raise ModelError(f"{weights_path} does not match the sidecar's weights_sha256 (weights changed after training?)")
+    if "model_sha256" not in side:
+        raise ModelError(f"{side_path} has no model_sha256 (written by an older certify): retrain with certify train")
+    if model_digest(side) != side["model_sha256"]:
+        raise ModelError(f"{side_path}: the scaler, clip bounds, delays or kind differ from what model_sha256 covers "
+                         "(edited after training?)")
     config = side.get("config")
     if config is not None and config_digest(config) != side.get("config_hash"):
         raise ModelError(f"{side_path}: config_hash does not match the stored config")

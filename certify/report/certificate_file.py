@@ -18,9 +18,9 @@ from fractions import Fraction
 from typing import Any
 
 import certify.tolerances as tol
+from certify.engine.certificate import SHA256_COVERS
 from certify.numbers import format_exact
 
-SHA256_COVERS = "canonical JSON (sorted keys, no whitespace) of {schema, system, rho, P}"
 _LIBRARIES = ("certify", "numpy", "scipy", "sympy", "cvxpy", "clarabel", "matplotlib")
 
 
@@ -56,8 +56,6 @@ def certificate_document(result) -> dict[str, Any] | None:
     engine = result.engine
     lmi = engine.certify_result.lmi if engine is not None and engine.certify_result is not None else None
     ver = result.verification
-    doc["sha256"] = cert.sha256()
-    doc["sha256_covers"] = SHA256_COVERS
     doc["audit"] = {
         "verdict": result.verdict.value,
         "exactly_verified": ver is not None and ver.valid is True,

@@ -80,7 +80,8 @@ def _verdict(result) -> Section:
     cfg = result.config
     return Section("Verdict", (
         Paragraph(f"**{result.verdict.value.upper()}** (exit code {int(result.exit_code)}): {result.reason}."),
-        Paragraph(f"Configuration: {cfg.describe()}."),
+        Paragraph(f"Audited: {cfg.values_text()}."),
+        Paragraph(f"Configuration: {cfg.title} ({cfg.describe()})."),
         Paragraph(
             "A verdict of certified comes only from an exact rational re-verification of a rationalised "
             "Lyapunov matrix P (no solver status, float eigenvalue or tolerance can produce it)."
@@ -178,7 +179,8 @@ def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert
     )))
     sections.append(Section("What is not proved", (BulletList(NOT_PROVED),)))
     sections.append(_reporting(result))
-    return Document(title=f"certify audit: {result.config.title}", sections=tuple(s for s in sections if s is not None))
+    # the title names the values actually audited (a --rho override must not hide behind the file's title)
+    return Document(title=f"certify audit: {result.config.values_text()}", sections=tuple(s for s in sections if s is not None))
 
 
 __all__ = ["Document", "Section", "Paragraph", "BulletList", "Table", "Code", "Figure", "build_document", "ASSUMPTIONS", "NOT_PROVED"]

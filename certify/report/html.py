@@ -17,11 +17,11 @@ body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:72rem;mar
 table{border-collapse:collapse;margin:0.5rem 0 1.2rem;font-size:0.9rem}
 th,td{border:1px solid #ccc;padding:0.3rem 0.5rem;vertical-align:top;text-align:left}
 th{background:#f0f0f0}
-td.pass{background:#e3f4e1}td.fail{background:#f9dede}td.inconclusive{background:#fff3cd}td.skip{background:#eee}
+td.pass{background:#e3f4e1}td.fail{background:#f9dede}td.warn{background:#fde7c8}td.inconclusive{background:#fff3cd}td.skip{background:#eee}
 pre{background:#f6f6f6;padding:0.6rem;overflow-x:auto}
 figure{margin:1rem 0}img{max-width:100%;border:1px solid #ddd}figcaption{font-size:0.9rem;color:#444}
 """
-_STATUSES = {"pass", "fail", "inconclusive", "skip", "answered", "MISSING"}
+_STATUSES = {"pass", "fail", "warn", "inconclusive", "skip", "answered", "MISSING"}
 
 
 def _inline(text: str) -> str:
@@ -54,7 +54,7 @@ def render_html(doc: Document, folder: str | Path) -> str:
                 for row in block.rows:
                     cells = []
                     for c in row:
-                        cls = f' class="{"pass" if c == "answered" else "fail" if c == "MISSING" else c}"' if c in _STATUSES else ""
+                        cls = f' class="{"pass" if c == "answered" else "warn" if c == "MISSING" else c}"' if c in _STATUSES else ""
                         cells.append(f"<td{cls}>{_inline(c)}</td>")
                     out.append("<tr>" + "".join(cells) + "</tr>")
                 out.append("</tbody></table>")

@@ -13,9 +13,34 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from certify.errors import ConfigError
+from certify.numbers import format_exact
 from certify.tomlfile import check_top_level, list_value, positive_value, read_toml, string_value, table_of, where
 
 SWEEP_AXES = ("k1", "k2", "Tc", "rho_L")
+
+#: The largest grid accepted without ``--max-points``: at ~0.04 s per point on 2 cores, 10^4 points is
+#: minutes of work; 10^6 would be days, and num = 10^12 would not even fit in memory.
+MAX_POINTS = 10_000
+
+
+def _axis_size(raw: Any) -> int:
+    """How many values an axis spec holds, read before any value is generated."""
+    if isinstance(raw, list):
+        return len(raw)
+    if isinstance(raw, dict) and isinstance(raw.get("num"), int) and not isinstance(raw.get("num"), bool):
+        return max(1, raw["num"])
+    return 1
+
+
+def _check_size(grid: Mapping[str, Any], max_points: int, source: str | None) -> None:
+    total = 1
+    for name in SWEEP_AXES:
+        if name in grid:
+            total *= _axis_size(grid[name])
+        if total > max_points:
+            sizes = " x ".join(str(_axis_size(grid[n])) for n in SWEEP_AXES if n in grid)
+            raise ConfigError(f"{where(source, 'grid')}: {sizes} is more than {max_points} points "
+                              "(raise the limit with --max-points N)")
 
 
 def _axis_values(raw: Any, key: str, source: str | None) -> tuple[Fraction, ...]:
@@ -97,8 +122,13 @@ class SweepConfig:
             n *= len(v)
         return n
 
+    def identity(self) -> dict[str, list[str]]:
+        """The grid's exact values per axis: two sweeps are the same grid iff their identities are equal."""
+        return {name: [format_exact(v) for v in vals] for name, vals in self.axes}
 
-def sweep_config_from_dict(doc: Mapping[str, Any], source: str | None = None) -> SweepConfig:
+
+def sweep_config_from_dict(doc: Mapping[str, Any], source: str | None = None, max_points: int = MAX_POINTS) -> SweepConfig:
+    """Validate a parsed grid document; a grid over ``max_points`` is refused before any value is generated."""
     check_top_level(doc, ("title", "system", "certificate", "grid"), source)
     title = string_value(doc["title"], "title", source) if "title" in doc else (Path(source).stem if source else "sweep")
     base_sys = table_of(doc, "system", ("k1", "k2", "Tc"), source)
@@ -106,6 +136,7 @@ def sweep_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
     grid = table_of(doc, "grid", SWEEP_AXES, source)
     if not grid:
         raise ConfigError(f"{where(source, 'grid')}: missing or empty (give at least one of {', '.join(SWEEP_AXES)})")
+    _check_size(grid, max_points, source)
     base = {"k1": base_sys.get("k1"), "k2": base_sys.get("k2"), "Tc": base_sys.get("Tc"), "rho_L": base_cert.get("rho_L")}
     base_key = {"k1": "system.k1", "k2": "system.k2", "Tc": "system.Tc", "rho_L": "certificate.rho_L"}
     axes = []
@@ -121,10 +152,9 @@ def sweep_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
     return SweepConfig(axes=tuple(axes), title=title, source=source or "<dict>")
 
 
-def load_sweep_config(path: str | Path) -> SweepConfig:
+def load_sweep_config(path: str | Path, max_points: int = MAX_POINTS) -> SweepConfig:
     doc, source = read_toml(path)
-    return sweep_config_from_dict(doc, source)
+    return sweep_config_from_dict(doc, source, max_points)
 
 
-
-__all__ = ["SWEEP_AXES", "SweepConfig", "sweep_config_from_dict", "load_sweep_config"]
+__all__ = ["SWEEP_AXES", "MAX_POINTS", "SweepConfig", "sweep_config_from_dict", "load_sweep_config"]

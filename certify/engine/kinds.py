@@ -1,0 +1,77 @@
+"""Every certificate kind certify writes, and its exact checker, keyed by the file's ``schema``.
+
+``certify verify`` (and :func:`certify.verify`) reads a file, looks at its schema and
+runs that kind's checker: pure ``Fraction`` arithmetic, no solver imported.
+
+| schema | what it proves | checker |
+| --- | --- | --- |
+| ``certify.certificate/1`` | common quadratic P of Theorem 1 (lmi) on [rho_L, rho_U] | :func:`certify.engine.exact.verify` |
+
+Adding a kind is one entry of :data:`KINDS`.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from certify.engine import certificate, exact
+from certify.errors import CertificateFormatError
+
+
+@dataclass(frozen=True)
+class Kind:
+    """One certificate kind: its schema, what it is, its class, how to parse it and how to check it exactly."""
+
+    schema: str
+    title: str
+    cls: type
+    from_json: Callable[[Any], Any]  # the strictly decoded JSON object -> a certificate of ``cls``
+    check: Callable[[Any], Any]  # certificate -> its exact verification (``.valid is True`` or not)
+
+
+KINDS: dict[str, Kind] = {
+    kind.schema: kind
+    for kind in (
+        Kind(certificate.SCHEMA, "common quadratic Lyapunov certificate (Theorem 1)", certificate.Certificate,
+             certificate.from_decoded, exact.verify),
+    )
+}
+
+
+def read(path: str | os.PathLike) -> tuple[Kind, Any]:
+    """(kind, certificate object) of a file; malformed or unknown files raise CertificateFormatError (one line)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except IsADirectoryError:
+        raise CertificateFormatError(f"{path} is a directory, expected a certificate file") from None
+    except OSError as exc:
+        raise CertificateFormatError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise CertificateFormatError(f"{path} is not UTF-8 text") from None
+    obj = certificate.decode(text, str(path))
+    if not isinstance(obj, dict):
+        raise CertificateFormatError(f"{path}: a certificate must be a JSON object, got {type(obj).__name__}")
+    schema = obj.get("schema")
+    if schema not in KINDS:
+        known = ", ".join(KINDS)
+        raise CertificateFormatError(f"{path}: unknown schema {schema!r} (certify reads {known})")
+    kind = KINDS[schema]
+    return kind, kind.from_json(obj)
+
+
+def kind_of(cert: Any) -> Kind:
+    for kind in KINDS.values():
+        if isinstance(cert, kind.cls):
+            return kind
+    raise CertificateFormatError(f"not a certificate certify knows: {type(cert).__name__}")
+
+
+def check(cert: Any) -> Any:
+    """The exact check of any certificate object (dispatch on its kind)."""
+    return kind_of(cert).check(cert)
+
+
+__all__ = ["Kind", "KINDS", "read", "check", "kind_of"]

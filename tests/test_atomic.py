@@ -88,7 +88,7 @@ def test_outputs_get_the_usual_permissions_not_mkdtemp_0700(tmp_path):
 
     umask = os.umask(0o022)
     try:
-        with atomic_dir(tmp_path / "r") as tmp:
+        with atomic_dir(tmp_path / "r"):
             pass
         atomic_write_text(tmp_path / "f.json", "{}")
     finally:

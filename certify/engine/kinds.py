@@ -6,6 +6,7 @@ runs that kind's checker: pure ``Fraction`` arithmetic, no solver imported.
 | schema | what it proves | checker |
 | --- | --- | --- |
 | ``certify.certificate/1`` | common quadratic P of Theorem 1 (lmi) on [rho_L, rho_U] | :func:`certify.engine.exact.verify` |
+| ``certify.polynomial/1`` | homogeneous polynomial V with JSR of the endpoint set < gamma (SOS) | :func:`certify.engine.sos.check.check_polynomial_certificate` |
 
 Adding a kind is one entry of :data:`KINDS`.
 """
@@ -17,6 +18,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from certify.engine import certificate, exact
+from certify.engine.sos import certificate as sos_certificate
+from certify.engine.sos import check as sos_check
 from certify.errors import CertificateFormatError
 
 
@@ -36,6 +39,8 @@ KINDS: dict[str, Kind] = {
     for kind in (
         Kind(certificate.SCHEMA, "common quadratic Lyapunov certificate (Theorem 1)", certificate.Certificate,
              certificate.from_decoded, exact.verify),
+        Kind(sos_certificate.SCHEMA, "polynomial (SOS) Lyapunov certificate, arbitrary switching",
+             sos_certificate.PolynomialCertificate, sos_certificate.from_decoded, sos_check.check_polynomial_certificate),
     )
 }
 

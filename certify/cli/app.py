@@ -14,11 +14,24 @@ import sys
 import traceback
 
 from certify import __version__
-from certify.cli import ablate, audit, coverage, derive, evaluate, interval, paper_check, simulate, sweep, train, verify
+from certify.cli import (
+    ablate,
+    audit,
+    coverage,
+    derive,
+    evaluate,
+    interval,
+    jsr,
+    paper_check,
+    simulate,
+    sweep,
+    train,
+    verify,
+)
 from certify.errors import CertifyError, ExitCode
 
 #: Every subcommand, in the order ``certify --help`` lists them.
-COMMANDS = (audit, sweep, verify, interval, derive, simulate, train, coverage, ablate, evaluate, paper_check)
+COMMANDS = (audit, sweep, verify, interval, jsr, derive, simulate, train, coverage, ablate, evaluate, paper_check)
 
 
 class _Parser(argparse.ArgumentParser):

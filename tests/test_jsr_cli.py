@@ -1,0 +1,85 @@
+"""``certify jsr FILE.json``: one JSON document with exact bounds, strict input, exit codes 0 / 2 / 3."""
+from __future__ import annotations
+
+import json
+import math
+from fractions import Fraction
+
+import pytest
+
+import certify.engine.jsr.enclosure as jsr_engine
+from certify.cli.app import main
+from certify.engine.system import SampledSystem
+
+
+def _write(tmp_path, obj, name="in.json") -> str:
+    path = tmp_path / name
+    path.write_text(obj if isinstance(obj, str) else json.dumps(obj), encoding="utf-8")
+    return str(path)
+
+
+def test_json_output_is_one_document_with_exact_bounds(tmp_path, capsys):
+    # the golden pair: JSR = (1 + sqrt 5)/2 (Jungers 2009); entries as JSON integers and as strings
+    path = _write(tmp_path, {"matrices": [[[1, 1], [0, 1]], [["1", "0"], ["1", "1"]]]})
+    assert main(["jsr", path, "--json", "--seconds", "1"]) == 0
+    out = json.loads(capsys.readouterr().out)  # exactly one document
+    lower, upper = Fraction(out["lower"]), Fraction(out["upper"])
+    assert lower <= (1 + math.sqrt(5)) / 2 <= upper
+    assert out["witness"]["product"] and out["certificate"]["certificate"]["P"]
+
+
+def test_affine_family_of_the_paper(tmp_path, capsys):
+    system = SampledSystem.paper()
+    one, two = system.A_exact(1), system.A_exact(2)
+    A1 = [[str(b - a) for a, b in zip(r1, r2)] for r1, r2 in zip(one, two)]
+    A0 = [[str(a - (b - a)) for a, b in zip(r1, r2)] for r1, r2 in zip(one, two)]
+    path = _write(tmp_path, {"A0": A0, "A1": A1, "rho": ["0.1", "4"]})
+    assert main(["jsr", path, "--json", "--seconds", "1"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert Fraction(out["lower"]) <= Fraction(out["upper"]) < 1  # stable under arbitrary switching on [0.1, 4]
+    assert out["input"]["origin"] == {"kind": "affine", "rho": ["1/10", "4"]}
+
+
+def test_human_output_and_degree(tmp_path, capsys):
+    path = _write(tmp_path, {"matrices": [[[1, 0], [1, 0]], [[0, 1], [0, -1]]]})  # [PJ08] Ex. 2.8: JSR 1
+    assert main(["jsr", path, "--degree", "4", "--seconds", "1"]) == 0
+    text = capsys.readouterr().out
+    assert "lower" in text and "upper" in text and "degree 4" in text
+
+
+@pytest.mark.parametrize("content, field", [
+    ({"matrices": [[[1, "x"], [0, 1]]]}, "matrices[0][0][1]"),
+    ({"matrices": [[[1, 2], [3]]]}, "matrices[0]"),
+    ({"matrices": [[[1]], [[1, 0], [0, 1]]]}, "matrices[1]"),
+    ({"matrices": []}, "matrices"),
+    ({"matrices": [[[True]]]}, "matrices[0][0][0]"),
+    ({"matrices": [[["1e999999"]]]}, "matrices[0][0][0]"),
+    ({"A0": [[1]], "A1": [[1]]}, "rho"),
+    ({"A0": [[1]], "A1": [[1]], "rho": ["2", "1"]}, "rho"),
+    ({"A0": [[1]], "A1": [[1, 0], [0, 1]], "rho": [0, 1]}, "A1"),
+    ({"matrices": [[[1]]], "extra": 1}, "extra"),
+    ('{"matrices": [[[1]]], "matrices": [[[2]]]}', "duplicate key"),
+    ('{"matrices": [[[NaN]]]}', "NaN"),
+    ("[1, 2", "not valid JSON"),
+])
+def test_malformed_input_is_exit_2_with_a_one_line_message(tmp_path, capsys, content, field):
+    assert main(["jsr", _write(tmp_path, content)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and field in err
+
+
+@pytest.mark.parametrize("flag", [["--degree", "3"], ["--degree", "two"], ["--seconds", "-1"]])
+def test_bad_flags_are_exit_2(tmp_path, capsys, flag):
+    assert main(["jsr", _write(tmp_path, {"matrices": [[[1]]]}), *flag]) == 2
+
+
+def test_missing_file_is_exit_2(tmp_path, capsys):
+    assert main(["jsr", str(tmp_path / "absent.json")]) == 2
+
+
+def test_no_upper_bound_is_exit_3(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(jsr_engine, "default_strategies", lambda degree=2: [])  # no strategy: nothing proved above
+    path = _write(tmp_path, {"matrices": [[[1, 1], [0, 1]]]})
+    assert main(["jsr", path, "--json", "--seconds", "0.5"]) == 3
+    out = json.loads(capsys.readouterr().out)
+    assert out["upper"] is None and Fraction(out["lower"]) <= 1

@@ -10,7 +10,7 @@ nothing on disk outside it can change what these functions compute.
 """
 from fractions import Fraction
 
-__all__ = ["A_d_entries", "F_entries", "frozen_jury", "cubic_jury", "forcing_B", "g_of_residuals", "iss_gain_squared", "x1_next", "x2_next", "expert_u", "student_u", "observer_p", "observer_dhat", "observer_u", "observer_M", "observer_charpoly", "observer_L_minus_1", "alpha_u"]
+__all__ = ["A_d_entries", "F_entries", "frozen_jury", "cubic_jury", "forcing_B", "g_of_residuals", "iss_gain_squared", "x1_next", "x2_next", "expert_u", "student_u", "observer_p", "observer_dhat", "observer_u", "observer_M", "observer_charpoly", "observer_L_minus_1", "alpha_u", "action_per_gain", "reference_step_direction", "regime_jump_vector", "regime_jump_direction", "action_jump_direction"]
 
 def A_d_entries(_a0, _a1, _a2, _a3):
     'A_d(rho) of (Ad), row-major 3x3; arguments _a0 = k_1, _a1 = k_2, _a2 = T_c, _a3 = rho'
@@ -83,3 +83,23 @@ def observer_L_minus_1(_a0, _a1, _a2, _a3):
 def alpha_u(_a0, _a1, _a2, _a3):
     'the action-derived label alpha^u of (alphau); arguments _a0 = u_{p,k}, _a1 = k_2, _a2 = q_k, _a3 = \\Delta x_{2\\,k}'
     return (_a0 - _a1*_a3)/(_a1*_a2)
+
+def action_per_gain(_a0, _a1, _a2):
+    'v of (cornerbound): u = k2 v^T xi, v = c(a alphahat)/a with s = 1/a, affine in (s, alphahat); arguments _a0 = alphahat, _a1 = s, _a2 = k_1'
+    return (_a0*_a2, -_a1, -_a0 + _a1)
+
+def reference_step_direction():
+    'the direction in xi of a reference step at rest (reststep), per unit step'
+    return (1, 0, 0)
+
+def regime_jump_vector(_a0, _a1, _a2, _a3, _a4):
+    'v_k of (jumpdir): xi_k = A_d(rho_{k-1}) xi_{k-1} + v_k at a change of a_k, d_k; arguments _a0 = T_c, _a1 = \\Delta a_k, _a2 = \\Delta d_k, _a3 = x_{2,k-1}, _a4 = x_{2,k}'
+    return (-_a0*_a1*_a3 - _a0*_a2, _a1*_a4 + _a2, _a1*_a3 + _a2)
+
+def regime_jump_direction(_a0):
+    'h = dv_k/dDelta d of (jumpdir): the direction of a regime change in xi; arguments _a0 = T_c'
+    return (-_a0, 1, 1)
+
+def action_jump_direction():
+    'the direction of the Tc Delta a u_{k-1} part of v_k of (jumpdir)'
+    return (0, 1, 0)

@@ -23,7 +23,18 @@ from typing import Callable
 import sympy as sp
 
 from certify.codegen import function_source
-from certify.derivations import factorization, forced, iss, jury, labels, recursion, timing
+from certify.derivations import (
+    factorization,
+    forced,
+    iss,
+    jury,
+    labels,
+    observer,
+    recursion,
+    regimes,
+    saturation,
+    timing,
+)
 from certify.derivations import observer_sampled as obs
 from certify.derivations.symbols import (
     Tc,
@@ -98,6 +109,16 @@ SPECS: tuple[tuple[str, str, Callable[[], tuple]], ...] = (
      lambda: (_observer_boundary(), (a, k1, k2, Tc))),
     ("alpha_u", "the action-derived label alpha^u of (alphau)",
      lambda: (labels.action_derived_label().result, (labels.u_p, k2, factorization.q_k, factorization.dx2_k))),
+    ("action_per_gain", "v of (cornerbound): u = k2 v^T xi, v = c(a alphahat)/a with s = 1/a, affine in (s, alphahat)",
+     lambda: (tuple(saturation.action_vector()), (alpha_hat, saturation.s, k1))),
+    ("reference_step_direction", "the direction in xi of a reference step at rest (reststep), per unit step",
+     lambda: (tuple(saturation.reference_step_direction()), ())),
+    ("regime_jump_vector", "v_k of (jumpdir): xi_k = A_d(rho_{k-1}) xi_{k-1} + v_k at a change of a_k, d_k",
+     lambda: (tuple(regimes.jump_vector_in_states()), (Tc, observer.delta_a, observer.delta_d, x2_km1, x2_k))),
+    ("regime_jump_direction", "h = dv_k/dDelta d of (jumpdir): the direction of a regime change in xi",
+     lambda: (tuple(regimes.disturbance_jump_direction()), (Tc,))),
+    ("action_jump_direction", "the direction of the Tc Delta a u_{k-1} part of v_k of (jumpdir)",
+     lambda: (tuple(regimes.action_jump_direction()), ())),
 )
 
 HEADER = '''"""Functions compiled from ``certify.derivations``: GENERATED, do not edit.

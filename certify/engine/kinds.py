@@ -7,6 +7,7 @@ runs that kind's checker: pure ``Fraction`` arithmetic, no solver imported.
 | --- | --- | --- |
 | ``certify.certificate/1`` | common quadratic P of Theorem 1 (lmi) on [rho_L, rho_U] | :func:`certify.engine.exact.verify` |
 | ``certify.polynomial/1`` | homogeneous polynomial V with JSR of the endpoint set < gamma (SOS) | :func:`certify.engine.sos.check.check_polynomial_certificate` |
+| ``certify.region/1`` | ellipsoid E invariant and unsaturated on the declared domain, with its step, jump and dwell bounds | :func:`certify.engine.region.certificate.check` |
 
 Adding a kind is one entry of :data:`KINDS`.
 """
@@ -18,6 +19,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from certify.engine import certificate, exact
+from certify.engine.region import certificate as region
 from certify.engine.sos import certificate as sos_certificate
 from certify.engine.sos import check as sos_check
 from certify.errors import CertificateFormatError
@@ -41,6 +43,8 @@ KINDS: dict[str, Kind] = {
              certificate.from_decoded, exact.verify),
         Kind(sos_certificate.SCHEMA, "polynomial (SOS) Lyapunov certificate, arbitrary switching",
              sos_certificate.PolynomialCertificate, sos_certificate.from_decoded, sos_check.check_polynomial_certificate),
+        Kind(region.SCHEMA, "regional certificate: invariant, unsaturated ellipsoid of the deployed loop",
+             region.RegionCertificate, region.from_json, region.check),
     )
 }
 

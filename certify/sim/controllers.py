@@ -4,7 +4,8 @@
 * :class:`Observer`: the nominal DOB controller (dobcontrol), (dob), sampled as
   derived in ``certify.derivations.observer_sampled``;
 * :class:`Student`: the structured student (studentlaw) with an inverse-gain
-  estimator (oracle, constant or the trained MLP);
+  estimator (oracle, constant, the trained MLP, or an externally given alpha_k
+  sequence for falsification: :func:`alpha_sequence_student`);
 * :class:`MLPPolicy`, :class:`CallablePolicy`: direct-action policies mapping
   the static observation (x1, x2, r) or the 27 history features straight to u.
 
@@ -20,7 +21,14 @@ import numpy as np
 
 from certify.errors import ParameterError
 from certify.numbers import finite_float
-from certify.sim.estimators import ConstantEstimator, MLPEstimator, MLPWeights, OracleEstimator, check_mlp
+from certify.sim.estimators import (
+    ConstantEstimator,
+    MLPEstimator,
+    MLPWeights,
+    OracleEstimator,
+    SequenceEstimator,
+    check_mlp,
+)
 from certify.sim.features import N_FEATURES
 
 #: The paper's frozen, independently tuned observer gain (Section 7).
@@ -55,7 +63,7 @@ class Observer:
         return "observer"
 
 
-Estimator = Union[OracleEstimator, ConstantEstimator, MLPEstimator]
+Estimator = Union[OracleEstimator, ConstantEstimator, MLPEstimator, SequenceEstimator]
 
 
 @dataclass(frozen=True)
@@ -65,8 +73,8 @@ class Student:
     estimator: Estimator = field(default_factory=OracleEstimator)
 
     def __post_init__(self):
-        if not isinstance(self.estimator, (OracleEstimator, ConstantEstimator, MLPEstimator)):
-            raise ParameterError(f"estimator must be an Oracle/Constant/MLPEstimator, got {type(self.estimator).__name__}")
+        if not isinstance(self.estimator, (OracleEstimator, ConstantEstimator, MLPEstimator, SequenceEstimator)):
+            raise ParameterError(f"estimator must be an Oracle/Constant/MLP/SequenceEstimator, got {type(self.estimator).__name__}")
 
     @property
     def label(self) -> str:
@@ -74,6 +82,8 @@ class Student:
             return "student-oracle"
         if isinstance(self.estimator, ConstantEstimator):
             return "student-constant"
+        if isinstance(self.estimator, SequenceEstimator):
+            return "student-sequence"
         return "student"
 
 
@@ -123,6 +133,12 @@ class CallablePolicy:
     @property
     def label(self) -> str:
         return self.name
+
+
+def alpha_sequence_student(alpha) -> Student:
+    """The structured law (studentlaw) applied with an externally given alpha_k sequence (falsification)."""
+    estimator = alpha if isinstance(alpha, SequenceEstimator) else SequenceEstimator(alpha)
+    return Student(estimator)
 
 
 Controller = Union[Expert, Observer, Student, MLPPolicy, CallablePolicy]

@@ -7,9 +7,10 @@ Per sample k and item b (case c), with the timing of docs/simulation.md:
    dx1 = (x1m - x1m_{k-1})/Tc (0 at k = 0); push (e, x2m, dx1) into the item's
    own history ring (histories never cross items or trajectories);
 2. act: expert (up) with held a_k, d_k; observer (dobsampled), (dob),
-   (dobcontrol); student (studentlaw) with alpha from the oracle, a constant or
-   the MLP (alphaout) of the 27 features; direct MLP; or a Python callable
-   (u supplied from outside, step-synchronous path); saturate at u_max;
+   (dobcontrol); student (studentlaw) with alpha from the oracle, a constant,
+   the MLP (alphaout) of the 27 features or a given sequence alpha_k; direct
+   MLP; or a Python callable (u supplied from outside, step-synchronous path);
+   saturate at u_max;
 3. accumulate window metrics on the true state; flag divergence;
 4. advance the plant (x1d), (x2d) with the held a_{k+1}, d_{k+1}.
 
@@ -30,7 +31,7 @@ from certify.errors import ParameterError
 from certify.numbers import finite_float
 from certify.sim.cases import Case
 from certify.sim.controllers import CallablePolicy, Controller, Expert, MLPPolicy, Observer, Student
-from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstimator
+from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstimator, SequenceEstimator
 from certify.sim.features import DELAYS, HISTORY, N_FEATURES
 from certify.sim.laws import law_functions
 from certify.sim.metrics import DIVERGENCE_E1, DIVERGENCE_SATURATION, WindowMetrics
@@ -41,7 +42,7 @@ from certify.tolerances import SIM_WINDOW_EDGE
 # controller kinds in the compiled loop
 K_EXPERT, K_OBSERVER, K_STUDENT, K_MLP, K_CALLABLE = 0, 1, 2, 3, 4
 # estimator kinds of a student
-E_ORACLE, E_CONSTANT, E_MLP = 0, 1, 2
+E_ORACLE, E_CONSTANT, E_MLP, E_SEQUENCE = 0, 1, 2, 3
 # recorded channels
 REC_X1, REC_X2, REC_U, REC_X1M, REC_X2M, REC_ALPHA = range(6)
 N_REC = 6
@@ -99,7 +100,7 @@ def _kernel():
             A, D, R, N1, N2, nsteps, win_lo, win_hi,
             case_of, kind, gainL, est_kind, est_const, mlp_of,
             W1, b1, W2, b2, W3, b3, center, half, clipc, out_lo, out_hi, out_kind, u_center, u_scale, in_kind,
-            u_override,
+            u_override, seq_bank, seq_len, seq_of,
             x1s, x2s, x1m_prev, x2m_prev, ps, dhats, hist,
             acc, diverged, div_step, sat_count,
             rec, rec_every, feat_rec, delays):
@@ -166,6 +167,9 @@ def _kernel():
                         alpha = 1.0 / A[c, k]
                     elif ek == E_CONSTANT:
                         alpha = est_const[b]
+                    elif ek == E_SEQUENCE:
+                        q = seq_of[b]
+                        alpha = seq_bank[q, k if k < seq_len[q] else seq_len[q] - 1]
                     else:
                         m = mlp_of[b]
                         y = mlp_eval(m, raw, W1, b1, W2, b2, W3, b3, center, half, clipc, h1buf, h2buf)
@@ -308,6 +312,20 @@ def _pack_mlps(controllers: Sequence[Controller]):
     return (W1, b1, W2, b2, W3, b3, center, half, clipc, out_lo, out_hi, out_kind, u_center, u_scale, in_kind), nets
 
 
+def _pack_sequences(controllers: Sequence[Controller], controller_of: np.ndarray):
+    """The alpha sequences of every SequenceEstimator student, zero-padded into one (n, L) array."""
+    sequences = {j: ctrl.estimator.alpha for j, ctrl in enumerate(controllers)
+                 if isinstance(ctrl, Student) and isinstance(ctrl.estimator, SequenceEstimator)}
+    order = {j: q for q, j in enumerate(sequences)}
+    bank = np.zeros((max(1, len(sequences)), max([len(s) for s in sequences.values()] or [1])))
+    lengths = np.ones(bank.shape[0], np.int64)
+    for j, q in order.items():
+        bank[q, : len(sequences[j])] = sequences[j]
+        lengths[q] = len(sequences[j])
+    seq_of = np.array([order.get(int(j), 0) for j in controller_of], dtype=np.int64)
+    return bank, lengths, seq_of
+
+
 def _callable_inputs(ctrl: CallablePolicy, items, x1, x2, x1m_prev, hist, N1, N2, R, case_of, k, Tc):
     """Raw inputs of a callable policy at step k for its items (mirrors steps 1 of the loop)."""
     c = case_of[items]
@@ -414,6 +432,8 @@ def simulate(
                 est_kind[b] = E_ORACLE
             elif isinstance(ctrl.estimator, ConstantEstimator):
                 est_kind[b] = E_CONSTANT; est_const[b] = ctrl.estimator.alpha
+            elif isinstance(ctrl.estimator, SequenceEstimator):
+                est_kind[b] = E_SEQUENCE
             else:
                 est_kind[b] = E_MLP; mlp_of[b] = net_index[controller_of[b]]
         elif isinstance(ctrl, MLPPolicy):
@@ -429,6 +449,7 @@ def simulate(
     n_rec = (N - 1) // record_every + 1 if record else 0
     rec = np.full((B, n_rec, N_REC), np.nan)
     feat_rec = np.full((B, min(record_features, N), N_FEATURES), np.nan)
+    seq_bank, seq_len, seq_of = _pack_sequences(controllers, controller_of)
     run = _kernel()
     callable_items = [(ctrl, np.flatnonzero(controller_of == j)) for j, ctrl in enumerate(controllers) if isinstance(ctrl, CallablePolicy)]
     if callable_items:
@@ -449,7 +470,7 @@ def simulate(
         run(k_lo, k_hi, Tc, config.k1, config.k2, config.u_max, DIVERGENCE_E1,
             A, D, R, N1, N2, nsteps, win_lo, win_hi,
             case_of, kind, gainL, est_kind, est_const, mlp_of,
-            *bank, u_override,
+            *bank, u_override, seq_bank, seq_len, seq_of,
             x1, x2, x1m_prev, x2m_prev, p, dhat, hist,
             acc, diverged, div_step, sat_count,
             rec, record_every, feat_rec, DELAY_ARRAY)

@@ -3,7 +3,8 @@
 Implements (alphaout): alpha = exp(clip(f_theta(z), log alpha_L, log alpha_U))
 with f_theta a 27-H1-H2-1 ReLU network and z the clipped, scaled features of
 (features).  :class:`OracleEstimator` (alpha = 1/a, privileged) and
-:class:`ConstantEstimator` serve tests and references.  The compiled loop
+:class:`ConstantEstimator` serve tests and references; :class:`SequenceEstimator`
+(an externally given alpha_k sequence) serves falsification.  The compiled loop
 evaluates the same formula as :meth:`MLPEstimator.alpha`.
 """
 from __future__ import annotations
@@ -77,6 +78,49 @@ class ConstantEstimator:
         if value <= 0:
             raise ParameterError(f"alpha must be > 0, got {self.alpha!r}")
         object.__setattr__(self, "alpha", value)
+
+
+@dataclass(frozen=True, eq=False)
+class SequenceEstimator:
+    """alpha_k = alpha[k], an externally given sequence (held at its last value past its end).
+
+    For falsification: the regional certificate claims no saturation for *every* sequence inside
+    the clip, so bang-bang and random switching between the clip ends are the natural adversaries
+    (:meth:`bang_bang`, :meth:`random_switching`).  Not deployable (rows say ``student-sequence``).
+    """
+
+    alpha: np.ndarray
+    name: str = "sequence"
+
+    def __post_init__(self):
+        arr = np.ascontiguousarray(np.asarray(self.alpha, dtype=np.float64))
+        if arr.ndim != 1 or arr.size == 0:
+            raise ParameterError(f"alpha must be a non-empty 1-D sequence, got shape {arr.shape}")
+        if not np.all(np.isfinite(arr)) or not np.all(arr > 0):
+            raise ParameterError("alpha must be finite and > 0 at every sample")
+        object.__setattr__(self, "alpha", arr)
+
+    @classmethod
+    def bang_bang(cls, low: float, high: float, n: int, period: int, phase: int = 0, prefix=None) -> "SequenceEstimator":
+        """Square wave between ``low`` and ``high``: ``period`` samples at each end, starting at ``high``
+        shifted by ``phase`` samples; ``prefix`` (a sequence) is applied first."""
+        if isinstance(period, bool) or not isinstance(period, (int, np.integer)) or period < 1:
+            raise ParameterError(f"period must be a positive integer, got {period!r}")
+        k = np.arange(int(n)) + int(phase)
+        wave = np.where((k // int(period)) % 2 == 0, float(high), float(low))
+        return cls(_with_prefix(prefix, wave), name=f"bang-bang/{period}")
+
+    @classmethod
+    def random_switching(cls, low: float, high: float, n: int, seed: int, p_switch: float = 0.5, prefix=None) -> "SequenceEstimator":
+        """A two-level Markov chain on {low, high} switching with probability ``p_switch`` at every sample."""
+        rng = np.random.default_rng(int(seed))
+        flips = rng.random(int(n)) < float(p_switch)
+        state = (np.cumsum(flips) + int(rng.integers(2))) % 2
+        return cls(_with_prefix(prefix, np.where(state == 0, float(high), float(low))), name=f"random/{p_switch:g}#{seed}")
+
+
+def _with_prefix(prefix, values: np.ndarray) -> np.ndarray:
+    return values if prefix is None else np.concatenate([np.asarray(prefix, dtype=np.float64), values])
 
 
 @dataclass(frozen=True, eq=False)

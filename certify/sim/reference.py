@@ -3,8 +3,8 @@
 It is the baseline of ``benchmarks/bench_sim.py`` and an independent cross-check
 of the compiled engine in the tests.  It calls the same generated plain-Python
 functions (``plant.plant_source``, ``laws.law_source``), so no law is retyped;
-it supports the expert, the observer and the oracle/constant student without
-noise (what the benchmark and the cross-check need).
+it supports the expert, the observer and the oracle/constant/sequence student
+without noise (what the benchmark and the cross-checks need).
 """
 from __future__ import annotations
 
@@ -13,11 +13,19 @@ import math
 from certify.sim.cases import Case
 from certify.sim.controllers import Expert, Observer, Student
 from certify.sim.engine import PlantConfig
-from certify.sim.estimators import ConstantEstimator, OracleEstimator
+from certify.sim.estimators import ConstantEstimator, OracleEstimator, SequenceEstimator
 from certify.sim.laws import law_source
 from certify.sim.plant import plant_source
 from certify.sim.schedules import held_values
 from certify.tolerances import SIM_WINDOW_EDGE
+
+
+def _reference_alpha(estimator, a_k: float, k: int) -> float:
+    if isinstance(estimator, OracleEstimator):
+        return 1.0 / a_k
+    if isinstance(estimator, SequenceEstimator):
+        return float(estimator.alpha[min(k, len(estimator.alpha) - 1)])
+    return estimator.alpha
 
 
 def reference_run(case: Case, controller, config: PlantConfig = PlantConfig()) -> dict:
@@ -47,8 +55,8 @@ def reference_run(case: Case, controller, config: PlantConfig = PlantConfig()) -
             p = laws["observer_p"](p, x2_prev, dhat, Tc) if k > 0 else x1
             dhat = laws["observer_dhat"](x1, p, controller.L)
             u = laws["observer_u"](e, dhat, x2, k1, k2)
-        elif isinstance(controller, Student) and isinstance(controller.estimator, (OracleEstimator, ConstantEstimator)):
-            alpha = 1.0 / A[k] if isinstance(controller.estimator, OracleEstimator) else controller.estimator.alpha
+        elif isinstance(controller, Student) and isinstance(controller.estimator, (OracleEstimator, ConstantEstimator, SequenceEstimator)):
+            alpha = _reference_alpha(controller.estimator, A[k], k)
             u = laws["student"](e, dx1, x2, x2p, alpha, k1, k2)
         else:
             raise ValueError(f"reference loop does not support {controller!r}")

@@ -1,0 +1,121 @@
+"""Rigorous rational bounds: square roots, powers and decimal rounding in a chosen direction.
+
+Every function returns a ``Fraction`` on the stated side of the true value, proved by
+integer arithmetic (``math.isqrt``, floor/ceil of exact rationals), so a claim built
+from them ("J ||h||_P + gamma^N <= 1") is decided exactly although the quantities
+themselves are irrational.  Results are rounded to ``digits`` significant decimal
+digits so they stay short (certificate files, reports) and exact powers do not blow up.
+
+No solver and no float decides anything here.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+from certify.errors import ParameterError
+
+#: significant digits of the bounds by default: far below any physical meaning, far above solver accuracy
+DIGITS = 16
+
+
+def _exponent10(x: Fraction) -> int:
+    """floor(log10(x)) for x > 0, exactly."""
+    e = len(str(x.numerator)) - len(str(x.denominator))
+    while Fraction(10) ** e > x:
+        e -= 1
+    while Fraction(10) ** (e + 1) <= x:
+        e += 1
+    return e
+
+
+def round_down(x: Fraction, digits: int = DIGITS) -> Fraction:
+    """The largest decimal with ``digits`` significant digits that is <= x."""
+    x = Fraction(x)
+    if x == 0:
+        return x
+    if x < 0:
+        return -round_up(-x, digits)
+    scale = Fraction(10) ** (digits - 1 - _exponent10(x))
+    return Fraction(math.floor(x * scale)) / scale
+
+
+def round_up(x: Fraction, digits: int = DIGITS) -> Fraction:
+    """The smallest decimal with ``digits`` significant digits that is >= x."""
+    x = Fraction(x)
+    if x == 0:
+        return x
+    if x < 0:
+        return -round_down(-x, digits)
+    scale = Fraction(10) ** (digits - 1 - _exponent10(x))
+    return Fraction(math.ceil(x * scale)) / scale
+
+
+def _check_nonnegative(x: Fraction, name: str) -> Fraction:
+    x = Fraction(x)
+    if x < 0:
+        raise ParameterError(f"{name} must be >= 0, got {x}")
+    return x
+
+
+def sqrt_lower(x: Fraction, digits: int = DIGITS) -> Fraction:
+    """A rational r with 0 <= r <= sqrt(x) (r^2 <= x holds exactly), ``digits`` significant digits."""
+    x = _check_nonnegative(x, "sqrt argument")
+    if x == 0:
+        return x
+    m = digits - 1 - _exponent10(x) // 2  # decimal places of the result
+    if m >= 0:
+        return Fraction(math.isqrt(math.floor(x * 10 ** (2 * m))), 10**m)
+    return Fraction(math.isqrt(math.floor(x / 10 ** (-2 * m))) * 10 ** (-m))
+
+
+def sqrt_upper(x: Fraction, digits: int = DIGITS) -> Fraction:
+    """A rational r with r >= sqrt(x) (r^2 >= x holds exactly), ``digits`` significant digits."""
+    x = _check_nonnegative(x, "sqrt argument")
+    if x == 0:
+        return x
+    r = sqrt_lower(x, digits)
+    if r * r == x:
+        return r
+    m = digits - 1 - _exponent10(x) // 2
+    step = Fraction(1, 10**m) if m >= 0 else Fraction(10 ** (-m))
+    r += step  # isqrt(n) + 1 > sqrt(n + 1) >= the true root on this grid
+    assert r * r >= x
+    return r
+
+
+def pow_upper(x: Fraction, n: int, digits: int = 30) -> Fraction:
+    """A rational >= x^n for 0 <= x and integer n >= 0, by squaring with upward rounding.
+
+    Every partial product is rounded up to ``digits`` significant digits, so the result
+    is an upper bound (all factors are >= 0) whose size does not grow with n.
+    """
+    x = _check_nonnegative(x, "base")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ParameterError(f"exponent must be a non-negative integer, got {n!r}")
+    result, base = Fraction(1), x
+    while n:
+        if n & 1:
+            result = round_up(result * base, digits)
+        n >>= 1
+        if n:
+            base = round_up(base * base, digits)
+    return result
+
+
+def pow_lower(x: Fraction, n: int, digits: int = 30) -> Fraction:
+    """A rational <= x^n for 0 <= x and integer n >= 0 (squaring with downward rounding)."""
+    x = _check_nonnegative(x, "base")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ParameterError(f"exponent must be a non-negative integer, got {n!r}")
+    result, base = Fraction(1), x
+    while n:
+        if n & 1:
+            result = round_down(result * base, digits)
+        n >>= 1
+        if n:
+            base = round_down(base * base, digits)
+    return result
+
+
+__all__ = ["DIGITS", "round_down", "round_up", "sqrt_lower", "sqrt_upper", "pow_upper", "pow_lower"]

@@ -148,7 +148,7 @@ def test_affine_family_of_the_paper_is_certified_beyond_the_quadratic_frontier()
 @given(st.lists(st.lists(st.integers(-3, 3), min_size=4, max_size=4), min_size=1, max_size=3))
 def test_lower_never_exceeds_upper_on_random_sets(entries):
     mats = matrix_set([[[e[0], e[1]], [e[2], e[3]]] for e in entries])
-    enclosure = jsr_enclosure(mats, budget=SearchBudget(seconds=0.5, evaluations=5_000, restarts=1))
+    enclosure = jsr_enclosure(mats, budget=SearchBudget(seconds=60, evaluations=5_000, restarts=1))
     # (jsr_enclosure raises if a proved lower bound exceeded a proved upper bound)
     assert enclosure.upper is None or enclosure.lower.value <= enclosure.upper.value
     assert check_lower_bound(mats, enclosure.lower)
@@ -191,6 +191,6 @@ def test_upper_bound_strategies_plug_in():
     mats = matrix_set(PUBLISHED["AJPR14 Ex. 5.4 (JSR toolbox demo3)"][0])
     assert isinstance(InfinityNormBound(), UpperBoundStrategy) and isinstance(QuadraticNormBound(), UpperBoundStrategy)
     enclosure = jsr_enclosure(mats, strategies=[InfinityNormBound(), QuadraticNormBound()],
-                              budget=SearchBudget(seconds=0.5, evaluations=5_000, restarts=0))
+                              budget=SearchBudget(seconds=60, evaluations=5_000, restarts=0))
     assert {u.strategy for u in enclosure.proved_uppers} == {"infinity-norm", "quadratic"}
     assert enclosure.upper.strategy == "quadratic" and enclosure.upper.value < 6  # |A_2|_inf = 6

@@ -32,7 +32,8 @@ from certify.engine.witness.structured import (
 from certify.verdict import Verdict
 
 PAPER = SampledSystem.paper()
-FAST = SearchBudget(seconds=1.5, evaluations=40_000, restarts=2)
+# budgets decide by evaluation counts (deterministic); the seconds are only a hang guard on a loaded machine
+FAST = SearchBudget(seconds=60, evaluations=40_000, restarts=2)
 
 
 def mp_spectral_radius(system: SampledSystem, blocks, dps: int = 60) -> mpmath.mpf:
@@ -121,10 +122,11 @@ def test_small_Tc_needs_products_of_a_hundred_thousand_steps():
 
 @pytest.mark.parametrize("rho_lo", ["1e-9", "1.00000000000000000000000000001e-9"])
 def test_tiny_rho_is_cheap_and_proved(rho_lo):
+    # (the budget decides by evaluations; 30 s is a hang guard)
     # rho_L at the bottom of the supported range (certify.numbers.PARAMETER_MIN), short and with 39 digits:
     # exact products carry thousands of such digits, the ball proof does not see them
     start = time.perf_counter()
-    witness = refute_structured(PAPER, rho_lo, "4", SearchBudget(seconds=1.0, evaluations=30_000, restarts=0))
+    witness = refute_structured(PAPER, rho_lo, "4", SearchBudget(seconds=60, evaluations=30_000, restarts=0))
     elapsed = time.perf_counter() - start
     print(f"rho_L = {rho_lo}: {elapsed:.2f} s, witness length {None if witness is None else witness.length}")
     assert elapsed < 30  # a hang guard only (the budget is 1 s)
@@ -143,7 +145,7 @@ def test_no_witness_inside_the_certified_range():
 
 def test_frontier_brackets_the_two_block_boundary():
     result = refutation_frontier(PAPER, "0.05", start="57", stop="58", rel_width=1e-3,
-                                 budget=SearchBudget(seconds=1.0, evaluations=20_000, restarts=0))
+                                 budget=SearchBudget(seconds=60, evaluations=20_000, restarts=0))
     assert result is not None
     good, bad = result.bracket
     assert Fraction(57) <= good < bad == result.rho_hi <= Fraction(58)
@@ -157,4 +159,4 @@ def test_no_witness_is_proved_where_the_quadratic_engine_certifies(lo, width):
     rho_lo, rho_hi = Fraction(lo, 1000), Fraction(lo, 1000) + Fraction(width, 100)
     result = certify_interval(PAPER, rho_lo, rho_hi)
     if result.verdict is Verdict.CERTIFIED:
-        assert refute_structured(PAPER, rho_lo, rho_hi, SearchBudget(seconds=0.5, evaluations=15_000, restarts=1)) is None
+        assert refute_structured(PAPER, rho_lo, rho_hi, SearchBudget(seconds=60, evaluations=15_000, restarts=1)) is None

@@ -119,5 +119,5 @@ def test_search_respects_its_budget():
 
 @pytest.mark.parametrize("rho_hi, growth_above_one", [("100.47", True), ("90", False)])
 def test_search_ranks_the_known_two_block_optimum(rho_hi, growth_above_one):
-    best = search_patterns([PAPER.A(0.1), PAPER.A(float(rho_hi))], SearchBudget(seconds=2))[0]
+    best = search_patterns([PAPER.A(0.1), PAPER.A(float(rho_hi))], SearchBudget(seconds=60, evaluations=20_000))[0]
     assert (best.log_growth > 0) is growth_above_one

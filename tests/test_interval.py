@@ -116,3 +116,15 @@ def test_search_steered_by_the_solver_still_returns_only_exactly_verified_ends(m
     assert result.certificate.rho == (result.rho_lo, result.rho_hi)
     assert real_verify(result.certificate).valid
     assert result.bracket[1] > 50 * 0.999  # the bracket closes on the forced edge, not far below it
+
+
+def test_the_search_does_not_stop_at_the_solvers_edge():
+    """At Tc = 1e-6 the margin-steered bisection stops near 6658 where the solver's margin is of its own
+    accuracy, but [0.1, 6660] is certified directly: the exact continuation must reach past it."""
+    from certify.engine.decide import certify_interval
+
+    s = SampledSystem("10", "100", "1e-6")
+    direct = certify_interval(s, "0.1", "6660")
+    search = max_upper(s, "0.1")
+    assert direct.verdict == "certified" and search.certified and search.rho_hi >= 6660
+    assert certify_interval(s, "0.1", search.rho_hi).verdict == "certified"

@@ -68,8 +68,21 @@ def test_interval_json_for_the_paper(capsys, tmp_path):
     assert data["refutation"]["kind"] == "switching"
     # the refuted range starts above the certified one
     assert data["rho_U_float"] < data["refutation"]["rho_U_float"]
-    code, _, _ = _run(capsys, "verify", str(target))
+    # the classes tried, cheapest first, until the unknown zone is narrow: at most 5% of rho_U for the paper
+    classes = [row["class"] for row in data["classes"]]
+    assert classes[0] == "quadratic" and "sos6" in classes and data["class"] == classes[-1]
+    assert data["ranges"]["unknown_percent"] <= 5 < data["classes"][0]["unknown_percent"]
+    code, _, _ = _run(capsys, "verify", str(target))  # the written certificate is the best class's, checked exactly
     assert code == 0
+
+
+def test_interval_class_selection(capsys):
+    code, out, _ = _run(capsys, "interval", "--class", "quadratic", "--no-refute", "--json")
+    data = json.loads(out)
+    assert code == 0 and [r["class"] for r in data["classes"]] == ["quadratic"]
+    assert data["certificate"]["schema"] == "certify.certificate/1" and 66.48 < data["rho_U_float"] < 66.49
+    code, _, err = _run(capsys, "interval", "--class", "sos5")
+    assert code == 2 and "--class 'sos5' is not a certificate class" in err
 
 
 def test_interval_decides_a_refuted_interval(capsys):

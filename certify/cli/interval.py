@@ -22,11 +22,13 @@ from certify.atomic import check_output_file
 from certify.cli.arguments import seconds
 from certify.console import log
 from certify.engine.budget import DEFAULT_SECONDS, Budget
-from certify.engine.decide import certify_interval
+from certify.engine.classes import CLASSES, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
-from certify.engine.interval import max_upper, min_lower
-from certify.engine.switching import refutation_threshold, refutation_threshold_lower, refute_switching
+from certify.engine.interval import min_lower
+from certify.engine.switching import refutation_threshold_lower
 from certify.engine.system import PAPER_GAINS, SampledSystem
+from certify.engine.witness.block_search import SearchBudget
+from certify.engine.witness.refutation import refutation_frontier, refute_structured
 from certify.errors import ParameterError
 from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound, parameter
 from certify.verdict import Verdict
@@ -46,6 +48,9 @@ def add_arguments(parser) -> None:
                         help=f"lower end rho_L [-] of the search (default {DEFAULT_RHO_L}); alias of --rho's LO")
     parser.add_argument("--rho-hi", default=None, metavar="HI", help="upper end rho_U [-]: decide [rho_L, HI]; alias of --rho's HI")
     parser.add_argument("--lower", action="store_true", help="with an upper end: search the smallest certified rho_L instead")
+    parser.add_argument("--class", dest="classes", default=None, metavar="NAMES",
+                        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)} (default: all, cheapest "
+                             f"first, until the unknown zone is under {TIGHT_ENOUGH:.0%} or the budget is spent)")
     parser.add_argument("--no-refute", action="store_true", help="skip the switching-refutation search")
     parser.add_argument("--budget", type=seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
                         help=f"time budget of the searches [s] (default {DEFAULT_SECONDS:g}); when spent: inconclusive")
@@ -72,11 +77,19 @@ def _f(x: Fraction | None) -> str | None:
 
 
 def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
-    result = certify_interval(system, lo, hi)
+    """Each class in order until one certifies [lo, hi]; else a proved witness refutes it."""
+    result, tried = None, []
+    for cls in select(args.classes):
+        if budget.expired(f"the {cls.name} class"):
+            break
+        result = cls.decide(system, lo, hi)
+        tried.append({"class": cls.name, "verdict": result.verdict.value})
+        if result.verdict is not Verdict.INCONCLUSIVE:
+            break
     out = {"mode": "decide", "rho_U": format_exact(hi), "verdict": result.verdict.value, "reason": result.reason,
-           "refutation": result.refutation}
+           "refutation": getattr(result, "refutation", None), "classes": tried, "class": tried[-1]["class"]}
     if result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
-        witness = refute_switching(system, lo, hi, budget=budget)
+        witness = refute_structured(system, lo, hi, _search_budget(budget))
         if witness is not None:
             out.update({"verdict": Verdict.REFUTED.value, "refutation": {"kind": "switching", **witness.to_json()},
                         "reason": "an endpoint switching sequence has spectral radius > 1 (proved): no certificate can exist"})
@@ -85,34 +98,74 @@ def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Bud
     return out, result
 
 
+def _search_budget(budget: Budget) -> SearchBudget:
+    """The witness search's own budget: what is left of the command's, at most 20 s per search."""
+    left = budget.seconds - budget.elapsed
+    return SearchBudget(seconds=max(0.5, min(20.0, left)))
+
+
 def _search_upper(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterval, args, budget: Budget):
     if not frozen_schur_exact(system, rho_lo):
         return {"mode": "search", "rho_U": None, "verdict": Verdict.REFUTED.value, "bracket": None,
                 "refutation": {"kind": "frozen", "rho": format_exact(rho_lo)}}, None
     limit = f"{frozen.upper_float:.8g}" if frozen.upper_float is not None else "none"
     log(f"certify interval: bisection on rho_U for rho_L = {decimal_text(rho_lo)} (frozen limit {limit})")
-    search = max_upper(system, rho_lo, budget=budget)
-    refutation = None
-    if not args.no_refute and not budget.expired():
-        log("certify interval: searching switching witnesses between the endpoints")
-        refutation = refutation_threshold(system, rho_lo, search.rho_hi or rho_lo, budget=budget)
+    searches, refutation = [], None
+    for cls in select(args.classes):
+        if budget.expired(f"the {cls.name} class"):
+            break
+        if searches and refutation is not None and _tight(searches, refutation, rho_lo) and args.classes is None:
+            break  # the default stops when the unknown zone is already narrow
+        log(f"certify interval: class {cls.name}")
+        searches.append((cls.name, cls.max_upper(system, rho_lo, budget)))
+        if refutation is None and not args.no_refute and not budget.expired():
+            log("certify interval: searching switching witnesses (structured endpoint products)")
+            best = _best(searches)[1]
+            refutation = refutation_frontier(system, rho_lo, start=best.rho_hi or rho_lo, budget=_search_budget(budget))
+    name, search = _best(searches) if searches else ("quadratic", None)
     refuted_from = refutation.rho_hi if refutation is not None else None
     out = {
         "mode": "search",
-        "rho_U": _f(search.rho_hi),
-        "rho_U_float": None if search.rho_hi is None else float(search.rho_hi),
-        "verdict": (Verdict.CERTIFIED if search.certified else Verdict.INCONCLUSIVE).value,
-        "bracket": search.to_json()["bracket"],
-        "iterations": search.iterations,
-        "seconds": search.seconds,
+        "class": name,
+        "rho_U": _f(search.rho_hi) if search else None,
+        "rho_U_float": None if search is None or search.rho_hi is None else float(search.rho_hi),
+        "verdict": (Verdict.CERTIFIED if search is not None and search.certified else Verdict.INCONCLUSIVE).value,
+        "bracket": search.to_json()["bracket"] if search else None,
+        "iterations": sum(s.iterations for _, s in searches),
+        "seconds": budget.elapsed,
         "refutation": None if refutation is None else {"kind": "switching", **refutation.to_json()},
+        "classes": [_class_row(n, s, refuted_from, rho_lo) for n, s in searches],
         "ranges": {
-            "certified": None if search.rho_hi is None else [_f(rho_lo), _f(search.rho_hi)],
-            "unknown": [_f(search.rho_hi if search.rho_hi is not None else rho_lo), _f(refuted_from) or frozen.upper],
+            "certified": None if search is None or search.rho_hi is None else [_f(rho_lo), _f(search.rho_hi)],
+            "unknown": [_f(search.rho_hi if search and search.rho_hi is not None else rho_lo), _f(refuted_from) or frozen.upper],
             "refuted_from": _f(refuted_from) or frozen.upper,
+            "unknown_percent": _percent(unknown_width(search.rho_hi if search else None, refuted_from, rho_lo)),
         },
     }
     return out, search
+
+
+def _best(searches: list) -> tuple[str, object]:
+    """The class that certified the widest interval (the first tried on a tie)."""
+    certified = [(n, s) for n, s in searches if s.certified]
+    return max(certified, key=lambda item: item[1].rho_hi) if certified else searches[0]
+
+
+def _tight(searches: list, refutation, rho_lo: Fraction) -> bool:
+    width = unknown_width(_best(searches)[1].rho_hi, refutation.rho_hi, rho_lo)
+    return width is not None and width <= TIGHT_ENOUGH
+
+
+def _percent(width: float | None) -> float | None:
+    return None if width is None else round(100 * width, 4)
+
+
+def _class_row(name: str, search, refuted_from, rho_lo: Fraction) -> dict:
+    return {"class": name, "certified_up_to": _f(search.rho_hi),
+            "certified_up_to_float": None if search.rho_hi is None else float(search.rho_hi),
+            "refuted_from": _f(refuted_from),
+            "unknown_percent": _percent(unknown_width(search.rho_hi, refuted_from, rho_lo)),
+            "seconds": round(search.seconds, 3), "stopped": search.stopped or None}
 
 
 def _search_lower(system: SampledSystem, rho_hi: Fraction, args, budget: Budget):
@@ -198,6 +251,11 @@ def _num(text: str | None, exact: bool, certified_end: bool) -> str:
     return format_lower_bound(x, 8) if certified_end else format_upper_bound(x, 8)
 
 
+def _piece_end(text: str, exact: bool) -> str:
+    """An end of a frozen-stable piece: exact decimal text when it is rational (1009/10 -> 100.9), else as derived."""
+    return text if exact or not _is_rational(text) else decimal_text(Fraction(text))
+
+
 def _is_rational(text: str) -> bool:
     try:
         Fraction(text)
@@ -222,11 +280,16 @@ def _print_text(out: dict, exact: bool) -> None:
         v = out["verification"]
         where = f", written to {out['certificate_file']}" if out.get("certificate_file") else " (use --out to save it)"
         print(f"certificate      sha256 {out['certificate_sha256'][:16]}, exactly verified{where}")
-        print(f"                 lambda_min(P) > {_num(v['lambda_min_P_lower'], exact, True)}, endpoint margins > "
-              f"{_num(v['endpoint_margin_lower'][0], exact, True)}, {_num(v['endpoint_margin_lower'][1], exact, True)}")
+        if "lambda_min_P_lower" in v:  # a quadratic certificate (lmi)
+            print(f"                 lambda_min(P) > {_num(v['lambda_min_P_lower'], exact, True)}, endpoint margins > "
+                  f"{_num(v['endpoint_margin_lower'][0], exact, True)}, {_num(v['endpoint_margin_lower'][1], exact, True)}")
+        else:  # a polynomial (SOS) certificate: V = z^T Q z, decrease Gram matrices S_i
+            margins = ", ".join(_num(m, exact, True) for m in v.get("margin_lower") or ())
+            print(f"                 degree {v['degree']}: lambda_min(Q) > {_num(v['lambda_min_Q_lower'], exact, True)}, "
+                  f"Gram margins > {margins}; covers the interval by the vertex JSR argument")
     else:
         print("certificate      none")
-    pieces = " U ".join(f"({a}, {b})" for a, b in fi["pieces"]) or "empty"
+    pieces = " U ".join(f"({_piece_end(a, exact)}, {_piece_end(b, exact)})" for a, b in fi["pieces"]) or "empty"
     approx = f"; ~{fi['upper_float']:.10g}" if fi["upper_float"] is not None else ""
     print(f"frozen_interval  {pieces}  (A_d(rho) Schur, Jury conditions{approx})")
     _print_refutation(out, exact)
@@ -257,5 +320,12 @@ def _print_ranges(out: dict, exact: bool) -> None:
     if out.get("ranges"):
         r = out["ranges"]
         cert = f"[{_num(r['certified'][0], exact, False)}, {_num(r['certified'][1], exact, True)}]" if r["certified"] else "none"
+        width = f" ({r['unknown_percent']:.2f}% of rho_U)" if r.get("unknown_percent") is not None else ""
         print(f"ranges (rho_U)   certified {cert}; unknown ({_num(r['unknown'][0], exact, True)}, "
-              f"{_num(r['unknown'][1], exact, False)}); refuted from {_num(r['refuted_from'], exact, False)}")
+              f"{_num(r['unknown'][1], exact, False)}){width}; refuted from {_num(r['refuted_from'], exact, False)}")
+    if len(out.get("classes") or ()) > 1 or out.get("mode") == "search":
+        print("classes          class       certified up to   unknown   seconds")
+        for row in out.get("classes") or ():
+            up = _num(row.get("certified_up_to"), exact, True) if row.get("certified_up_to") else "none"
+            width = f"{row['unknown_percent']:.2f}%" if row.get("unknown_percent") is not None else "-"
+            print(f"                 {row['class']:<11} {up:<17} {width:<9} {row.get('seconds', 0):.2f}")

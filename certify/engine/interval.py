@@ -28,7 +28,7 @@ from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.system import SampledSystem
-from certify.numbers import PARAMETER_MAX, format_exact, format_value, positive
+from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_exact, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
@@ -84,10 +84,15 @@ class IntervalSearch:
 
 
 def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
-    """(certificate, verification) if [lo, hi] is exactly certified by the maximised-margin P, else None."""
-    cert = _candidate(system, lo, hi)
-    if cert is None:
+    """(certificate, verification) if [lo, hi] is exactly certified by the maximised-margin P, else None.
+
+    Near the edge the solver's margin is of its own accuracy and may come out negative for an interval
+    whose rounded P still passes: any candidate is checked, whatever the sign of its margin.
+    """
+    solution = lmi.solve_endpoint_lmi(system, lo, hi)
+    if not solution.ok:
         return None
+    cert = lmi.candidate_certificate(system, solution)
     check = exact.verify(cert)
     return (cert, check) if check.valid else None
 
@@ -107,19 +112,69 @@ def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fract
     The bisection is steered by the solver's margin; the exact check runs once, on the end it reaches.
     Successful probes move monotonically towards ``bad``, so if that end fails the exact check (the
     rounded P can lose a margin of solver size near the edge), the search resumes with an exact check
-    at every probe from the last exactly verified end.  The result is always exactly verified.
+    at every probe from the last exactly verified end.  Then :func:`_push_exactly` looks past the
+    solver's edge.  The result is always exactly verified.
     """
     g, b, cert, steps = bisect(good, bad, lambda x: _candidate(system, *interval_of(x)), rel_width=width,
                                digits=digits, midpoint=midpoint, steps=steps, budget=budget)
-    if cert is not None:
-        check = exact.verify(cert)
-        if check.valid:
-            return g, b, (cert, check), steps
+    if cert is None:
+        return g, b, best, steps
+    check = exact.verify(cert)
+    if check.valid:
+        best = (cert, check)
+    else:
         # the hinted end is not exactly certified: it bounds the search from the bad side
         g, b, found, steps = bisect(good, g, lambda x: _attempt(system, *interval_of(x)), rel_width=width,
                                     digits=digits, midpoint=midpoint, steps=steps, budget=budget)
-        return g, b, (found if found is not None else best), steps
-    return g, b, best, steps
+        best = found if found is not None else best
+    return _push_exactly(system, interval_of, g, best, b, width=width, digits=digits, midpoint=midpoint, steps=steps,
+                         budget=budget)
+
+
+def _push_exactly(system: SampledSystem, interval_of, good: Fraction, best, bad: Fraction, *, width: float, digits: int,
+                  midpoint: str, steps: int, budget: Budget | None, doublings: int = 6):
+    """Past the solver's edge: exact probes at the failed end and beyond (doubling the step), then an exact bisection.
+
+    The solver's margin stops the steered bisection where it becomes of solver accuracy, which can be short of
+    where the exact check stops (Tc = 1e-6: the maximised-margin P of [0.1, 6659.06] fails after rounding while
+    the one of [0.1, 6660] passes).  A certificate of a wider interval certifies every narrower one (the Lemma),
+    so every probe is tried, the widest exactly certified one is kept, and the bisection resumes above it.
+    Every end reported is exactly verified.
+    """
+    geometric = midpoint == "geometric"
+    origin, failed, up = good, [], bad > good
+    for k in range(doublings):
+        if budget is not None and budget.expired("the exact continuation"):
+            break
+        # origin + 2^k (bad - origin), arithmetically, or origin (bad/origin)^(2^k) in log rho
+        x = origin * (bad / origin) ** (2**k) if geometric and k < 4 else origin + (bad - origin) * 2**k
+        x = round_digits(float(x), digits)
+        if not x > 0 or not _before_limit(system, interval_of, x):
+            break
+        steps += 1
+        result = _attempt(system, *interval_of(x))
+        if result is None:
+            failed.append(x)
+        elif _farther(x, good, up):
+            good, best = x, result
+    beyond = [x for x in failed if _farther(x, good, up)]
+    if not beyond:
+        return good, bad, best, steps
+    nearest = min(beyond, key=lambda x: abs(x - good))
+    g, b, found, steps = bisect(good, nearest, lambda x: _attempt(system, *interval_of(x)), rel_width=width,
+                                digits=digits, midpoint=midpoint, steps=steps, budget=budget)
+    return g, b, (found if found is not None else best), steps
+
+
+def _farther(x: Fraction, good: Fraction, up: bool) -> bool:
+    """Is x beyond ``good`` in the search direction (``up``: towards larger rho)?"""
+    return x > good if up else x < good
+
+
+def _before_limit(system: SampledSystem, interval_of, x: Fraction) -> bool:
+    """Is [lo, hi] of this probe inside the frozen-stable range (past it no certificate exists)?"""
+    lo, hi = interval_of(x)
+    return lo < hi and float(hi) < _frozen_upper(system) and lo >= PARAMETER_MIN
 
 
 def _frozen_upper(system: SampledSystem) -> float:

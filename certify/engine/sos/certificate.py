@@ -64,7 +64,8 @@ MAX_DIMENSION = 12
 MAX_DEGREE = 16
 MAX_GRAM_SIZE = 400
 MAX_MATRICES = 32
-KEYS = {"schema", "system", "rho", "matrices", "coordinates", "degree", "basis", "gamma", "scale", "Q", "S", "coverage", "meta"}
+KEYS = {"schema", "system", "rho", "matrices", "coordinates", "degree", "basis", "gamma", "scale", "Q", "S", "coverage",
+        "sha256", "meta"}
 
 SYSTEM_COVERAGE = (
     "every sequence rho_k in [rho_L, rho_U]: A_d(rho) is affine in rho (eq. Ad), so every A_d(rho_k) is a convex "
@@ -147,6 +148,7 @@ class PolynomialCertificate:
     gamma: Fraction = Fraction(1)
     scale: Fraction = Fraction(1)
     meta: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
+    stored_sha256: str | None = field(default=None, compare=False, hash=False)  # the "sha256" of a loaded file
 
     def __post_init__(self) -> None:
         n = self._validate_vertices()
@@ -244,7 +246,9 @@ class PolynomialCertificate:
         return out
 
     def to_json(self) -> dict:
+        """The file content: :meth:`core`, its ``sha256`` (compared by ``certify verify``) and ``meta``."""
         out = self.core()
+        out["sha256"] = self.sha256()
         if self.meta:
             out["meta"] = _jsonable(self.meta)
         return out
@@ -283,6 +287,10 @@ class PolynomialCertificate:
         )
         if "coverage" in obj and obj["coverage"] != cert.coverage:
             raise CertificateFormatError("coverage must be the fixed statement of its mode (a file may not claim more)")
+        stored = obj.get("sha256")
+        if stored is not None and not isinstance(stored, str):
+            raise CertificateFormatError(f"sha256 must be a hex string, got {stored!r}")
+        object.__setattr__(cert, "stored_sha256", stored)
         return cert
 
     def dump(self, path: str | os.PathLike) -> None:

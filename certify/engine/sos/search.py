@@ -33,6 +33,7 @@ from typing import Any, Callable
 
 from certify.engine import interval as quadratic_interval
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
+from certify.engine.budget import Budget
 from certify.engine.decide import certify_interval
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.interval import IntervalSearch
@@ -186,7 +187,7 @@ def _start(system: SampledSystem, lo: Fraction, degree: int, cap: float):
 
 
 def max_upper_sos(system: SampledSystem, rho_lo: Any, degree: int = 6, rho_hi_max: Any | None = None,
-                  rel_width: float | None = None) -> IntervalSearch:
+                  rel_width: float | None = None, budget: Budget | None = None) -> IntervalSearch:
     """The largest rho_U with an exactly verified degree-``degree`` certificate on [rho_lo, rho_U] (bisection).
 
     Capped by the frozen-rho Schur limit (past it A_d(rho_U) is unstable) or ``rho_hi_max``.  The result's
@@ -205,16 +206,22 @@ def max_upper_sos(system: SampledSystem, rho_lo: Any, degree: int = 6, rho_hi_ma
     if good is None:
         return IntervalSearch("upper", lo, None, None, None, None, steps, limit, time.perf_counter() - start)
     g, b, cert, steps = bisect(good, bad, _steer(system, lo, degree), rel_width=width, digits=RHO_DIGITS,
-                               midpoint="arithmetic", steps=steps)
+                               midpoint="arithmetic", steps=steps, budget=budget)
     if cert is not None:
         check = check_polynomial_certificate(cert)
         if check.valid:
-            return IntervalSearch("upper", lo, g, cert, check, (g, b), steps, limit, time.perf_counter() - start)
+            return IntervalSearch("upper", lo, g, cert, check, (g, b), steps, limit, time.perf_counter() - start,
+                                  _stopped(budget))
         # the steered end failed the exact check: bisect again between the last verified end and it, exactly
         good2, b, found, steps = bisect(good, g, lambda hi: exact_attempt(system, lo, hi, degree), rel_width=width,
-                                        digits=RHO_DIGITS, midpoint="arithmetic", steps=steps)
+                                        digits=RHO_DIGITS, midpoint="arithmetic", steps=steps, budget=budget)
         good, best = (good2, found) if found is not None else (good, best)
-    return IntervalSearch("upper", lo, good, best[0], best[1], (good, b), steps, limit, time.perf_counter() - start)
+    return IntervalSearch("upper", lo, good, best[0], best[1], (good, b), steps, limit, time.perf_counter() - start,
+                          _stopped(budget))
+
+
+def _stopped(budget: Budget | None) -> str:
+    return budget.reason() if budget is not None and budget.spent_in else ""
 
 
 __all__ = [

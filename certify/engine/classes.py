@@ -1,0 +1,81 @@
+"""The certificate classes certify tries on an interval, in order of cost, and what each reaches.
+
+For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting):
+
+| class | Lyapunov function | decide | maximal rho_U |
+| --- | --- | --- | --- |
+| ``quadratic`` | common quadratic xi^T P xi (lmi) | :func:`certify.engine.decide.certify_interval` | :func:`certify.engine.interval.max_upper` |
+| ``sos4``, ``sos6``, ``sos8`` | homogeneous polynomial of degree 4, 6, 8 | :func:`certify.engine.sos.search.certify_switching_sos` | :func:`certify.engine.sos.search.max_upper_sos` |
+
+A certificate of a lower class is one of every higher class (V = (x^T P x)^d, so the
+higher classes never lose an interval); each class's verdict is exact.  A proved
+switching witness refutes every class (no Lyapunov function of any kind exists).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Callable
+
+from certify.engine import decide, interval
+from certify.engine.budget import Budget
+from certify.engine.interval import IntervalSearch
+from certify.engine.sos import search as sos_search
+from certify.engine.system import SampledSystem
+from certify.errors import ParameterError
+
+
+@dataclass(frozen=True)
+class CertificateClass:
+    """One class: its name, how to decide one interval, how to search the maximal rho_U."""
+
+    name: str
+    title: str
+    decide: Callable[[SampledSystem, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
+    max_upper: Callable[[SampledSystem, Fraction, Budget | None], IntervalSearch]
+
+
+def _sos(degree: int) -> CertificateClass:
+    return CertificateClass(
+        f"sos{degree}", f"homogeneous polynomial Lyapunov function of degree {degree} (SOS)",
+        lambda system, lo, hi: sos_search.certify_switching_sos(system, lo, hi, degree, refute=False),
+        lambda system, lo, budget: sos_search.max_upper_sos(system, lo, degree, budget=budget),
+    )
+
+
+#: Every class, cheapest first (the order ``certify interval`` tries them in).
+CLASSES: dict[str, CertificateClass] = {
+    c.name: c for c in (
+        CertificateClass("quadratic", "common quadratic Lyapunov function (lmi)",
+                         lambda system, lo, hi: decide.certify_interval(system, lo, hi, refute=False),
+                         lambda system, lo, budget: interval.max_upper(system, lo, budget=budget)),
+        _sos(4), _sos(6), _sos(8),
+    )
+}
+
+#: Relative width of the unknown zone under which the default search stops trying costlier classes.
+TIGHT_ENOUGH = 0.01
+
+
+def select(names: str | None) -> list[CertificateClass]:
+    """The classes of a comma list ("quadratic,sos6"), or all of them (cheapest first) for None."""
+    if names is None:
+        return list(CLASSES.values())
+    chosen = []
+    for name in (n.strip() for n in names.split(",")):
+        if name not in CLASSES:
+            raise ParameterError(f"--class {name!r} is not a certificate class (choose from {', '.join(CLASSES)})")
+        if CLASSES[name] not in chosen:
+            chosen.append(CLASSES[name])
+    return chosen
+
+
+def unknown_width(certified: Fraction | None, refuted: Fraction | None, rho_lo: Fraction) -> float | None:
+    """(refuted - certified) / refuted: the unknown zone as a fraction of the refuted-from end (None: no refutation)."""
+    if refuted is None:
+        return None
+    reached = certified if certified is not None else rho_lo
+    return max(0.0, float((refuted - reached) / refuted))
+
+
+__all__ = ["CertificateClass", "CLASSES", "TIGHT_ENOUGH", "select", "unknown_width"]

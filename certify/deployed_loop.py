@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from certify.engine.classes import class_of
 from certify.engine.rational import round_down
 from certify.engine.region import clip as clip_mod
 from certify.engine.region import dwell
@@ -123,9 +124,9 @@ def _analysed_clip(box, recommended, region_clip):
     if region_clip is not None:
         return clip_mod.clip_range(region_clip), "the clip requested for the regional analysis"
     if box.certified:
-        return box.clip, "the given clip (its rho box is certified)"
+        return box.clip, "the given clip (its rho box has a quadratic certificate)"
     if recommended.clip is not None:
-        return recommended.clip, "the recommended clip (the given clip's rho box is not certified)"
+        return recommended.clip, "the recommended clip (the given clip's rho box has no quadratic certificate)"
     return None, "no certified clip contains [1/a_max, 1/a_min]: no regional analysis"
 
 
@@ -152,24 +153,30 @@ def _dwell_budget(dom: Domain, dwell_jump: Any, region_result) -> tuple:
 
 def deployed_loop(system: SampledSystem, a_range: Any, d_range: Any, u_max: Any, clip: Any,
                   rate_limits: tuple = (D_RATE, A_RATE), residuals: Any = None, *,
-                  certifier: clip_mod.Certifier = clip_mod.QUADRATIC, region_clip: Any = None, dwell_jump: Any = None,
+                  certifier: clip_mod.Certifier = clip_mod.QUADRATIC, box_certifier: clip_mod.Certifier | None = None,
+                  region_clip: Any = None, dwell_jump: Any = None,
                   scenarios: bool = True, falsify: bool = True, greedy: bool = True, tradeoff_points: int = 6,
                   own_optima: bool = True, protected_links: int = 10) -> DeployedLoopResult:
     """Settle coverage, saturation and regime changes for the deployed loop (see the module docstring).
 
+    ``certifier`` decides the intervals of the clip analysis and must be quadratic for the regional
+    certificate (its E is an ellipsoid); ``box_certifier`` (default: ``certifier``) decides assumption (1)
+    alone and may be stronger (e.g. :func:`certify.engine.classes.certifier`: quadratic, then SOS).
     ``residuals``: None or (nu_bar, eps_u_bar) of (g).  ``region_clip`` overrides the clip the regional
     analysis uses (default: the given clip if its box is certified, else the recommended clip).  The
     remaining switches skip parts (scenario classification, falsification, the trade-off curve, the own
-    optima) or bound the work of the protected-range chain (links each way).
+    optima) or bound the work of the protected-range chain (links each way; 0 skips it).
     """
     domain = Domain.of(a_range, d_range, clip, u_max)
     res = None if residuals is None else (residuals if isinstance(residuals, dwell.Residuals) else dwell.Residuals.of(*residuals))
-    box = clip_mod.certify_box(system, domain.a_range, domain.clip, certifier)
+    quadratic_box = clip_mod.certify_box(system, domain.a_range, domain.clip, certifier)
+    box = quadratic_box if box_certifier is None or quadratic_box.certified else clip_mod.certify_box(
+        system, domain.a_range, domain.clip, box_certifier)
     recommended = clip_mod.recommend_clip(system, domain.a_range, certifier)
     frontier = () if box.certified else tuple(clip_mod.clip_frontier(system, domain.a_range, _alpha_L_grid(domain), certifier))
-    protected = clip_mod.protected_a_range(system, domain.clip, certifier, max_links=protected_links)
+    protected = clip_mod.protected_a_range(system, domain.clip, certifier, max_links=protected_links) if protected_links else None
     uniform = clip_mod.uniform_a_range(system, domain.clip, domain.a_range[1], certifier)
-    analysed, reason = _analysed_clip(box, recommended, region_clip)
+    analysed, reason = _analysed_clip(quadratic_box, recommended, region_clip)
     base = dict(system=system, domain=domain, rate_limits=tuple(float(r) for r in rate_limits), box=box,
                 recommended=recommended, certified_clips=frontier, protected=protected, uniform_a_range=uniform, analysed_clip=analysed,
                 analysed_reason=reason)
@@ -220,7 +227,11 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
               f"(clip ({f(dom.clip[0])}, {f(dom.clip[1])}), a in [{f(dom.a_range[0])}, {f(dom.a_range[1])}])."]
     not_proved, evidence = [], []
     if box.certified:
-        proved.append("Theorem 1 holds on that box: assumption (1) is satisfied by construction.")
+        which = class_of(box.result)
+        how = "Theorem 1 holds on that box" if which == "quadratic" else (
+            f"every rho sequence in that box is uniformly exponentially stable ({which}: a degree-{which[3:]} polynomial "
+            "Lyapunov function, the vertex JSR argument)")
+        proved.append(f"{how}: assumption (1) is satisfied by construction.")
     else:
         not_proved.append(f"Theorem 1 on the box of the given clip ({box.result.verdict}): assumption (1) is not covered by construction.")
     if r.protected is not None and not r.protected.empty:

@@ -28,7 +28,7 @@ def test_paper_configuration(paper_result):
     assert not r.box.certified and r.box.box == (F(1, 20), F(54, 5))
     lo, hi = r.recommended.clip
     assert lo <= F(10, 9) and hi >= 10 and r.recommended.box.certified
-    assert r.analysed_clip == r.recommended.clip and "not certified" in r.analysed_reason
+    assert r.analysed_clip == r.recommended.clip and "no quadratic certificate" in r.analysed_reason
     assert r.certified_clips and all(F(9, 10) * p.alpha_U_max <= p.evidence.rho[1] for p in r.certified_clips)
     assert r.region.valid and region.check(r.certificate).valid
     assert not r.protected.contains(("0.1", "0.9")) and r.protected.contains(("0.2", "0.9"))

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from certify.engine.certificate import Certificate
+from certify.engine.region.domain import clip_range, disturbance_range, gain_range
 from certify.engine.certificate import load as load_certificate
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, ConfigError, ParameterError
@@ -90,11 +91,24 @@ class ResidualBounds:
 
 
 @dataclass(frozen=True)
+class PlantDomain:
+    """The declared operating domain of the deployed loop: a in [a_min, a_max] [-], d in [d_min, d_max]
+    [units of x1/s], and the simulator's rate limits |da/dt| <= a_rate, |dd/dt| <= d_rate [1/s]."""
+
+    a_range: tuple[Fraction, Fraction]
+    d_range: tuple[Fraction, Fraction]
+    a_rate: Fraction = Fraction(100)
+    d_rate: Fraction = Fraction(1000)
+
+
+@dataclass(frozen=True)
 class StudentConfig:
-    """A trained student folder and (optionally) a dataset for the empirical rho coverage."""
+    """A trained student folder and (optionally) a dataset for the empirical rho coverage; the output clip
+    (alpha_L, alpha_U) of (alphaout)."""
 
     model: str | None = None
     dataset: str | None = None
+    clip: tuple[Fraction, Fraction] | None = None
 
 
 @dataclass(frozen=True)
@@ -113,6 +127,8 @@ class AuditConfig:
     source: str = "<flags>"
     overrides: tuple[str, ...] = ()
     supplied_P_label: str | None = None  # how the user named the file (never this machine's absolute path)
+    plant: PlantDomain | None = None
+    require_deployment: bool = False  # [audit] require_deployment: the assumption.* items decide the verdict too
 
     def __post_init__(self) -> None:
         """Validate like the TOML loader, so a hand-built config is as safe as a file.
@@ -150,6 +166,14 @@ class AuditConfig:
             raise CertificateFormatError(f"certificate.P {self.supplied_P_label}: {exc}") from None
 
     @property
+    def deployment(self) -> tuple | None:
+        """(a_range, d_range, u_max, clip, rate limits (d, a)) when the config declares the deployed loop, else None."""
+        if self.plant is None or self.student.clip is None or self.u_max is None:
+            return None
+        p = self.plant
+        return p.a_range, p.d_range, self.u_max, self.student.clip, (p.d_rate, p.a_rate)
+
+    @property
     def reporting_answers(self) -> dict[str, str]:
         return dict(self.reporting)
 
@@ -169,8 +193,16 @@ class AuditConfig:
         if self.residuals is not None:
             out["residuals"] = {k: format_exact(getattr(self.residuals, k)) for k in ("nu_bar", "eps_u_bar", "a_max")}
         student = {k: v for k, v in (("model", self.student.model), ("dataset", self.student.dataset)) if v is not None}
+        if self.student.clip is not None:
+            student["clip"] = [format_exact(x) for x in self.student.clip]
         if student:
             out["student"] = student
+        if self.plant is not None:
+            out["plant"] = {"a_range": [format_exact(x) for x in self.plant.a_range],
+                            "d_range": [format_exact(x) for x in self.plant.d_range],
+                            "a_rate": format_exact(self.plant.a_rate), "d_rate": format_exact(self.plant.d_rate)}
+        if self.require_deployment:
+            out["audit"] = {"require_deployment": True}
         if self.reporting:
             out["reporting"] = dict(self.reporting)
         return out
@@ -200,7 +232,45 @@ def _rho_pair(rho: Any) -> tuple[Fraction, Fraction]:
     return lo, hi
 
 
-_AUDIT_TABLES = ("title", "system", "certificate", "actuator", "observer", "residuals", "student", "reporting")
+_AUDIT_TABLES = ("title", "system", "certificate", "actuator", "plant", "observer", "residuals", "student", "audit",
+                 "reporting")
+
+
+def _domain_pair(check, raw: Any, key: str, source: str | None, entry) -> tuple[Fraction, Fraction]:
+    """A pair of the declared domain: each entry exactly (``entry`` validates it), then the pair's own
+    rule (certify.engine.region.domain: a_min <= a_max, alpha_L < alpha_U, ...); errors name ``key``."""
+    values = [entry(x, f"{key}[{i}]", source) for i, x in enumerate(list_value(raw, key, source, 2))]
+    if len(values) != 2:
+        raise ConfigError(f"{where(source, key)} must be [low, high], got {len(values)} values")
+    try:
+        return check(values, key)
+    except ParameterError as exc:
+        raise ConfigError(f"{source}: {exc}" if source else str(exc)) from None
+
+
+def _plant(doc: Mapping[str, Any], source: str | None) -> PlantDomain | None:
+    if "plant" not in doc:
+        return None
+    t = table_of(doc, "plant", ("a_range", "d_range", "a_rate", "d_rate"), source)
+    for key in ("a_range", "d_range"):
+        if key not in t:
+            raise ConfigError(f"{where(source, f'plant.{key}')}: missing (required when [plant] is given)")
+    a_range = _domain_pair(gain_range, t["a_range"], "plant.a_range", source, positive_value)
+    d_range = _domain_pair(disturbance_range, t["d_range"], "plant.d_range", source, exact_value)
+    rates = {k: positive_value(t[k], f"plant.{k}", source) for k in ("a_rate", "d_rate") if k in t}
+    return PlantDomain(a_range=a_range, d_range=d_range, **rates)
+
+
+def _clip(raw: Any, source: str | None) -> tuple[Fraction, Fraction]:
+    return _domain_pair(clip_range, raw, "student.clip", source, positive_value)
+
+
+def _require_deployment(doc: Mapping[str, Any], source: str | None) -> bool:
+    t = table_of(doc, "audit", ("require_deployment",), source)
+    value = t.get("require_deployment", False)
+    if not isinstance(value, bool):
+        raise ConfigError(f"{where(source, 'audit.require_deployment')} must be true or false, got {value!r}")
+    return value
 
 
 def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) -> AuditConfig:
@@ -255,10 +325,11 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
             vals[key] = x
         residuals = ResidualBounds(**vals)
 
-    stu_t = table_of(doc, "student", ("model", "dataset"), source)
+    stu_t = table_of(doc, "student", ("model", "dataset", "clip"), source)
     student = StudentConfig(
         model=string_value(stu_t["model"], "student.model", source) if "model" in stu_t else None,
         dataset=string_value(stu_t["dataset"], "student.dataset", source) if "dataset" in stu_t else None,
+        clip=_clip(stu_t["clip"], source) if "clip" in stu_t else None,
     )
     if student.dataset is not None and student.model is None:
         raise ConfigError(f"{where(source, 'student.dataset')}: given without student.model")
@@ -277,6 +348,8 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
         supplied_P=supplied_P,
         title=title,
         source=source or "<dict>",
+        plant=_plant(doc, source),
+        require_deployment=_require_deployment(doc, source),
     )
 
 
@@ -298,7 +371,7 @@ def load_audit_config(path: str | Path | None = None) -> AuditConfig:
     if any(given.values()):
         config = replace(
             config,
-            student=StudentConfig(model=resolve(config.student.model), dataset=resolve(config.student.dataset)),
+            student=replace(config.student, model=resolve(config.student.model), dataset=resolve(config.student.dataset)),
             supplied_P=resolve(config.supplied_P),
             supplied_P_label=config.supplied_P if path is not None or config.supplied_P is None else f"audits/{config.supplied_P}",
         )
@@ -343,6 +416,6 @@ def apply_overrides(
 
 
 __all__ = [
-    "AuditConfig", "ObserverConfig", "ResidualBounds", "StudentConfig", "REPORTING_ITEMS", "PAPER_OBSERVER_A",
+    "AuditConfig", "ObserverConfig", "PlantDomain", "ResidualBounds", "StudentConfig", "REPORTING_ITEMS", "PAPER_OBSERVER_A",
     "load_audit_config", "audit_config_from_dict", "apply_overrides",
 ]

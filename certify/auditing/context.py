@@ -19,8 +19,10 @@ from fractions import Fraction
 from typing import Any, Callable, TypeVar
 
 from certify.auditing.config import AuditConfig
-from certify.engine.budget import Budget
 from certify.engine import contraction, decide, exact, frozen, interval, supplied, switching
+from certify.deployed_loop import DeployedLoopResult, deployed_loop
+from certify.engine import classes
+from certify.engine.budget import Budget
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
 from certify.engine.decide import CertifyResult
@@ -75,11 +77,13 @@ class ObserverGrid:
 class AuditContext:
     """The configured system and interval, and every engine result an item may need."""
 
-    def __init__(self, config: AuditConfig, *, search_max: bool = True, budget: Budget | None = None) -> None:
+    def __init__(self, config: AuditConfig, *, search_max: bool = True, budget: Budget | None = None,
+                 thorough: bool = False) -> None:
         self.config = config
         self.system = config.system
         self.rho = config.rho
         self.search_max = search_max
+        self.thorough = thorough  # also the slower evidence (falsification, trade-off curve): for a written report
         self.budget = budget if budget is not None else Budget(label="certify audit", report=True)
         self._memo: dict[str, tuple[bool, Any]] = {}
 
@@ -184,6 +188,21 @@ class AuditContext:
             return None
 
         return learn_coverage.measure_coverage(student.model, dataset=student.dataset, rho=self.rho, show=False)
+
+    # --- the deployed loop ------------------------------------------------------------
+    @engine_result
+    def deployed(self) -> DeployedLoopResult | None:
+        """Coverage by the clip, the regional certificate and the dwell time on the declared domain (or None)."""
+        declared = self.config.deployment
+        if declared is None:
+            return None
+        a_range, d_range, u_max, clip, rates = declared
+        r = self.config.residuals
+        return deployed_loop(self.system, a_range, d_range, u_max, clip, rates,
+                             None if r is None else (r.nu_bar, r.eps_u_bar), box_certifier=classes.certifier(),
+                             # the slower evidence only for a written report (certify region has all of it)
+                             scenarios=self.thorough, falsify=self.thorough, tradeoff_points=6 if self.thorough else 0,
+                             protected_links=10 if self.thorough else 0, own_optima=False)
 
     def computed(self, name: str) -> Any:
         """The result of ``name`` if it was computed without error, else None (never computes)."""

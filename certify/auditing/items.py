@@ -15,8 +15,10 @@ from typing import Any, Callable
 from certify.auditing.checklist import Status, exactly_verified
 from certify.auditing.config import REPORTING_ITEMS
 from certify.auditing.context import THEOREM_CHAIN, AuditContext
+from certify.engine.classes import class_of
 from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value
 from certify.tolerances import AUDIT_FROZEN_NEAR, AUDIT_MIN_COVERAGE
+from certify.verdict import Verdict
 
 # Figure file names, shared with certify.report.figures.
 FIG_FROZEN = "frozen_spectral_radius.png"
@@ -24,6 +26,7 @@ FIG_MARGIN = "endpoint_margin.png"
 FIG_FRONTIER = "frontier.png"
 FIG_ELLIPSOID = "lyapunov_ellipsoid.png"
 FIG_OBSERVER = "observer_map.png"
+FIG_TRADEOFF = "deployed_tradeoff.png"
 
 
 @dataclass(frozen=True)
@@ -234,15 +237,92 @@ def coverage(ctx: AuditContext) -> Finding:
     return Finding(Status.PASS if frac >= AUDIT_MIN_COVERAGE else Status.FAIL, detail, {"coverage": frac})
 
 
+# --- the deployed loop (Theorem 1's three assumptions) ---------------------------------
+_NOT_DECLARED = "the config declares no deployed loop ([plant] a_range, d_range; [student] clip; [actuator] u_max)"
+
+
+def _clip_text(clip) -> str:
+    return f"({format_value(clip[0])}, {format_value(clip[1])})"
+
+
+def assumption_rho(ctx: AuditContext) -> Finding:
+    d = ctx.deployed
+    if d is None:
+        return Finding(Status.SKIP, _NOT_DECLARED)
+    box, rec = d.box, d.recommended
+    what = (f"the clip {_clip_text(d.domain.clip)} puts rho = a alphahat in [{format_value(box.box[0])}, "
+            f"{format_value(box.box[1])}] for any network and input (a in [{format_value(d.domain.a_range[0])}, "
+            f"{format_value(d.domain.a_range[1])}])")
+    data = {"rho_box": box.box, "certified": box.certified, "recommended_clip": rec.clip,
+            "protected_a_range": None if d.protected is None or d.protected.empty else (d.protected.a_lo, d.protected.a_hi)}
+    if box.certified:
+        return Finding(Status.PASS, f"{what}; that box is certified ({class_of(box.result)}, exact): assumption (1) holds "
+                                    "by construction, not by sampling", data)
+    verdict = box.result.verdict
+    detail = f"{what}; that box is {verdict.value}" + (
+        f"; recommended certified clip {_clip_text(rec.clip)}" if rec.clip is not None else "")
+    return Finding(Status.FAIL if verdict is Verdict.REFUTED else Status.INCONCLUSIVE, detail, data)
+
+
+def _analysed_is_given(d) -> bool:
+    return d.analysed_clip is not None and tuple(d.analysed_clip) == tuple(d.domain.clip)
+
+
+def assumption_saturation(ctx: AuditContext) -> Finding:
+    d = ctx.deployed
+    if d is None:
+        return Finding(Status.SKIP, _NOT_DECLARED)
+    cert = d.certificate
+    if cert is None:
+        return Finding(Status.INCONCLUSIVE, f"no regional certificate: {d.analysed_reason}")
+    cl = cert.claims
+    claims = (f"from any state in E = {{xi^T P xi <= 1}} the actuator never saturates (|u| <= "
+              f"{format_value(d.domain.u_max)}); at rest: reference steps <= {format_lower_bound(cl.reference_step, 6)}, "
+              f"regime jumps |Delta w| <= {format_lower_bound(cl.regime_jump, 6)} along [-Tc, 1, 1], d-steps <= "
+              f"{format_lower_bound(cl.d_step, 6)} (regional certificate certify.region/1, exact)")
+    data = {"clip": d.analysed_clip, "reference_step": cl.reference_step, "regime_jump": cl.regime_jump, "d_step": cl.d_step}
+    if _analysed_is_given(d):
+        return Finding(Status.PASS, claims, data)
+    return Finding(Status.INCONCLUSIVE, f"proved for the clip {_clip_text(d.analysed_clip)} only ({d.analysed_reason}): "
+                                        + claims, data)
+
+
+def assumption_regimes(ctx: AuditContext) -> Finding:
+    d = ctx.deployed
+    if d is None:
+        return Finding(Status.SKIP, _NOT_DECLARED)
+    if d.dwell is None or d.dwell.samples is None:
+        why = d.analysed_reason if d.certificate is None else "no dwell time keeps the state in E for the jump budget"
+        return Finding(Status.INCONCLUSIVE, f"no dwell-time theorem: {why}")
+    w = d.dwell
+    inside = sum(1 for s in d.scenarios if s.verdict == "inside")
+    scenarios = (f"{inside} of {len(d.scenarios)} scenario cases of Section 7 lie inside the theorem, the others only "
+                 "empirically" if d.scenarios else "scenario classification: certify region or a written report")
+    text = (f"regime changes of mass <= {format_value(w.jump_mass)} per window of N* = {w.samples} samples "
+            f"(tau* = {format_upper_bound(w.samples * w.Tc, 6)} s) keep xi in E (dwell, exact); {scenarios}")
+    data = {"dwell_samples": w.samples, "jump_mass": w.jump_mass, "scenarios_inside": inside, "scenarios": len(d.scenarios)}
+    if _analysed_is_given(d):
+        return Finding(Status.PASS, text, data)
+    return Finding(Status.INCONCLUSIVE, f"proved for the clip {_clip_text(d.analysed_clip)} only: " + text, data)
+
+
+def _deployment_required(ctx: AuditContext) -> bool:
+    return ctx.config.require_deployment
+
+
 @dataclass(frozen=True)
 class Item:
-    """One registry line: id, title (may name {lo} and {hi}), required for the verdict, figure, check."""
+    """One registry line: id, title (may name {lo} and {hi}), required for the verdict (or a function of the
+    context that says so), figure, check."""
 
     id: str
     title: str
-    required: bool
+    required: bool | Callable[[AuditContext], bool]
     figure: str | None
     check: Callable[[AuditContext], Finding]
+
+    def is_required(self, ctx: AuditContext) -> bool:
+        return self.required(ctx) if callable(self.required) else self.required
 
 
 #: The checklist, in report order.  The reporting items of the paper's appendix follow (:func:`reporting`).
@@ -259,6 +339,12 @@ ITEMS: tuple[Item, ...] = (
     Item("max-interval", "maximal certifiable rho_U for rho_L = {lo}", False, FIG_FRONTIER, max_interval),
     Item("observer", "observer (DOB) stability for the configured L over the a grid", False, FIG_OBSERVER, observer),
     Item("coverage", "empirical rho coverage of the trained student on its dataset", False, None, coverage),
+    Item("assumption.rho", "deployed loop (1): rho in the certified interval by construction (output clip)",
+         _deployment_required, FIG_FRONTIER, assumption_rho),
+    Item("assumption.saturation", "deployed loop (2): no saturation from the regional certificate's ellipsoid",
+         _deployment_required, FIG_TRADEOFF, assumption_saturation),
+    Item("assumption.regimes", "deployed loop (3): regime changes, the dwell-time theorem",
+         _deployment_required, FIG_TRADEOFF, assumption_regimes),
 )
 
 
@@ -275,4 +361,4 @@ def reporting(ctx: AuditContext, key: str, coverage_finding: Finding | None) -> 
 
 
 __all__ = ["Finding", "Item", "ITEMS", "REPORTING_ITEMS", "reporting", "FIG_FROZEN", "FIG_MARGIN", "FIG_FRONTIER",
-           "FIG_ELLIPSOID", "FIG_OBSERVER"]
+           "FIG_ELLIPSOID", "FIG_OBSERVER", "FIG_TRADEOFF"]

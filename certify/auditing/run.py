@@ -21,6 +21,7 @@ from certify.auditing.context import AuditContext, ObserverGrid
 from certify.auditing.figure_data import FigureData, compute_figure_data
 from certify.auditing.items import ITEMS, Finding, Item, reporting
 from certify.console import log
+from certify.deployed_loop import DeployedLoopResult
 from certify.engine.budget import Budget
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
@@ -48,6 +49,7 @@ class EngineResults:
     observer_grid: ObserverGrid | None
     ultimate_bound: BoundResult | None
     coverage: Any  # certify.learn.coverage.CoverageResult | None
+    deployed: DeployedLoopResult | None
 
     @classmethod
     def of(cls, ctx: AuditContext) -> "EngineResults":
@@ -66,6 +68,7 @@ class AuditResult:
     engine: EngineResults | None = None
     figures: FigureData | None = None
     seconds: float = 0.0
+    deployment: str = ""  # the second verdict line: the deployed loop on the declared domain
 
     @property
     def verdict(self) -> Verdict:
@@ -134,8 +137,9 @@ def _run_item(ctx: AuditContext, item: Item) -> CheckResult:
         finding = Finding(Status.INCONCLUSIVE, f"internal error in this check: {type(exc).__name__}: {exc}")
     title = item.title.format(lo=decimal_text(ctx.rho[0]), hi=decimal_text(ctx.rho[1]))
     data = dict(finding.data, seconds=time.perf_counter() - start)
-    return CheckResult(item.id, title, _informative(finding.status, item.required), finding.detail, figure=item.figure,
-                       required=item.required, data=data)
+    required = item.is_required(ctx)
+    return CheckResult(item.id, title, _informative(finding.status, required), finding.detail, figure=item.figure,
+                       required=required, data=data)
 
 
 def _informative(status: Status, required: bool) -> Status:
@@ -150,7 +154,7 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, figures: bool = F
     makes its item inconclusive, never a pass it did not earn.
     """
     t0 = time.perf_counter()
-    ctx = AuditContext(config, search_max=search_max, budget=budget)
+    ctx = AuditContext(config, search_max=search_max, budget=budget, thorough=figures)
     results = [_run_item(ctx, item) for item in ITEMS]
     coverage = next((Finding(r.status, r.detail, r.data) for r in results if r.id == "coverage"), None)
     for key, what in REPORTING_ITEMS:
@@ -163,7 +167,22 @@ def run_audit(config: AuditConfig, *, search_max: bool = True, figures: bool = F
     return AuditResult(
         config=config, items=tuple(results), decision=decision, certificate=certificate, verification=verification,
         engine=EngineResults.of(ctx), figures=figure_data, seconds=time.perf_counter() - t0,
+        deployment=deployment_line(results),
     )
+
+
+DEPLOYMENT_ITEMS = ("assumption.rho", "assumption.saturation", "assumption.regimes")
+
+
+def deployment_line(results: list[CheckResult]) -> str:
+    """"deployed loop: certified on the declared domain" only if all three assumption items pass, else the first reason."""
+    items = [r for r in results if r.id in DEPLOYMENT_ITEMS]
+    if not items or all(r.status is Status.SKIP for r in items):
+        return "deployed loop: not declared ([plant], [student] clip and [actuator] u_max in the config)"
+    for r in items:
+        if r.status is not Status.PASS:
+            return f"deployed loop: not certified: {r.id} {r.status.value}: {r.detail}"
+    return "deployed loop: certified on the declared domain"
 
 
 __all__ = ["AuditResult", "EngineResults", "run_audit"]

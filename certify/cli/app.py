@@ -23,6 +23,7 @@ from certify.cli import (
     interval,
     jsr,
     paper_check,
+    region,
     simulate,
     sweep,
     train,
@@ -31,7 +32,7 @@ from certify.cli import (
 from certify.errors import CertifyError, ExitCode
 
 #: Every subcommand, in the order ``certify --help`` lists them.
-COMMANDS = (audit, sweep, verify, interval, jsr, derive, simulate, train, coverage, ablate, evaluate, paper_check)
+COMMANDS = (audit, sweep, verify, interval, jsr, region, derive, simulate, train, coverage, ablate, evaluate, paper_check)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -62,5 +62,6 @@ def run(args) -> int:
         print(format_table(result.items))
         print()
         print(f"verdict: {result.verdict.value} (exit {int(result.exit_code)}): {result.reason}")
+        print(result.deployment)
         log(f"certify audit: {result.seconds:.2f} s")
     return int(result.exit_code)

@@ -23,6 +23,7 @@ from certify.engine.interval import IntervalSearch
 from certify.engine.sos import search as sos_search
 from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
+from certify.verdict import Verdict
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,29 @@ def select(names: str | None) -> list[CertificateClass]:
     return chosen
 
 
+def certifier(names: str | None = "quadratic,sos4,sos6") -> Callable[[SampledSystem, Fraction, Fraction], Any]:
+    """A ``certifier(system, lo, hi)`` that tries the classes in order and returns the first certified result
+    (else the last one), for the routines that take one (:mod:`certify.engine.region.clip`)."""
+    chosen = select(names)
+
+    def certify(system: SampledSystem, lo: Fraction, hi: Fraction) -> Any:
+        result = None
+        for cls in chosen:
+            result = cls.decide(system, lo, hi)
+            if result.verdict is Verdict.CERTIFIED:
+                break
+        return result
+
+    return certify
+
+
+def class_of(result: Any) -> str:
+    """The class whose certificate ``result`` carries ("quadratic", "sos6", ...)."""
+    cert = getattr(result, "certificate", None)
+    degree = getattr(cert, "degree", None)
+    return "quadratic" if degree is None else f"sos{degree}"
+
+
 def unknown_width(certified: Fraction | None, refuted: Fraction | None, rho_lo: Fraction) -> float | None:
     """(refuted - certified) / refuted: the unknown zone as a fraction of the refuted-from end (None: no refutation)."""
     if refuted is None:
@@ -78,4 +102,4 @@ def unknown_width(certified: Fraction | None, refuted: Fraction | None, rho_lo: 
     return max(0.0, float((refuted - reached) / refuted))
 
 
-__all__ = ["CertificateClass", "CLASSES", "TIGHT_ENOUGH", "select", "unknown_width"]
+__all__ = ["CertificateClass", "CLASSES", "TIGHT_ENOUGH", "select", "certifier", "class_of", "unknown_width"]

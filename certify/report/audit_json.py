@@ -10,6 +10,7 @@ def audit_document(result, cert_doc: dict[str, Any] | None) -> dict[str, Any]:
         "verdict": result.verdict.value,
         "exit_code": int(result.exit_code),
         "reason": result.reason,
+        "deployment": result.deployment,
         "config": result.config.as_dict(),
         "overrides": list(result.config.overrides),
         "checks": [item.as_json() for item in result.items],

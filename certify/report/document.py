@@ -80,6 +80,7 @@ def _verdict(result) -> Section:
     cfg = result.config
     return Section("Verdict", (
         Paragraph(f"**{result.verdict.value.upper()}** (exit code {int(result.exit_code)}): {result.reason}."),
+        Paragraph(result.deployment + "."),
         Paragraph(f"Audited: {cfg.values_text()}."),
         Paragraph(f"Configuration: {cfg.title} ({cfg.describe()})."),
         Paragraph(
@@ -178,6 +179,13 @@ def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert
         BulletList(ASSUMPTIONS),
     )))
     sections.append(Section("What is not proved", (BulletList(NOT_PROVED),)))
+    deployed = result.engine.deployed if result.engine is not None else None
+    if deployed is not None:
+        sections.append(Section("The deployed loop (Theorem 1's three assumptions on the declared domain)", (
+            Paragraph("Proved (exact arithmetic):"), BulletList(deployed.proved),
+            Paragraph("Not proved:"), BulletList(deployed.not_proved),
+            Paragraph("Evidence only (simulation):"), BulletList(deployed.evidence or ("no falsification run",)),
+        )))
     sections.append(_reporting(result))
     # the title names the values actually audited (a --rho override must not hide behind the file's title)
     return Document(title=f"certify audit: {result.config.values_text()}", sections=tuple(s for s in sections if s is not None))

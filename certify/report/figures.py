@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from certify.auditing.items import FIG_ELLIPSOID, FIG_FRONTIER, FIG_FROZEN, FIG_MARGIN, FIG_OBSERVER
+from certify.auditing.items import FIG_ELLIPSOID, FIG_FRONTIER, FIG_FROZEN, FIG_MARGIN, FIG_OBSERVER, FIG_TRADEOFF
+from certify.engine.region.tradeoff import tradeoff_figure
 from certify.console import log
 from certify.numbers import decimal_text
 
@@ -254,6 +255,18 @@ def observer_map(result, path: Path) -> str:
     return "Stability of the sampled nominal disturbance-observer loop over plant gain a and observer gain L (constant a, d), with the boundary L*(a); dashed: the configured L values."
 
 
+def deployed_tradeoff(result, path: Path) -> str:
+    """The regional certificate against the clip: admissible step, jump and dwell time (the deployed loop)."""
+    deployed = result.engine.deployed if result.engine is not None else None
+    if deployed is None:
+        raise FigureUnavailable("the config declares no deployed loop ([plant], [student] clip, [actuator] u_max)")
+    if not deployed.tradeoff:
+        raise FigureUnavailable("no trade-off curve (no certified clip with a balanced margin)")
+    tradeoff_figure(deployed.tradeoff, path, Tc=float(result.config.system.Tc))
+    return ("Admissible reference step, regime jump and dwell time of the regional certificate against the clip ratio "
+            "alpha_U/alpha_L: a narrower clip gives a smaller rho box, a larger region and faster contraction.")
+
+
 def _edges(values: np.ndarray) -> np.ndarray:
     """Cell edges of a log-spaced grid, for pcolormesh."""
     logs = np.log(values)
@@ -270,6 +283,7 @@ def draw_all(result, folder: Path) -> dict[str, tuple[str | None, str, str]]:
         (FIG_FRONTIER, frontier, "Frontier of certifiable intervals rho_U*(rho_L)"),
         (FIG_ELLIPSOID, lyapunov_ellipsoid, "Projection of the Lyapunov ellipsoid"),
         (FIG_OBSERVER, observer_map, "Observer (a, L) stability map"),
+        (FIG_TRADEOFF, deployed_tradeoff, "The deployed loop: regional certificate against the clip"),
     ]
     out: dict[str, tuple[str | None, str, str]] = {}
     for name, draw, title in plan:

@@ -1,0 +1,85 @@
+"""certify region and the deployed-loop items of the audit: the declared domain, exit codes, bad domain input."""
+import json
+from fractions import Fraction
+import subprocess
+import sys
+
+import pytest
+
+from certify.auditing.checklist import Status
+from certify.auditing.config import load_audit_config
+from certify.auditing.run import run_audit
+from certify.cli.app import main
+from certify.engine import kinds
+
+BASE = '[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n[actuator]\nu_max = "12000"\n'
+
+
+def _config(tmp_path, extra: str):
+    path = tmp_path / "c.toml"
+    path.write_text(BASE + extra)
+    return path
+
+
+def test_paper_config_declares_the_deployed_loop():
+    cfg = load_audit_config()
+    assert cfg.plant.a_range == (Fraction(1, 10), Fraction(9, 10)) and cfg.plant.d_range == (0, 8)
+    assert cfg.student.clip == (Fraction(1, 2), 12) and cfg.u_max == 12000 and not cfg.require_deployment
+
+
+def test_the_audit_proves_rho_coverage_of_the_papers_clip_by_construction():
+    result = run_audit(load_audit_config())
+    rho = result.item("assumption.rho")
+    # the box [0.05, 10.8] has no quadratic certificate but a degree-6 polynomial one: coverage by construction
+    assert rho.status is Status.PASS and "sos6" in rho.detail and rho.data["rho_box"] == (Fraction(1, 20), Fraction(54, 5))
+    # the regional (ellipsoidal) certificate needs a quadratic box: proved for the recommended clip only
+    assert result.item("assumption.saturation").status is Status.INCONCLUSIVE
+    assert result.deployment.startswith("deployed loop: not certified: assumption.saturation")
+    assert result.verdict.value == "certified"  # Theorem 1's verdict is unchanged without require_deployment
+
+
+def test_require_deployment_makes_the_assumptions_required(tmp_path):
+    path = _config(tmp_path, '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["1.111112", "10"]\n'
+                             '[audit]\nrequire_deployment = true\n')
+    result = run_audit(load_audit_config(path))
+    items = {i.id: i for i in result.items}
+    assert all(items[k].required for k in ("assumption.rho", "assumption.saturation", "assumption.regimes"))
+    # a tight clip around [1/a_max, 1/a_min]: its box is quadratic-certified, so all three are proved for it
+    assert all(items[k].status is Status.PASS for k in ("assumption.rho", "assumption.saturation", "assumption.regimes"))
+    assert result.deployment == "deployed loop: certified on the declared domain" and result.verdict.value == "certified"
+
+
+def test_region_command_json_and_certificate(tmp_path, capsys):
+    path = _config(tmp_path, '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["1.111112", "10"]\n')
+    out = tmp_path / "o"
+    code = main(["region", str(path), "--fast", "--json", "--out", str(out)])
+    doc = json.loads(capsys.readouterr().out)
+    for key in ("rho_box", "clip", "recommended_clip", "reference_step", "jumps", "dwell", "conservatism", "verdict", "certificate"):
+        assert key in doc
+    assert code == 0 and doc["verdict"] == "certified" and doc["certificate"]["schema"] == "certify.region/1"
+    kind, cert = kinds.read(out / "region.json")
+    assert kind.check(cert).valid is True  # re-checked exactly, no solver
+    tampered = json.loads((out / "region.json").read_text())
+    tampered["claims"]["reference_step"] = str(2 * Fraction(doc["reference_step"]))  # claims more than P supports
+    (tmp_path / "t.json").write_text(json.dumps(tampered))
+    assert main(["verify", str(tmp_path / "t.json")]) != 0
+
+
+@pytest.mark.parametrize("extra, fragment", [
+    ('[plant]\na_range = ["0", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["0.5", "12"]\n', "plant.a_range[0] must be > 0"),
+    ('[plant]\na_range = ["0.9", "0.1"]\nd_range = ["0", "8"]\n[student]\nclip = ["0.5", "12"]\n', "a_min must be <= a_max"),
+    ('[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["0", "12"]\n', "student.clip[0] must be > 0"),
+    ('[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "inf"]\n[student]\nclip = ["0.5", "12"]\n', "d_range[1] must be"),
+    ('[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["12", "0.5"]\n', "alpha_L must be < alpha_U"),
+])
+def test_bad_domain_input_is_one_line_exit_2(tmp_path, extra, fragment):
+    path = _config(tmp_path, extra)
+    run = subprocess.run([sys.executable, "-m", "certify", "region", str(path)], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 2 and fragment in run.stderr and len(run.stderr.strip().splitlines()) == 1, run.stderr
+
+
+def test_u_max_must_be_positive(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_text(BASE.replace('u_max = "12000"', 'u_max = "0"') + '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n')
+    run = subprocess.run([sys.executable, "-m", "certify", "region", str(path)], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 2 and "actuator.u_max must be > 0" in run.stderr

@@ -9,6 +9,7 @@ import sympy as sp
 from certify.derivations import Derivation, Step, get
 
 from certify.cli import derive
+from certify.cli.unicode_math import display_name, plain
 from certify.cli.app import main
 from certify.errors import ExitCode
 
@@ -37,10 +38,29 @@ def test_plain_text_lists_assumptions_steps_and_check(capsys):
     assert code == 0
     d = get("factor")
     for assumption in d.assumptions:
-        assert f"- {assumption}" in out
-    assert d.steps[0].text in out
-    assert f"derived: {sp.sstr(d.lhs)} = {sp.sstr(d.result)}" in out
+        assert f"- {display_name(assumption)}" in out
+    assert display_name(d.steps[0].text) in out
+    assert f"derived: {plain(sp.Eq(d.lhs, d.result, evaluate=False))}" in out
+    assert "derived: uₚ,ₖ = " in out and "δx₁,ₖ" in out
     assert "-> HOLDS" in out
+
+
+def test_plain_text_has_no_latex(capsys):
+    """Issue 13 #14: the terminal format is unicode from sympy's pretty printer; LaTeX only under --latex."""
+    code, out, _ = run([], capsys)
+    assert code == 0
+    latex = [line for line in out.splitlines() if "\\" in line or "_{" in line or "^{" in line]
+    assert latex == []
+    assert "α\u0302" in out and "ξₖ" in out and "≤" in out  # a hat, a Greek subscript and a bound survive
+
+
+@pytest.mark.parametrize(("latex", "text"), [
+    ("\\delta x_{1\\,k}", "δx₁,ₖ"), ("\\dot{\\hat d}", "d\u0302\u0307"), ("\\bar\\nu", "ν\u0304"), ("alphahat_{k+1}", "α\u0302ₖ₊₁"),
+    ("\\lambda_{\\min}(P)", "λₘᵢₙ(P)"), ("\\|\\xi_{k_0}\\|_P", "‖ξₖ₀‖_P"), ("A^T P A", "Aᵀ P A"),
+    ("\\tilde u_{\\alpha,k}", "u\u0303_(α,k)"), ("T_c", "Tc"), ("w_-", "w₋"),
+])
+def test_symbol_names_become_unicode(latex, text):
+    assert display_name(latex) == text
 
 
 def test_bounds_print_as_inequalities(capsys):

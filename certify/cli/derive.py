@@ -28,38 +28,72 @@ def add_arguments(parser) -> None:
     parser.add_argument("labels", nargs="*", metavar="LABEL", help="equation labels to print (default: all, in the paper's order)")
 
 
-def select(labels: list[str]):
-    """The registered derivations named by ``labels`` (all when empty), in the paper's order."""
-    from certify.derivations import all_derivations
+def known_labels() -> list[str]:
+    """Every registered label in the paper's order (each module's ``ORDER``, then registration order),
+    read from the registry without running a derivation (building all of them takes seconds of sympy)."""
+    import sys
 
-    derivations = all_derivations()
+    from certify import derivations
+
+    derivations._load()
+    registry = derivations.registry()
+    return sorted(registry, key=lambda label: getattr(sys.modules[registry[label].__wrapped__.__module__], "ORDER", 50))
+
+
+def select(labels: list[str]):
+    """The registered derivations named by ``labels`` (all when empty; else in the order given, once each).
+
+    Labels are checked before any derivation is built, so an unknown label is refused at once.
+    """
+    from certify.derivations import all_derivations, get
+
     if not labels:
-        return derivations
-    by_label = {d.label: d for d in derivations}
-    unknown = [label for label in labels if label not in by_label]
+        return all_derivations()
+    known = known_labels()
+    unknown = [label for label in labels if label not in known]
     if unknown:
-        raise ParameterError(f"LABEL: no derivation labelled {unknown[0]!r}; known: {', '.join(by_label)}")
-    return [by_label[label] for label in dict.fromkeys(labels)]
+        raise ParameterError(f"LABEL: no derivation labelled {unknown[0]!r:.60}; known: {', '.join(known)}")
+    return [get(label) for label in dict.fromkeys(labels)]
 
 
 def _relation_word(d) -> str:
     return "bound" if d.relation == "<=" else "identity"
 
 
+def _indented(label: str, text: str, indent: int) -> list[str]:
+    """``label`` then ``text`` (possibly several lines from the pretty printer) aligned under its first line."""
+    first, *rest = text.splitlines() or [""]
+    pad = " " * (indent + len(label))
+    return [" " * indent + label + first] + [pad + line for line in rest]
+
+
+def _relation_text(relation, lhs, rhs) -> str:
+    from certify.cli.unicode_math import plain
+
+    try:
+        return plain(relation(lhs, rhs, evaluate=False))
+    except (TypeError, ValueError):  # sides sympy will not relate (matrices): draw them apart
+        return f"{plain(lhs)} {'≤' if relation.__name__ == 'LessThan' else '='} {plain(rhs)}"
+
+
 def render_text(d, holds: bool) -> str:
+    """One derivation as unicode text (sympy's pretty printer; LaTeX only under ``--latex``)."""
     import sympy as sp
 
-    rel = "<=" if d.relation == "<=" else "="
-    lines = [f"({d.label}) {d.title}", "  assumptions:"]
-    lines += [f"    - {a}" for a in d.assumptions]
+    from certify.cli.unicode_math import display_name as prose, plain
+
+    lines = [f"({d.label}) {prose(d.title)}", "  assumptions:"]
+    lines += [f"    - {prose(a)}" for a in d.assumptions]
     lines.append("  steps:")
     for i, step in enumerate(d.steps, 1):
-        lines.append(f"    {i}. {step.text}")
-        lines.append(f"       {_COLLAPSED if step.collapsed() else sp.sstr(step.expr)}")
-    lines.append(f"  derived: {sp.sstr(d.lhs)} {rel} {sp.sstr(d.result)}")
-    lines.append(f"  paper:   {sp.sstr(d.lhs)} {rel} {sp.sstr(d.paper)}")
-    lines.append(f"  check:   simplify(derived - paper) = {sp.sstr(d.difference())}  -> {'HOLDS' if holds else 'FAILS'}")
-    lines += [f"  note: {n}" for n in d.notes]
+        lines.append(f"    {i}. {prose(step.text)}")
+        lines += _indented("", _COLLAPSED if step.collapsed() else plain(step.expr), 7)
+    relation = sp.Le if d.relation == "<=" else sp.Eq
+    lines += _indented("derived: ", _relation_text(relation, d.lhs, d.result), 2)
+    lines += _indented("paper:   ", _relation_text(relation, d.lhs, d.paper), 2)
+    verdict = "HOLDS" if holds else "FAILS"
+    lines += _indented("check:   ", f"simplify(derived - paper) = {plain(d.difference())}  -> {verdict}", 2)
+    lines += [f"  note: {prose(n)}" for n in d.notes]
     return "\n".join(lines)
 
 

@@ -9,8 +9,8 @@ import sympy as sp
 from certify.derivations import Derivation, Step, get
 
 from certify.cli import derive
-from certify.cli.unicode_math import display_name, plain
 from certify.cli.app import main
+from certify.cli.unicode_math import display_name, plain
 from certify.errors import ExitCode
 
 

@@ -80,7 +80,8 @@ def render_text(d, holds: bool) -> str:
     """One derivation as unicode text (sympy's pretty printer; LaTeX only under ``--latex``)."""
     import sympy as sp
 
-    from certify.cli.unicode_math import display_name as prose, plain
+    from certify.cli.unicode_math import display_name as prose
+    from certify.cli.unicode_math import plain
 
     lines = [f"({d.label}) {prose(d.title)}", "  assumptions:"]
     lines += [f"    - {prose(a)}" for a in d.assumptions]

@@ -315,3 +315,14 @@ def test_measurements_json_lets_verdicts_be_rederived(fast_run):
         if c.measure in data["measured"] and isinstance(data["measured"][c.measure], bool):
             assert by[c.id]["ours"] == data["measured"][c.measure]
     assert set(data["reduced"]) <= set(data["measured"])
+
+
+@pytest.mark.parametrize(("argv", "mode"), [([], "fast"), (["--fast"], "fast"), (["--full"], "full")])
+def test_fast_is_the_default_mode(monkeypatch, capsys, argv, mode):
+    """Issue 13 #11: no flag must not start the half-hour faithful run."""
+    import certify.paper_checks.runner as runner
+
+    seen = {}
+    monkeypatch.setattr(runner, "run_checks", lambda **kw: (seen.update(kw), ([], None, ""))[1])
+    assert main(["paper-check", *argv]) == 0
+    assert seen["mode"] == mode

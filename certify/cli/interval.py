@@ -39,9 +39,9 @@ DEFAULT_RHO_L = "0.1"
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--k1", default=PAPER_GAINS["k1"], help=f"outer gain k1 [1/s] (default {PAPER_GAINS['k1']})")
-    parser.add_argument("--k2", default=PAPER_GAINS["k2"], help=f"inner gain k2 [1/s] (default {PAPER_GAINS['k2']})")
-    parser.add_argument("--Tc", default=PAPER_GAINS["Tc"], help=f"sample period Tc [s] (default {PAPER_GAINS['Tc']})")
+    parser.add_argument("--k1", metavar="X", default=PAPER_GAINS["k1"], help=f"outer gain k1 [1/s] (default {PAPER_GAINS['k1']})")
+    parser.add_argument("--k2", metavar="X", default=PAPER_GAINS["k2"], help=f"inner gain k2 [1/s] (default {PAPER_GAINS['k2']})")
+    parser.add_argument("--Tc", metavar="X", default=PAPER_GAINS["Tc"], help=f"sample period Tc [s] (default {PAPER_GAINS['Tc']})")
     parser.add_argument("--rho", nargs=2, metavar=("LO", "HI"),
                         help="decide the interval [LO, HI] of rho = a * alpha_hat [-] instead of searching")
     parser.add_argument("--rho-lo", default=None, metavar="LO",
@@ -50,7 +50,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--lower", action="store_true", help="with an upper end: search the smallest certified rho_L instead")
     parser.add_argument("--class", dest="classes", default=None, metavar="NAMES",
                         help=f"certificate classes to try, a comma list of {', '.join(CLASSES)} (default: all, cheapest "
-                             f"first, until the unknown zone is under {TIGHT_ENOUGH:.0%} or the budget is spent)")
+                             f"first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the budget is spent)")
     parser.add_argument("--no-refute", action="store_true", help="skip the switching-refutation search")
     parser.add_argument("--budget", type=seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
                         help=f"time budget of the searches [s] (default {DEFAULT_SECONDS:g}); when spent: inconclusive")

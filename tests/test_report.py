@@ -93,3 +93,16 @@ def test_report_is_written_atomically(tmp_path, monkeypatch):
         write_report(bare_result(), target)
     assert {p.name: p.read_bytes() for p in target.iterdir()} == before  # old report intact
     assert [p.name for p in tmp_path.iterdir()] == ["rep"]  # no temporary folder left behind
+
+
+def test_report_never_prints_this_machines_paths(paper_report):
+    """Issue 13 #16: files are shown by the path the user gave or by their package-relative name."""
+    from pathlib import Path
+
+    import certify
+
+    package = str(Path(certify.__file__).resolve().parent.parent)
+    for name in ("report.md", "report.html", "audit.json", "certificate.json"):
+        text = (paper_report / name).read_text()
+        assert package not in text and str(Path.home()) + "/" not in text, name
+    assert "audits/paper_P.json" in (paper_report / "report.md").read_text()

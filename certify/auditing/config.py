@@ -127,6 +127,7 @@ class AuditConfig:
     source: str = "<flags>"
     overrides: tuple[str, ...] = ()
     supplied_P_label: str | None = None  # how the user named the file (never this machine's absolute path)
+    student_labels: tuple[tuple[str, str], ...] = ()  # ("model", as written in the config), likewise
     plant: PlantDomain | None = None
     require_deployment: bool = False  # [audit] require_deployment: the assumption.* items decide the verdict too
 
@@ -178,21 +179,24 @@ class AuditConfig:
         return dict(self.reporting)
 
     def as_dict(self) -> dict[str, Any]:
-        """Exact strings, for reports and the JSON output (round-trips through :func:`audit_config_from_dict`)."""
+        """Exact strings, for reports and the JSON output; files by the name the user gave, never this machine's
+        absolute path (so the dict re-loads through :func:`audit_config_from_dict` from the config's folder)."""
         out: dict[str, Any] = {
             "title": self.title,
             "system": self.system.as_dict(),
             "certificate": {"rho": [format_exact(self.rho[0]), format_exact(self.rho[1])]},
         }
         if self.supplied_P is not None:
-            out["certificate"]["P"] = self.supplied_P
+            out["certificate"]["P"] = self.supplied_P_label
         if self.u_max is not None:
             out["actuator"] = {"u_max": format_exact(self.u_max)}
         if self.observer is not None:
             out["observer"] = {"L": [format_exact(x) for x in self.observer.L], "a": [format_exact(x) for x in self.observer.a]}
         if self.residuals is not None:
             out["residuals"] = {k: format_exact(getattr(self.residuals, k)) for k in ("nu_bar", "eps_u_bar", "a_max")}
-        student = {k: v for k, v in (("model", self.student.model), ("dataset", self.student.dataset)) if v is not None}
+        labels = dict(self.student_labels)
+        student = {k: labels.get(k, v) for k, v in (("model", self.student.model), ("dataset", self.student.dataset))
+                   if v is not None}
         if self.student.clip is not None:
             student["clip"] = [format_exact(x) for x in self.student.clip]
         if student:
@@ -374,6 +378,8 @@ def load_audit_config(path: str | Path | None = None) -> AuditConfig:
             student=replace(config.student, model=resolve(config.student.model), dataset=resolve(config.student.dataset)),
             supplied_P=resolve(config.supplied_P),
             supplied_P_label=config.supplied_P if path is not None or config.supplied_P is None else f"audits/{config.supplied_P}",
+            student_labels=tuple((k, v) for k, v in (("model", config.student.model), ("dataset", config.student.dataset))
+                                 if v is not None),
         )
     resolved = {"student.model": config.student.model, "student.dataset": config.student.dataset, "certificate.P": config.supplied_P}
     for key, value in resolved.items():

@@ -1,8 +1,8 @@
 """``certify verify CERT.json``: exact re-verification of a certificate file, no solver.
 
 Every kind certify writes is checked by its own exact checker (``certify.engine.kinds``):
-the quadratic certificate of Theorem 1, the polynomial (SOS) certificate and the regional
-certificate of the deployed loop.  Exit 0 valid, 1 invalid, 2 malformed (one-line reason).
+the quadratic certificate of Theorem 1, the polynomial (SOS) certificate, the regional
+certificate of the deployed loop and the rate-bounded certificate P(rho).  Exit 0 valid, 1 invalid, 2 malformed (one-line reason).
 Proved bounds are printed rounded in their safe direction (a lower bound down, an upper
 bound up); ``--exact`` prints them as exact rationals, and ``--json`` always holds them exactly.
 A stored ``sha256`` that does not match the content is reported (``sha256_matches: false``,
@@ -24,13 +24,15 @@ HELP = "re-check a certificate file exactly (no solver): exit 0 valid, 1 invalid
 DESCRIPTION = (
     "Re-check a certificate file in exact rational arithmetic, without any solver: a quadratic certificate "
     "(P > 0 and P - A_d(rho)^T P A_d(rho) > 0 at both interval ends, Theorem 1 with the matrix-convexity "
-    "Lemma), a polynomial (SOS) certificate or a regional certificate.  Exit 0 valid, 1 invalid, 2 malformed."
+    "Lemma), a polynomial (SOS) certificate, a regional certificate or a rate-bounded certificate.  "
+    "Exit 0 valid, 1 invalid, 2 malformed."
 )
 
 
 def add_arguments(parser) -> None:
     parser.add_argument("certificate", metavar="CERT.json",
-                        help="certificate file (schema certify.certificate/1, certify.polynomial/1 or certify.region/1)")
+                        help="certificate file (schema certify.certificate/1, certify.polynomial/1, certify.region/1 or "
+                             "certify.rate/1)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON document on stdout")
     parser.add_argument("--exact", action="store_true", help="print proved bounds as exact rationals")
 

@@ -8,6 +8,7 @@ runs that kind's checker: pure ``Fraction`` arithmetic, no solver imported.
 | ``certify.certificate/1`` | common quadratic P of Theorem 1 (lmi) on [rho_L, rho_U] | :func:`certify.engine.exact.verify` |
 | ``certify.polynomial/1`` | homogeneous polynomial V with JSR of the endpoint set < gamma (SOS) | :func:`certify.engine.sos.check.check_polynomial_certificate` |
 | ``certify.region/1`` | ellipsoid E invariant and unsaturated on the declared domain, with its step, jump and dwell bounds | :func:`certify.engine.region.certificate.check` |
+| ``certify.rate/1`` | parameter-dependent P(rho) (affine or piecewise affine) under abs(rho_{k+1} - rho_k) <= delta | :func:`certify.engine.rate.check.check_rate_certificate` |
 
 Adding a kind is one entry of :data:`KINDS`.
 """
@@ -19,6 +20,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from certify.engine import certificate, exact
+from certify.engine.rate import certificate as rate_certificate
+from certify.engine.rate import check as rate_check
 from certify.engine.region import certificate as region
 from certify.engine.sos import certificate as sos_certificate
 from certify.engine.sos import check as sos_check
@@ -45,6 +48,8 @@ KINDS: dict[str, Kind] = {
              sos_certificate.PolynomialCertificate, sos_certificate.from_decoded, sos_check.check_polynomial_certificate),
         Kind(region.SCHEMA, "regional certificate: invariant, unsaturated ellipsoid of the deployed loop",
              region.RegionCertificate, region.from_json, region.check),
+        Kind(rate_certificate.SCHEMA, "rate-bounded certificate: P(rho) under |rho_{k+1} - rho_k| <= delta",
+             rate_certificate.RateCertificate, rate_certificate.from_decoded, rate_check.check_rate_certificate),
     )
 }
 

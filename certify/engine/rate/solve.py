@@ -1,0 +1,257 @@
+"""The Tc-scaled rate-bounded LMIs of (ratedecrease), solved with cvxpy + Clarabel: candidates only.
+
+For a grid g_0 = rho_L < ... < g_N = rho_U, the solver looks for vertex values Q_j (in the
+coordinates eta = S xi = [e_k, w_k, w_k - w_{k-1}] of :mod:`certify.engine.lmi`) of a piecewise-affine
+P~(rho) = sum_j w_j(rho) Q_j (w_j the interpolation weights) with
+
+    [P~(rho) - A~(rho)^T P~(rho'(rho)) A~(rho)] / Tc - t I >= 0   on every piece of (ratewindow),
+    Q_j >= 0,  (1/(N+1)) sum_j trace Q_j = 1,  maximise t.
+
+Modelling decisions
+-------------------
+* **Tc scaling.**  With A~ = J + Tc G(rho), X = P~(rho'):
+  (P~(rho) - A~^T X A~)/Tc = (P~(rho) - J P~(rho) J)/Tc + J (P~(rho) - X) J / Tc
+                              - (G^T X J + J X G) - Tc G^T X G,
+  and (P~(rho) - X)/Tc is formed from the exact weight differences (w_j(rho) - w_j(rho'))/Tc, so
+  nothing of size 1/Tc cancels in floats; the margin t is O(1) from Tc = 1e-3 to 1e-6.
+* **A whole piece, not samples.**  On a piece [a, b] (rho = a + (b - a) s, s in [0, 1]) the
+  Tc-scaled matrix is a cubic C0 + C1 s + C2 s^2 + C3 s^3 whose coefficients are linear in the
+  Q_j.  It is >= t I on [0, 1] iff (matrix Markov-Lukacs) C(s) - t I = s Z^T F Z + (1 - s) Z^T G Z
+  with Z = [I; s I] and F, G >= 0 (6 x 6): matching coefficients gives
+  C0 - t I = G00,  C1 = F00 - G00 + G01 + G10,  C2 = F01 + F10 - G01 - G10 + G11,  C3 = F11 - G11.
+  So the solver imposes the condition on the continuum (a sampled version let it put dips between
+  samples that the exact check then refused); the only conservatism left is the class of P.
+* **No DPP.**  A parametrised problem was measured at 8 s (4 cells) to 40 s (8 cells) to compile,
+  because each sample's weights touch every vertex.  Instead every solve builds the problem anew as
+  one sparse equality E x = e over the stacked vector x of all Q_j, t and the PSD slacks (F, G per
+  piece), which keeps cvxpy's canonicalisation to 0.05-0.5 s for 1-4 cells.
+* **Normalisation.**  t > 0: a strictly feasible candidate with room for rounding; t <= 0: this
+  normalised class has none (up to solver accuracy).
+
+Only :func:`certify.engine.rate.check.check_rate_certificate` turns a candidate into a verdict.
+"""
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from certify.engine.certificate import rationalize_symmetric
+from certify.engine.lmi import SHIFT_LIMIT, scaled_generator, to_original
+from certify.engine.rate.certificate import RateCertificate
+from certify.engine.rate.parametrisation import AFFINE, PIECEWISE_AFFINE, uniform_grid, vertex_weights
+from certify.engine.rate.pieces import DecreasePiece, decrease_pieces
+from certify.engine.system import SampledSystem
+from certify.numbers import interval, nonnegative
+from certify.tolerances import LMI_SOLVER_EPS, ROUND_DIGITS
+
+#: cells of the default piecewise-affine grid (measured on the paper's system, rho_L = 0.1: 2 and 4 cells give
+#: the same delta_max at rho_U = 100 and 100.8, 4 cells 0.4% more at rho_U = 90 for 2.7x the time; 1 cell
+#: (affine) gives about 3x less near the frozen limit)
+DEFAULT_CELLS = 2
+
+
+@dataclass(frozen=True)
+class RateSolution:
+    """A solver's candidate: vertex values in eta (float), the maximised margin t, and the status."""
+
+    vertices_scaled: tuple[np.ndarray, ...] | None
+    grid: tuple[Fraction, ...]
+    kind: str
+    rho: tuple[Fraction, Fraction]
+    delta: Fraction
+    margin: float
+    status: str
+    pieces: int
+    seconds: float
+    solution_present: bool = False
+
+    @property
+    def ok(self) -> bool:
+        """The solver returned a candidate (a hint: only the exact check can certify it)."""
+        return self.vertices_scaled is not None and self.solution_present
+
+
+def vertex_maps(system: SampledSystem) -> tuple[np.ndarray, ...]:
+    """Five 9x9 maps (column-major vec) whose weighted sum is the Tc-scaled decrease (see the module doc).
+
+    L0: (Q - J Q J)/Tc,  L1: J Q J,  L2: -(G0^T Q J + J Q G0) - Tc G0^T Q G0,
+    L3: -(G1^T Q J + J Q G1) - Tc (G0^T Q G1 + G1^T Q G0),  L4: -Tc G1^T Q G1   (G = G0 + rho G1).
+    """
+    Tc = float(system.Tc)
+    G_one, G_two = scaled_generator(system, 1), scaled_generator(system, 2)
+    G1 = np.array([[float(b - a) for a, b in zip(r1, r2)] for r1, r2 in zip(G_one, G_two)])
+    G0 = np.array(G_one, dtype=float) - G1
+    J = np.array(SHIFT_LIMIT, dtype=float)
+    maps = (
+        lambda Q: (Q - J @ Q @ J) / Tc,
+        lambda Q: J @ Q @ J,
+        lambda Q: -(G0.T @ Q @ J + J @ Q @ G0) - Tc * (G0.T @ Q @ G0),
+        lambda Q: -(G1.T @ Q @ J + J @ Q @ G1) - Tc * (G0.T @ Q @ G1 + G1.T @ Q @ G0),
+        lambda Q: -Tc * (G1.T @ Q @ G1),
+    )
+    basis = [np.eye(9)[j].reshape(3, 3, order="F") for j in range(9)]
+    return tuple(np.column_stack([f(E).reshape(9, order="F") for E in basis]) for f in maps)
+
+
+def piece_maps(system: SampledSystem, grid, piece: DecreasePiece, maps) -> list[dict[int, np.ndarray]]:
+    """For s^0..s^3 (rho = a + (b - a) s): {vertex j: 9x9 map K} with vec(C_m) = sum_j K_mj vec(Q_j).
+
+    The weights are exact on the piece: w_j(rho) = alpha_j + beta_j s, w_j(rho') = gamma_j + eps_j s,
+    and (w_j(rho) - w_j(rho'))/Tc is formed exactly before it is rounded.
+    """
+    a, length, Tc = piece.lo, piece.hi - piece.lo, system.Tc
+    w_a, w_b = vertex_weights(grid, piece.lo), vertex_weights(grid, piece.hi)
+    n_a, n_b = vertex_weights(grid, piece.successor(piece.lo)), vertex_weights(grid, piece.successor(piece.hi))
+    L0, L1, L2, L3, L4 = maps
+    out: list[dict[int, np.ndarray]] = [{}, {}, {}, {}]
+    for j in range(len(grid)):
+        alpha, beta, gamma, eps = w_a[j], w_b[j] - w_a[j], n_a[j], n_b[j] - n_a[j]
+        if not (alpha or beta or gamma or eps):
+            continue
+        at_a = L2 + float(a) * L3 + float(a * a) * L4  # the rho-dependent maps at rho = a
+        slope = float(length) * L3 + float(2 * a * length) * L4  # their derivative in s
+        out[0][j] = float(alpha) * L0 + float((alpha - gamma) / Tc) * L1 + float(gamma) * at_a
+        out[1][j] = float(beta) * L0 + float((beta - eps) / Tc) * L1 + float(eps) * at_a + float(gamma) * slope
+        out[2][j] = float(eps) * slope + float(gamma * length * length) * L4
+        out[3][j] = float(eps * length * length) * L4
+    return out
+
+
+_UPPER = [(i, j) for i in range(3) for j in range(i, 3)]  # the 6 equations of a symmetric 3x3 identity
+
+
+class _Equations:
+    """The linear equations E x = e of the problem, as triplets over one stacked variable vector x.
+
+    x = [vec Q_0, ..., vec Q_N, t, then per piece vec F, vec G (6x6) or, for a point piece, vec H (3x3)]
+    (column-major vecs).  One sparse equality constraint keeps cvxpy's canonicalisation short.
+    """
+
+    def __init__(self, vertices: int):
+        self.rows: list[int] = []
+        self.cols: list[int] = []
+        self.vals: list[float] = []
+        self.rhs: list[float] = []
+        self.t = 9 * vertices
+        self.size = self.t + 1
+        self.blocks: list[tuple[int, int]] = []  # (offset, order) of every PSD slack block
+
+    def block(self, order: int) -> int:
+        offset = self.size
+        self.blocks.append((offset, order))
+        self.size += order * order
+        return offset
+
+    def add(self, terms: dict[int, float], rhs: float = 0.0) -> None:
+        row = len(self.rhs)
+        for col, val in terms.items():
+            if val:
+                self.rows.append(row)
+                self.cols.append(col)
+                self.vals.append(val)
+        self.rhs.append(rhs)
+
+
+def _coefficient_terms(maps_of_power: dict, i: int, j: int) -> dict[int, float]:
+    """Entry (i, j) of the symmetrised coefficient matrix sum_v K_v vec(Q_v), as {column: value}."""
+    terms: dict[int, float] = {}
+    for v, K in maps_of_power.items():
+        row = (K[i + 3 * j] + K[j + 3 * i]) / 2
+        for c in range(9):
+            terms[9 * v + c] = terms.get(9 * v + c, 0.0) + float(row[c])
+    return terms
+
+
+def _minus(terms: dict[int, float], *entries: tuple[int, float]) -> dict[int, float]:
+    out = dict(terms)
+    for col, val in entries:
+        out[col] = out.get(col, 0.0) - val
+    return out
+
+
+def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> None:
+    """C(s) - t I = s Z^T F Z + (1 - s) Z^T G Z (Markov-Lukacs), or C0 - t I = H for a point piece."""
+    if point:
+        H = eq.block(3)
+        for i, j in _UPPER:
+            eq.add(_minus(_coefficient_terms(coefficients[0], i, j), (eq.t, float(i == j)), (H + i + 3 * j, 1.0)))
+        return
+    F, G = eq.block(6), eq.block(6)
+    f = lambda r, c: F + r + 6 * c
+    g = lambda r, c: G + r + 6 * c
+    for i, j in _UPPER:
+        c0, c1, c2, c3 = (_coefficient_terms(coefficients[m], i, j) for m in range(4))
+        eq.add(_minus(c0, (eq.t, float(i == j)), (g(i, j), 1.0)))
+        eq.add(_minus(c1, (f(i, j), 1.0), (g(i, j), -1.0), (g(i, 3 + j), 1.0), (g(j, 3 + i), 1.0)))
+        eq.add(_minus(c2, (f(i, 3 + j), 1.0), (f(j, 3 + i), 1.0), (g(i, 3 + j), -1.0), (g(j, 3 + i), -1.0), (g(3 + i, 3 + j), 1.0)))
+        eq.add(_minus(c3, (f(3 + i, 3 + j), 1.0), (g(3 + i, 3 + j), -1.0)))
+
+
+def _build(system: SampledSystem, grid, pieces) -> tuple[Any, list, Any]:
+    import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
+    from scipy import sparse
+
+    maps = vertex_maps(system)
+    eq = _Equations(len(grid))
+    eq.add({9 * v + 4 * d: 1.0 for v in range(len(grid)) for d in range(3)}, float(len(grid)))  # sum_j trace Q_j = N + 1
+    for piece in pieces:
+        _piece_equations(eq, piece_maps(system, grid, piece, maps), piece.hi == piece.lo)
+    Q = [cp.Variable((3, 3), PSD=True, name=f"Q{v}") for v in range(len(grid))]
+    t = cp.Variable(name="margin")
+    slacks = [cp.Variable((order, order), PSD=True) for _, order in eq.blocks]
+    x = cp.hstack([cp.vec(q, order="F") for q in Q] + [cp.reshape(t, (1,), order="F")] + [cp.vec(S, order="F") for S in slacks])
+    E = sparse.csr_matrix((eq.vals, (eq.rows, eq.cols)), shape=(len(eq.rhs), eq.size))
+    return cp.Problem(cp.Maximize(t), [E @ x == np.array(eq.rhs)]), Q, t
+
+
+def solve_rate_lmi(system: SampledSystem, rho_lo: Any, rho_hi: Any, delta: Any, cells: int = DEFAULT_CELLS) -> RateSolution:
+    """Maximise the Tc-scaled margin of (ratedecrease) for P piecewise affine on ``cells`` uniform cells (1: affine)."""
+    import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
+
+    rho = interval(rho_lo, rho_hi, "rho")
+    rate = nonnegative(delta, "delta")
+    grid = uniform_grid(*rho, cells)
+    kind = AFFINE if cells == 1 else PIECEWISE_AFFINE
+    pieces = decrease_pieces(rho, rate, grid)
+    start = time.perf_counter()
+    problem, Q, t = _build(system, grid, pieces)
+    try:
+        with warnings.catch_warnings():  # "solution may be inaccurate": the status says so, the exact check decides
+            warnings.simplefilter("ignore", UserWarning)
+            problem.solve(solver=cp.CLARABEL, tol_gap_abs=LMI_SOLVER_EPS, tol_gap_rel=LMI_SOLVER_EPS,
+                          tol_feas=LMI_SOLVER_EPS, max_iter=200)
+        status = str(problem.status)
+    except cp.error.SolverError as exc:
+        status = f"solver_error: {exc}"
+    seconds = time.perf_counter() - start
+    values = [q.value for q in Q]
+    present = status in cp.settings.SOLUTION_PRESENT
+    if t.value is None or any(v is None or not np.all(np.isfinite(v)) for v in values):
+        return RateSolution(None, grid, kind, rho, rate, float("-inf"), status, len(pieces), seconds, present)
+    vertices = tuple((v + v.T) / 2 for v in values)
+    return RateSolution(vertices, grid, kind, rho, rate, float(t.value), status, len(pieces), seconds, present)
+
+
+def candidate_certificate(system: SampledSystem, solution: RateSolution, meta: dict | None = None) -> RateCertificate:
+    """Round the solver's vertex values to decimals, map to xi exactly (P = S^T P~ S): an unverified certificate."""
+    lo, hi = solution.rho
+    if solution.kind == AFFINE:
+        V0, V1 = solution.vertices_scaled
+        slope = (V1 - V0) / float(hi - lo)  # P~(rho) = P0~ + rho P1~
+        scaled = (V0 - float(lo) * slope, slope)
+    else:
+        scaled = solution.vertices_scaled
+    matrices = tuple(to_original(rationalize_symmetric(M, ROUND_DIGITS)) for M in scaled)
+    info = {"generator": "certify.engine.rate.solve", "solver": "CLARABEL", "status": solution.status,
+            "normalised_margin": solution.margin, "pieces": solution.pieces, "seconds": solution.seconds,
+            "solved_in": "eta = [e_k, w_k, w_k - w_{k-1}], Tc-scaled", **(meta or {})}
+    grid = None if solution.kind == AFFINE else solution.grid
+    return RateCertificate(system, solution.rho, solution.delta, solution.kind, matrices, grid, meta=info)
+
+
+__all__ = ["DEFAULT_CELLS", "RateSolution", "candidate_certificate", "piece_maps", "solve_rate_lmi", "vertex_maps"]

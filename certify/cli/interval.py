@@ -22,15 +22,16 @@ from certify.atomic import check_output_file
 from certify.cli.arguments import seconds
 from certify.console import log
 from certify.engine.budget import DEFAULT_SECONDS, Budget
-from certify.engine.classes import CLASSES, TIGHT_ENOUGH, select, unknown_width
+from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
 from certify.engine.interval import min_lower
-from certify.engine.switching import refutation_threshold_lower
+from certify.engine.rate import decide as rate_decide
+from certify.engine.switching import SwitchingWitness, refutation_threshold_lower
 from certify.engine.system import PAPER_GAINS, SampledSystem
 from certify.engine.witness.block_search import SearchBudget
 from certify.engine.witness.refutation import refutation_frontier, refute_structured
 from certify.errors import ParameterError
-from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound, parameter
+from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound, nonnegative, parameter
 from certify.verdict import Verdict
 
 NAME = "interval"
@@ -49,8 +50,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--rho-hi", default=None, metavar="HI", help="upper end rho_U [-]: decide [rho_L, HI]; alias of --rho's HI")
     parser.add_argument("--lower", action="store_true", help="with an upper end: search the smallest certified rho_L instead")
     parser.add_argument("--class", dest="classes", default=None, metavar="NAMES",
-                        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)} (default: all, cheapest "
+                        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: all, cheapest "
                              f"first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the budget is spent)")
+    parser.add_argument("--delta", default=None, metavar="D",
+                        help="rate bound |rho_(k+1) - rho_k| <= D per sample [-]: adds the class 'rate' (a parameter-"
+                             "dependent P(rho)), which certifies only sequences within that rate")
     parser.add_argument("--no-refute", action="store_true", help="skip the switching-refutation search")
     parser.add_argument("--budget", type=seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
                         help=f"time budget of the searches [s] (default {DEFAULT_SECONDS:g}); when spent: inconclusive")
@@ -78,17 +82,24 @@ def _f(x: Fraction | None) -> str | None:
 
 def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
     """Each class in order until one certifies [lo, hi]; else a proved witness refutes it."""
-    result, tried = None, []
-    for cls in select(args.classes):
+    result, tried, last = None, [], None
+    for cls in select(args.classes, args.delta):
         if budget.expired(f"the {cls.name} class"):
             break
-        result = cls.decide(system, lo, hi)
+        last = cls
+        # the rate class refutes by itself: a frozen-unstable end, or a witness when delta admits every sequence
+        result = (rate_decide.certify_rate(system, lo, hi, cls.delta, refute=not args.no_refute)
+                  if cls.name == RATE else cls.decide(system, lo, hi))
         tried.append({"class": cls.name, "verdict": result.verdict.value})
         if result.verdict is not Verdict.INCONCLUSIVE:
             break
     out = {"mode": "decide", "rho_U": format_exact(hi), "verdict": result.verdict.value, "reason": result.reason,
            "refutation": getattr(result, "refutation", None), "classes": tried, "class": tried[-1]["class"]}
-    if result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
+    if last.name == RATE:
+        out["assumes"] = _rate_assumption(last.delta)
+        if isinstance(out["refutation"], SwitchingWitness):
+            out["refutation"] = {"kind": "switching", **out["refutation"].to_json()}
+    elif result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
         witness = refute_structured(system, lo, hi, _search_budget(budget))
         if witness is not None:
             out.update({"verdict": Verdict.REFUTED.value, "refutation": {"kind": "switching", **witness.to_json()},
@@ -110,18 +121,24 @@ def _search_upper(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterva
                 "refutation": {"kind": "frozen", "rho": format_exact(rho_lo)}}, None
     limit = f"{frozen.upper_float:.8g}" if frozen.upper_float is not None else "none"
     log(f"certify interval: bisection on rho_U for rho_L = {decimal_text(rho_lo)} (frozen limit {limit})")
-    searches, refutation = [], None
-    for cls in select(args.classes):
+    searches, refutation, rate = [], None, None
+    for cls in select(args.classes, args.delta):
         if budget.expired(f"the {cls.name} class"):
             break
+        if cls.name == RATE:  # a different statement (rate-bounded sequences only): its own row, after the others
+            log(f"certify interval: class rate (|rho_(k+1) - rho_k| <= {decimal_text(cls.delta)} per sample)")
+            rate = (cls, cls.max_upper(system, rho_lo, budget))
+            continue
         if searches and refutation is not None and _tight(searches, refutation, rho_lo) and args.classes is None:
-            break  # the default stops when the unknown zone is already narrow
+            continue  # the default skips costlier classes when the unknown zone is already narrow
         log(f"certify interval: class {cls.name}")
         searches.append((cls.name, cls.max_upper(system, rho_lo, budget)))
         if refutation is None and not args.no_refute and not budget.expired():
             log("certify interval: searching switching witnesses (structured endpoint products)")
             best = _best(searches)[1]
             refutation = refutation_frontier(system, rho_lo, start=best.rho_hi or rho_lo, budget=_search_budget(budget))
+    if not searches and rate is not None:  # only the rate class was asked for: it is the answer
+        return _rate_only(system, rho_lo, frozen, rate, budget)
     name, search = _best(searches) if searches else ("quadratic", None)
     refuted_from = refutation.rho_hi if refutation is not None else None
     out = {
@@ -140,6 +157,41 @@ def _search_upper(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterva
             "unknown": [_f(search.rho_hi if search and search.rho_hi is not None else rho_lo), _f(refuted_from) or frozen.upper],
             "refuted_from": _f(refuted_from) or frozen.upper,
             "unknown_percent": _percent(unknown_width(search.rho_hi if search else None, refuted_from, rho_lo)),
+        },
+    }
+    if rate is not None:
+        out["classes"].append(_rate_row(rate, frozen, rho_lo))
+    return out, search
+
+
+def _rate_assumption(delta: Fraction) -> dict:
+    return {"rate_bound": format_exact(delta), "rate_bound_float": float(delta),
+            "statement": f"every rho sequence in the interval with |rho_(k+1) - rho_k| <= {decimal_text(delta)} per sample"}
+
+
+def _rate_row(rate, frozen: FrozenInterval, rho_lo: Fraction) -> dict:
+    """The rate class's row: refuted from the frozen limit (the constant sequence is admissible at every rate)."""
+    cls, search = rate
+    limit = Fraction(frozen.upper) if frozen.upper is not None and _is_rational(frozen.upper) else None
+    row = _class_row(RATE, search, limit, rho_lo)
+    row["assumes"] = _rate_assumption(cls.delta)
+    return row
+
+
+def _rate_only(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterval, rate, budget: Budget):
+    cls, search = rate
+    row = _rate_row(rate, frozen, rho_lo)
+    out = {
+        "mode": "search", "class": RATE, "assumes": row["assumes"],
+        "rho_U": _f(search.rho_hi), "rho_U_float": None if search.rho_hi is None else float(search.rho_hi),
+        "verdict": (Verdict.CERTIFIED if search.certified else Verdict.INCONCLUSIVE).value,
+        "bracket": search.to_json()["bracket"], "iterations": search.iterations, "seconds": budget.elapsed,
+        "refutation": {"kind": "frozen", "rho": frozen.upper} if frozen.upper is not None else None,
+        "classes": [row],
+        "ranges": {
+            "certified": None if search.rho_hi is None else [_f(rho_lo), _f(search.rho_hi)],
+            "unknown": [_f(search.rho_hi) or _f(rho_lo), frozen.upper], "refuted_from": frozen.upper,
+            "unknown_percent": row["unknown_percent"],
         },
     }
     return out, search
@@ -201,8 +253,17 @@ def _search_lower(system: SampledSystem, rho_hi: Fraction, args, budget: Budget)
     return out, search
 
 
+def _delta(text: str | None) -> Fraction | None:
+    """--delta: 0 (frozen rho) or a number in the supported parameter domain."""
+    if text is None:
+        return None
+    return Fraction(0) if nonnegative(text, "--delta") == 0 else parameter(text, "--delta")
+
+
 def run(args) -> int:
     system = SampledSystem(parameter(args.k1, "--k1"), parameter(args.k2, "--k2"), parameter(args.Tc, "--Tc"))
+    args.delta = _delta(args.delta)
+    select(args.classes, args.delta)  # a bad --class is refused before any work
     rho_lo, rho_hi = _ends(args)
     if args.lower and rho_hi is None:
         raise ParameterError("--lower needs an upper end (--rho LO HI or --rho-hi HI)")
@@ -274,13 +335,18 @@ def _print_text(out: dict, exact: bool) -> None:
     if out.get("bracket"):
         print(f"bracket          certified {_num(out['bracket'][0], exact, True)}, failed {_num(out['bracket'][1], exact, False)}")
     print(f"verdict          {out['verdict']}" + (f" ({out['reason']})" if out.get("reason") else ""))
+    if out.get("assumes"):
+        print(f"assumes          {out['assumes']['statement']} (rate class; not arbitrary switching)")
     if out.get("stopped"):
         print(f"stopped          {out['stopped']}")
     if out.get("certificate"):
         v = out["verification"]
         where = f", written to {out['certificate_file']}" if out.get("certificate_file") else " (use --out to save it)"
         print(f"certificate      sha256 {out['certificate_sha256'][:16]}, exactly verified{where}")
-        if "lambda_min_P_lower" in v:  # a quadratic certificate (lmi)
+        if "decrease_margin_lower" in v:  # a rate-bounded certificate P(rho)
+            print(f"                 P(rho) on {v.get('pieces', '?')} pieces: lambda_min(P) > "
+                  f"{_num(v['lambda_min_P_lower'], exact, True)}, decrease margin > {_num(v['decrease_margin_lower'], exact, True)}")
+        elif "lambda_min_P_lower" in v:  # a quadratic certificate (lmi)
             print(f"                 lambda_min(P) > {_num(v['lambda_min_P_lower'], exact, True)}, endpoint margins > "
                   f"{_num(v['endpoint_margin_lower'][0], exact, True)}, {_num(v['endpoint_margin_lower'][1], exact, True)}")
         else:  # a polynomial (SOS) certificate: V = z^T Q z, decrease Gram matrices S_i
@@ -323,9 +389,12 @@ def _print_ranges(out: dict, exact: bool) -> None:
         width = f" ({r['unknown_percent']:.2f}% of rho_U)" if r.get("unknown_percent") is not None else ""
         print(f"ranges (rho_U)   certified {cert}; unknown ({_num(r['unknown'][0], exact, True)}, "
               f"{_num(r['unknown'][1], exact, False)}){width}; refuted from {_num(r['refuted_from'], exact, False)}")
-    if len(out.get("classes") or ()) > 1 or out.get("mode") == "search":
+    if out.get("mode") == "decide" and len(out.get("classes") or ()) > 1:
+        print("classes          " + ", ".join(f"{row['class']} {row['verdict']}" for row in out["classes"]))
+    elif out.get("mode") == "search":
         print("classes          class       certified up to   unknown   seconds")
         for row in out.get("classes") or ():
             up = _num(row.get("certified_up_to"), exact, True) if row.get("certified_up_to") else "none"
             width = f"{row['unknown_percent']:.2f}%" if row.get("unknown_percent") is not None else "-"
-            print(f"                 {row['class']:<11} {up:<17} {width:<9} {row.get('seconds', 0):.2f}")
+            assumes = f"   under |rho_(k+1) - rho_k| <= {decimal_text(Fraction(row['assumes']['rate_bound']))}" if row.get("assumes") else ""
+            print(f"                 {row['class']:<11} {up:<17} {width:<9} {row.get('seconds', 0):.2f}{assumes}")

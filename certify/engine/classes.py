@@ -10,6 +10,12 @@ For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting):
 A certificate of a lower class is one of every higher class (V = (x^T P x)^d, so the
 higher classes never lose an interval); each class's verdict is exact.  A proved
 switching witness refutes every class (no Lyapunov function of any kind exists).
+
+Under a declared rate bound |rho_{k+1} - rho_k| <= delta (per sample) there is one more class,
+made by :func:`rate_class`: ``rate``, a parameter-dependent P(rho)
+(:func:`certify.engine.rate.decide.certify_rate`, :func:`certify.engine.rate.interval.max_upper_rate`).
+It proves a different statement (only rate-bounded sequences), so a switching witness does not
+refute it; its refuted-from end is the frozen limit.
 """
 from __future__ import annotations
 
@@ -20,6 +26,8 @@ from typing import Any, Callable
 from certify.engine import decide, interval
 from certify.engine.budget import Budget
 from certify.engine.interval import IntervalSearch
+from certify.engine.rate import decide as rate_decide
+from certify.engine.rate import interval as rate_interval
 from certify.engine.sos import search as sos_search
 from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
@@ -34,6 +42,7 @@ class CertificateClass:
     title: str
     decide: Callable[[SampledSystem, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
     max_upper: Callable[[SampledSystem, Fraction, Budget | None], IntervalSearch]
+    delta: Fraction | None = None  # the rate bound the class assumes (None: arbitrary switching)
 
 
 def _sos(degree: int) -> CertificateClass:
@@ -54,20 +63,42 @@ CLASSES: dict[str, CertificateClass] = {
     )
 }
 
+RATE = "rate"
+
+
+def rate_class(delta: Fraction) -> CertificateClass:
+    """The rate-bounded class at ``delta`` per sample (refutation off in ``decide``: the caller refutes)."""
+    return CertificateClass(
+        RATE, f"parameter-dependent P(rho) under |rho_(k+1) - rho_k| <= {delta} per sample",
+        lambda system, lo, hi: rate_decide.certify_rate(system, lo, hi, delta, refute=False),
+        lambda system, lo, budget: rate_interval.max_upper_rate(system, lo, delta, budget=budget),
+        delta=delta,
+    )
+
+
 #: Relative width of the unknown zone under which the default search stops trying costlier classes.
 TIGHT_ENOUGH = 0.01
 
 
-def select(names: str | None) -> list[CertificateClass]:
-    """The classes of a comma list ("quadratic,sos6"), or all of them (cheapest first) for None."""
+def select(names: str | None, delta: Fraction | None = None) -> list[CertificateClass]:
+    """The classes of a comma list ("quadratic,sos6,rate"), or all of them (cheapest first) for None.
+
+    ``rate`` needs the rate bound ``delta``; by default it is tried last when ``delta`` is given.
+    """
     if names is None:
-        return list(CLASSES.values())
+        return list(CLASSES.values()) + ([rate_class(delta)] if delta is not None else [])
     chosen = []
     for name in (n.strip() for n in names.split(",")):
-        if name not in CLASSES:
-            raise ParameterError(f"--class {name!r} is not a certificate class (choose from {', '.join(CLASSES)})")
-        if CLASSES[name] not in chosen:
-            chosen.append(CLASSES[name])
+        if name == RATE:
+            if delta is None:
+                raise ParameterError("--class rate needs the rate bound: give --delta D (per sample)")
+            cls = rate_class(delta)
+        elif name in CLASSES:
+            cls = CLASSES[name]
+        else:
+            raise ParameterError(f"--class {name!r} is not a certificate class (choose from {', '.join([*CLASSES, RATE])})")
+        if cls.name not in [c.name for c in chosen]:
+            chosen.append(cls)
     return chosen
 
 
@@ -90,6 +121,8 @@ def certifier(names: str | None = "quadratic,sos4,sos6") -> Callable[[SampledSys
 def class_of(result: Any) -> str:
     """The class whose certificate ``result`` carries ("quadratic", "sos6", ...)."""
     cert = getattr(result, "certificate", None)
+    if getattr(result, "delta", None) is not None:
+        return RATE
     degree = getattr(cert, "degree", None)
     return "quadratic" if degree is None else f"sos{degree}"
 
@@ -102,4 +135,4 @@ def unknown_width(certified: Fraction | None, refuted: Fraction | None, rho_lo: 
     return max(0.0, float((refuted - reached) / refuted))
 
 
-__all__ = ["CertificateClass", "CLASSES", "TIGHT_ENOUGH", "select", "certifier", "class_of", "unknown_width"]
+__all__ = ["CertificateClass", "CLASSES", "RATE", "rate_class", "TIGHT_ENOUGH", "select", "certifier", "class_of", "unknown_width"]

@@ -105,6 +105,20 @@ def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
     return lmi.candidate_certificate(system, solution)
 
 
+def _bracket(system: SampledSystem, candidates: Sequence[Fraction], interval_of, missing: Fraction, budget: Budget | None):
+    """``bracket_outwards`` steered by the solver's margin, with the exact check on the last success only.
+
+    Returns (exactly verified end or None, (certificate, verification), first failure, probes).  If that end's
+    rounded P fails the exact check, the bracket is redone with an exact check at every probe, so the end
+    returned is always exactly verified (the hint only saves the checks of the ends passed on the way).
+    """
+    good, cert, bad, steps = bracket_outwards(candidates, lambda x: _candidate(system, *interval_of(x)), missing, budget)
+    if cert is not None and (check := exact.verify(cert)).valid:
+        return good, (cert, check), bad, steps
+    good, best, bad, more = bracket_outwards(candidates, lambda x: _attempt(system, *interval_of(x)), missing, budget)
+    return good, best, bad, steps + more
+
+
 def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fraction, Fraction]], good: Fraction,
             best, bad: Fraction, *, width: float, digits: int, midpoint: str, steps: int, budget: Budget | None = None):
     """Bisect between ``good`` (exactly verified, ``best`` = (certificate, verification)) and ``bad``.
@@ -199,7 +213,7 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
     steps = [float(lo) * 1e-6, float(lo) * 1e-4, float(lo) * 1e-2, float(lo) * 0.3]
     steps += [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
     candidates = [h for h in (round_digits(float(lo) + step, RHO_DIGITS + 4) for step in sorted(steps)) if lo < h < cap]
-    good, best, bad, iterations = bracket_outwards(candidates, lambda hi: _attempt(system, lo, hi), Fraction(cap), budget)
+    good, best, bad, iterations = _bracket(system, candidates, lambda hi: (lo, hi), Fraction(cap), budget)
     if good is None:
         return IntervalSearch("upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start,
                               _stopped(budget))
@@ -230,7 +244,7 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
     # bracket from the fixed end outwards (nearest first), stop at the first failure
     fractions = (Fraction(1) - Fraction(1, 10**6), Fraction(1) - Fraction(1, 10**4), Fraction(99, 100), Fraction(9, 10), Fraction(1, 2))
     candidates = [c for c in (round_digits(float(hi * frac), RHO_DIGITS + 4) for frac in fractions) if c < hi]
-    good, best, bad, iterations = bracket_outwards(candidates, lambda lo: _attempt(system, lo, hi), fl, budget)
+    good, best, bad, iterations = _bracket(system, candidates, lambda lo: (lo, hi), fl, budget)
     if good is None:
         return IntervalSearch("lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start,
                               _stopped(budget))

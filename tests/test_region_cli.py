@@ -83,3 +83,33 @@ def test_u_max_must_be_positive(tmp_path):
     path.write_text(BASE.replace('u_max = "12000"', 'u_max = "0"') + '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n')
     run = subprocess.run([sys.executable, "-m", "certify", "region", str(path)], capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 2 and "actuator.u_max must be > 0" in run.stderr
+
+
+def test_rate_item_on_the_papers_domain():
+    """Without a slew limit alphahat may jump across the clip: the exact supremum of |Delta rho| is
+    Tc a_rate alpha_U + a_max s - Tc a_rate s with s = 11.5 (rateslew), and the box is certified anyway (sos6)."""
+    result = run_audit(load_audit_config())
+    rate = result.item("rate")
+    s = Fraction(23, 2)
+    assert rate.data["delta"] == Fraction(1, 10**4) * 100 * (12 - s) + Fraction(9, 10) * s
+    assert rate.status is Status.PASS and "arbitrary switching" in rate.detail and not rate.data["slew_declared"]
+    assert not rate.required
+
+
+def test_rate_item_certifies_a_box_no_switching_class_can(tmp_path):
+    """clip (1, 112) puts rho in [0.1, 100.8], refuted for arbitrary switching (witness from 100.46); with a slew
+    limit 0.001 per sample the rate is 1.12089 and the rate class certifies the box exactly."""
+    path = _config(tmp_path, '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n'
+                             '[student]\nclip = ["1", "112"]\nslew = "0.001"\n')
+    cfg = load_audit_config(path)
+    assert cfg.student.slew == Fraction(1, 1000) and cfg.as_dict()["student"]["slew"] == "1/1000"
+    rate = run_audit(cfg).item("rate")
+    assert rate.status is Status.PASS and rate.data["slew_declared"]
+    assert rate.data["rho_box"] == (Fraction(1, 10), Fraction(504, 5))
+    assert Fraction(112, 100) < rate.data["delta"] < Fraction(1121, 1000) and "certify.rate/1" in rate.detail
+
+
+def test_negative_slew_is_bad_input(tmp_path):
+    path = _config(tmp_path, '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["0.5", "12"]\nslew = "-1"\n')
+    run = subprocess.run([sys.executable, "-m", "certify", "audit", str(path)], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 2 and "student.slew must be >= 0" in run.stderr and len(run.stderr.strip().splitlines()) == 1

@@ -109,6 +109,7 @@ class StudentConfig:
     model: str | None = None
     dataset: str | None = None
     clip: tuple[Fraction, Fraction] | None = None
+    slew: Fraction | None = None  # |alphahat_(k+1) - alphahat_k| <= slew per sample (None: no slew limit)
 
 
 @dataclass(frozen=True)
@@ -199,6 +200,8 @@ class AuditConfig:
                    if v is not None}
         if self.student.clip is not None:
             student["clip"] = [format_exact(x) for x in self.student.clip]
+        if self.student.slew is not None:
+            student["slew"] = format_exact(self.student.slew)
         if student:
             out["student"] = student
         if self.plant is not None:
@@ -269,6 +272,13 @@ def _clip(raw: Any, source: str | None) -> tuple[Fraction, Fraction]:
     return _domain_pair(clip_range, raw, "student.clip", source, positive_value)
 
 
+def _slew(raw: Any, source: str | None) -> Fraction:
+    x = exact_value(raw, "student.slew", source)
+    if x < 0:
+        raise ConfigError(f"{where(source, 'student.slew')} must be >= 0 (per sample), got {format_exact(x)}")
+    return x
+
+
 def _require_deployment(doc: Mapping[str, Any], source: str | None) -> bool:
     t = table_of(doc, "audit", ("require_deployment",), source)
     value = t.get("require_deployment", False)
@@ -329,11 +339,12 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
             vals[key] = x
         residuals = ResidualBounds(**vals)
 
-    stu_t = table_of(doc, "student", ("model", "dataset", "clip"), source)
+    stu_t = table_of(doc, "student", ("model", "dataset", "clip", "slew"), source)
     student = StudentConfig(
         model=string_value(stu_t["model"], "student.model", source) if "model" in stu_t else None,
         dataset=string_value(stu_t["dataset"], "student.dataset", source) if "dataset" in stu_t else None,
         clip=_clip(stu_t["clip"], source) if "clip" in stu_t else None,
+        slew=_slew(stu_t["slew"], source) if "slew" in stu_t else None,
     )
     if student.dataset is not None and student.model is None:
         raise ConfigError(f"{where(source, 'student.dataset')}: given without student.model")

@@ -23,6 +23,7 @@ from certify.engine import contraction, decide, exact, frozen, interval, supplie
 from certify.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.engine import classes
 from certify.engine.budget import Budget
+from certify.engine.rate.deployed import DomainRate, domain_rate
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
 from certify.engine.decide import CertifyResult
@@ -203,6 +204,15 @@ class AuditContext:
                              # the slower evidence only for a written report (certify region has all of it)
                              scenarios=self.thorough, falsify=self.thorough, tradeoff_points=6 if self.thorough else 0,
                              protected_links=10 if self.thorough else 0, own_optima=False)
+
+    @engine_result
+    def domain_rate(self) -> DomainRate | None:
+        """The rate bound |rho_(k+1) - rho_k| <= delta implied by the declared domain and the rate verdict on its box."""
+        declared = self.config.deployment
+        if declared is None:
+            return None
+        a_range, _, _, clip, (_, a_rate) = declared
+        return domain_rate(self.system, a_range, a_rate, clip, self.config.student.slew)
 
     def computed(self, name: str) -> Any:
         """The result of ``name`` if it was computed without error, else None (never computes)."""

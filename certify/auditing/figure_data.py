@@ -15,6 +15,8 @@ import numpy as np
 from certify.auditing.context import AuditContext
 from certify.console import log
 from certify.engine import interval, lmi, switching
+from certify.engine.rate import search as rate_search
+from certify.engine.rate.search import RateCurve
 from certify.engine.switching import RefutationThreshold
 from certify.errors import CertifyError
 from certify.observer import stability_map
@@ -22,6 +24,7 @@ from certify.observer import stability_map
 FRONTIER_POINTS = 8  # rho_L values of the frontier figure: each is one maximal-interval search
 MARGIN_SOLVES = 16  # rho_U values of the solver-margin sweep
 OBSERVER_L_POINTS = 40
+RATE_CURVE_POINTS = 6  # rho_U values of the delta_max curve: each is one bisection on delta (about 1-3 s)
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,7 @@ class FigureData:
     frontier: tuple[tuple[float, float], ...] | None  # exactly verified (rho_L, rho_U*) pairs
     refutation: RefutationThreshold | None  # smallest rho_U with a proved switching witness (for rho_L)
     observer: ObserverMap | None
+    rate_curve: RateCurve | None  # delta_max(rho_U) for the claimed rho_L: the rate-bounded class (certify.engine.rate)
     missing: dict[str, str]
 
 
@@ -121,7 +125,8 @@ def _observer_map(ctx: AuditContext) -> ObserverMap | None:
 
 
 def compute_figure_data(ctx: AuditContext) -> FigureData:
-    """Every figure's numbers for the audit of ``ctx`` (about a second: eight interval searches and a refutation search).
+    """Every figure's numbers for the audit of ``ctx`` (seconds: eight interval searches, a refutation search and
+    six delta_max bisections).
 
     A part that fails is left out with its reason: a broken figure must not lose the report.
     """
@@ -134,6 +139,8 @@ def compute_figure_data(ctx: AuditContext) -> FigureData:
         "frontier": lambda: _frontier(ctx),
         "refutation": lambda: switching.refutation_threshold(ctx.system, ctx.rho[0], rho_max or ctx.rho[1]),
         "observer": lambda: _observer_map(ctx),
+        "rate_curve": lambda: rate_search.delta_max_curve(
+            ctx.system, ctx.rho[0], rate_search.default_rho_hi_values(ctx.system, RATE_CURVE_POINTS), budget=ctx.budget),
     }
     values, missing = {}, {}
     for name, compute in parts.items():

@@ -27,6 +27,7 @@ FIG_FRONTIER = "frontier.png"
 FIG_ELLIPSOID = "lyapunov_ellipsoid.png"
 FIG_OBSERVER = "observer_map.png"
 FIG_TRADEOFF = "deployed_tradeoff.png"
+FIG_RATE = "rate_delta_max.png"
 
 
 @dataclass(frozen=True)
@@ -306,6 +307,31 @@ def assumption_regimes(ctx: AuditContext) -> Finding:
     return Finding(Status.INCONCLUSIVE, f"proved for the clip {_clip_text(d.analysed_clip)} only: " + text, data)
 
 
+def rate(ctx: AuditContext) -> Finding:
+    """The rho rate of the deployed loop (rateslew) and the rate-bounded class on the rho box."""
+    d = ctx.deployed
+    if d is None:
+        return Finding(Status.SKIP, _NOT_DECLARED)
+    r = ctx.domain_rate
+    b = r.bound
+    slew = (f"alphahat slew <= {format_value(b.slew)} per sample ([student] slew)" if r.slew_declared
+            else "no alphahat slew limit (alphahat may jump across the clip: add [student] slew)")
+    what = (f"the domain bounds |rho_(k+1) - rho_k| <= {format_upper_bound(b.delta, 6)} per sample (|da/dt| <= "
+            f"{format_value(b.a_step / b.Tc)} 1/s, {slew}; rateslew, exact)")
+    data = {"delta": b.delta, "simple_bound": b.simple_bound, "slew_declared": r.slew_declared,
+            "rho_box": r.box, "verdict": r.result.verdict.value}
+    if d.box.certified:
+        return Finding(Status.PASS, f"{what}; the rho box is certified for arbitrary switching ({class_of(d.box.result)}), "
+                                    "so at every rate", data)
+    verdict = r.result.verdict
+    if verdict is Verdict.CERTIFIED:
+        return Finding(Status.PASS, f"{what}; the rho box [{format_value(r.box[0])}, {format_value(r.box[1])}] is certified "
+                                    "at that rate (parameter-dependent P(rho), certify.rate/1, exact; for rho sequences: "
+                                    "(Ad) takes a constant between switches)", data)
+    return Finding(Status.FAIL if verdict is Verdict.REFUTED else Status.INCONCLUSIVE,
+                   f"{what}; the rate class is {verdict.value} on the rho box: {r.result.reason}", data)
+
+
 def _deployment_required(ctx: AuditContext) -> bool:
     return ctx.config.require_deployment
 
@@ -345,6 +371,8 @@ ITEMS: tuple[Item, ...] = (
          _deployment_required, FIG_TRADEOFF, assumption_saturation),
     Item("assumption.regimes", "deployed loop (3): regime changes, the dwell-time theorem",
          _deployment_required, FIG_TRADEOFF, assumption_regimes),
+    Item("rate", "deployed loop: the rho rate the domain implies, and the rate-bounded class (P(rho)) on the rho box",
+         False, FIG_RATE, rate),
 )
 
 
@@ -361,4 +389,4 @@ def reporting(ctx: AuditContext, key: str, coverage_finding: Finding | None) -> 
 
 
 __all__ = ["Finding", "Item", "ITEMS", "REPORTING_ITEMS", "reporting", "FIG_FROZEN", "FIG_MARGIN", "FIG_FRONTIER",
-           "FIG_ELLIPSOID", "FIG_OBSERVER", "FIG_TRADEOFF"]
+           "FIG_ELLIPSOID", "FIG_OBSERVER", "FIG_TRADEOFF", "FIG_RATE"]

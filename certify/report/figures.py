@@ -14,7 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from certify.auditing.items import FIG_ELLIPSOID, FIG_FRONTIER, FIG_FROZEN, FIG_MARGIN, FIG_OBSERVER, FIG_TRADEOFF
+from certify.auditing.items import (
+    FIG_ELLIPSOID, FIG_FRONTIER, FIG_FROZEN, FIG_MARGIN, FIG_OBSERVER, FIG_RATE, FIG_TRADEOFF,
+)
+from certify.engine.rate.figure import delta_max_figure
 from certify.engine.region.tradeoff import tradeoff_figure
 from certify.console import log
 from certify.numbers import decimal_text
@@ -267,6 +270,19 @@ def deployed_tradeoff(result, path: Path) -> str:
             "alpha_U/alpha_L: a narrower clip gives a smaller rho box, a larger region and faster contraction.")
 
 
+def rate_delta_max(result, path: Path) -> str:
+    """delta_max(rho_U): the largest certified |rho_(k+1) - rho_k| per sample for the claimed rho_L (rate class)."""
+    curve = result.figures.rate_curve if result.figures is not None else None
+    if curve is None:
+        raise FigureUnavailable((result.figures.missing.get("rate_curve") if result.figures else None) or "not computed")
+    fig = delta_max_figure(curve)
+    fig.subplots_adjust(bottom=0.16)  # room for the stamp under the axis label
+    _stamp(fig, result)
+    _save(fig, path)
+    return ("The largest exactly certified rate bound delta_max against rho_U (parameter-dependent P(rho)): "
+            "a slower rho is certified up to the frozen limit, where no certificate of any kind exists.")
+
+
 def _edges(values: np.ndarray) -> np.ndarray:
     """Cell edges of a log-spaced grid, for pcolormesh."""
     logs = np.log(values)
@@ -284,6 +300,7 @@ def draw_all(result, folder: Path) -> dict[str, tuple[str | None, str, str]]:
         (FIG_ELLIPSOID, lyapunov_ellipsoid, "Projection of the Lyapunov ellipsoid"),
         (FIG_OBSERVER, observer_map, "Observer (a, L) stability map"),
         (FIG_TRADEOFF, deployed_tradeoff, "The deployed loop: regional certificate against the clip"),
+        (FIG_RATE, rate_delta_max, "Rate-bounded certificates: delta_max(rho_U)"),
     ]
     out: dict[str, tuple[str | None, str, str]] = {}
     for name, draw, title in plan:

@@ -34,7 +34,7 @@ from hypothesis import strategies as st
 
 from certify.engine.jsr.bounds import UpperBound, UpperBoundStrategy
 from certify.engine.jsr.ellipsoidal import QuadraticNormBound
-from certify.engine.jsr.enclosure import check_lower_bound, jsr_enclosure, lower_bound
+from certify.engine.jsr.enclosure import DEFAULT_SEARCH, check_lower_bound, jsr_enclosure, lower_bound
 from certify.engine.jsr.matrix_set import MatrixSet, matrix_set
 from certify.engine.jsr.polynomial_bound import PolynomialBound
 from certify.engine.linalg import subtract
@@ -61,9 +61,15 @@ PUBLISHED = {
 ROUNDING = {"JCG14 Ex. 6.1": 5e-5, "PJ08 Ex. 5.4": 5e-5}
 
 
+#: the default search, bounded by its evaluation count only: seconds are a hang guard, so a loaded machine
+#: cannot change which products are found (the CLI's --seconds bounds wall time instead)
+DETERMINISTIC = replace(DEFAULT_SEARCH, seconds=300.0)
+
+
 @pytest.fixture(scope="module")
 def enclosures():
-    return {name: jsr_enclosure(matrix_set(mats), degree=degree) for name, (mats, _, degree) in PUBLISHED.items()}
+    return {name: jsr_enclosure(matrix_set(mats), degree=degree, budget=DETERMINISTIC)
+            for name, (mats, _, degree) in PUBLISHED.items()}
 
 
 @pytest.mark.parametrize("name", list(PUBLISHED))

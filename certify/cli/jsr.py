@@ -39,7 +39,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("file", metavar="FILE.json", help='{"matrices": [...]} or {"A0": ..., "A1": ..., "rho": [lo, hi]}')
     parser.add_argument("--degree", default="2", metavar="D",
                         help="largest degree of the Lyapunov certificate: 2 quadratic, 4, 6, ... SOS (default 2)")
-    parser.add_argument("--seconds", default="3", metavar="S", help="time budget of the product search (default 3)")
+    parser.add_argument("--seconds", default="3", metavar="S", help="time budget of the product search [s] (default 3)")
     parser.add_argument("--json", action="store_true", help="print exactly one JSON document on stdout")
 
 

@@ -27,7 +27,7 @@ from certify.verdict import Verdict
 
 NAME = "region"
 HELP = "the deployed loop: rho coverage by the clip, no-saturation region, dwell time (proved on the declared domain)"
-DESCRIPTION = __doc__.split("\n\n", 1)[1].strip()
+DESCRIPTION = __doc__.split("\n\n", 1)[1].strip().replace(" (:func:`certify.deployed_loop.deployed_loop`)", "")
 
 
 def add_arguments(parser) -> None:

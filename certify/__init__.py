@@ -5,14 +5,35 @@ A verdict of *certified* comes only from exact rational arithmetic on a
 rationalised Lyapunov matrix, never from a solver status.  The Python API
 (:mod:`certify.api`): :func:`audit`, :func:`certify_interval`, :func:`max_interval`,
 :func:`verify`, :func:`load_config`, :class:`SampledSystem`, :class:`Verdict`.
+
+The names are imported on first use (PEP 562), so ``python -m certify verify`` does not
+pay for the audit pipeline it never runs.
 """
-from certify.api import audit, certify_interval, load_config, max_interval, verify
-from certify.auditing.config import AuditConfig
-from certify.engine.system import SampledSystem
-from certify.errors import CertifyError, ExitCode
-from certify.verdict import Verdict
+from __future__ import annotations
+
+import importlib
+from typing import Any
 
 __version__ = "0.1.0"
+
+_LAZY = {
+    "audit": "certify.api", "certify_interval": "certify.api", "max_interval": "certify.api", "verify": "certify.api",
+    "load_config": "certify.api", "AuditConfig": "certify.auditing.config", "SampledSystem": "certify.engine.system",
+    "CertifyError": "certify.errors", "ExitCode": "certify.errors", "Verdict": "certify.verdict",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value  # once: later lookups are plain attribute access
+        return value
+    raise AttributeError(f"module 'certify' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_LAZY])
+
 
 __all__ = [
     "audit", "certify_interval", "max_interval", "verify", "load_config", "AuditConfig", "SampledSystem", "Verdict",

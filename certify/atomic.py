@@ -60,13 +60,33 @@ def check_output_dir(target: Path, flag: str) -> Path:
         raise ParameterError(f"{flag} {target} is a non-empty folder that certify did not create; "
                              "refusing to replace it (name a new folder)")
     parent = resolved.parent
+    _check_writable(parent, flag, target)
+    return parent
+
+
+def _check_writable(folder: Path, flag: str, target: Path) -> None:
+    """Can ``folder`` (or, if it does not exist yet, its nearest existing ancestor) take new entries?
+
+    Probed by creating and removing a temporary folder, not by ``os.access`` (which says yes to root on
+    /proc), and without creating any missing parent: a check leaves nothing behind.
+    """
+    existing = folder
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ParameterError(f"{flag} {target} cannot be created: {existing} is not a directory")
     try:
-        parent.mkdir(parents=True, exist_ok=True)
+        probe = tempfile.mkdtemp(prefix=".certify-probe-", dir=existing)
+    except OSError as exc:
+        raise ParameterError(f"{flag} {target} is not writable: {exc.strerror}") from None
+    os.rmdir(probe)
+
+
+def _make_parent(folder: Path, flag: str, target: Path) -> None:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ParameterError(f"{flag} {target} cannot be created: {exc.strerror}") from None
-    if not os.access(parent, os.W_OK):
-        raise ParameterError(f"{flag} {target} is not writable")
-    return parent
 
 
 def check_output_file(path: Path, flag: str) -> Path:
@@ -75,12 +95,7 @@ def check_output_file(path: Path, flag: str) -> Path:
     if path.is_dir():
         raise ParameterError(f"{flag} {path} is a directory, expected a file name")
     parent = path.resolve().parent
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ParameterError(f"{flag} {path} cannot be created: {exc.strerror}") from None
-    if not os.access(parent, os.W_OK):
-        raise ParameterError(f"{flag} {path} is not writable")
+    _check_writable(parent, flag, path)
     return parent
 
 
@@ -89,6 +104,7 @@ def atomic_dir(target: str | os.PathLike, flag: str = "--out", what: str = "outp
     """Yield a temporary folder; on success it replaces ``target`` whole (see :func:`check_output_dir`)."""
     target = Path(target)
     parent = check_output_dir(target, flag)
+    _make_parent(parent, flag, target)
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
     except OSError as exc:
@@ -114,6 +130,7 @@ def atomic_write_text(path: str | os.PathLike, text: str, flag: str = "--out") -
     """Write ``text`` to ``path`` through a temporary file and an atomic rename."""
     path = Path(path)
     parent = check_output_file(path, flag)
+    _make_parent(parent, flag, path)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=parent)
     except OSError as exc:

@@ -51,6 +51,9 @@ def test_plain_text_has_no_latex(capsys):
     assert code == 0
     latex = [line for line in out.splitlines() if "\\" in line or "_{" in line or "^{" in line]
     assert latex == []
+    # a matrix relation is drawn, not re-evaluated to a bare False (Eq(symbol, Matrix) under xreplace)
+    assert not [line for line in out.splitlines() if line.strip() in ("derived: False", "paper:   False", "False")]
+    assert out.count("A_d(ρ) = ⎢") >= 3  # (Ad): the step, the derived and the printed form
     assert "α\u0302" in out and "ξₖ" in out and "≤" in out  # a hat, a Greek subscript and a bound survive
 
 

@@ -80,9 +80,9 @@ def test_a_failing_point_does_not_stop_the_sweep(tmp_path, monkeypatch):
 
 
 def test_resume_from_an_interrupted_csv(tmp_path, inline_sweep):
-    from certify.sweep.run import run_sweep
-
     import shutil
+
+    from certify.sweep.run import run_sweep
 
     folder = tmp_path / "s"
     shutil.copytree(inline_sweep.csv_path.parent, folder)

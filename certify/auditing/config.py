@@ -336,7 +336,7 @@ def audit_config_from_dict(doc: Mapping[str, Any], source: str | None = None) ->
             x = exact_value(res_t[key], f"residuals.{key}", source)
             if x < 0 or (key == "a_max" and x == 0):
                 raise ConfigError(f"{where(source, f'residuals.{key}')} must be {'> 0' if key == 'a_max' else '>= 0'}, got {format_exact(x)}")
-            vals[key] = x
+            vals[key] = x if x == 0 else positive_value(res_t[key], f"residuals.{key}", source)  # the supported domain
         residuals = ResidualBounds(**vals)
 
     stu_t = table_of(doc, "student", ("model", "dataset", "clip", "slew"), source)

@@ -19,21 +19,22 @@ from fractions import Fraction
 from typing import Any, Callable, TypeVar
 
 from certify.auditing.config import AuditConfig
-from certify.engine import contraction, decide, exact, frozen, interval, supplied, switching
 from certify.deployed_loop import DeployedLoopResult, deployed_loop
-from certify.engine import classes
+from certify.engine import classes, contraction, decide, exact, frozen, interval, supplied, switching
 from certify.engine.budget import Budget
-from certify.engine.rate.deployed import DomainRate, domain_rate
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
 from certify.engine.decide import CertifyResult
 from certify.engine.exact import ExactVerification
 from certify.engine.frozen import FrozenInterval
 from certify.engine.interval import IntervalSearch
+from certify.engine.rate.deployed import DomainRate, domain_rate
 from certify.engine.supplied import MatrixAudit
 from certify.engine.switching import SwitchingWitness
 from certify.errors import CertifyError
 from certify.learn import coverage as learn_coverage
+from certify.learn import dataset as learn_dataset
+from certify.learn.model import load_model
 from certify.observer import stability_map
 
 T = TypeVar("T")
@@ -220,4 +221,12 @@ class AuditContext:
         return value if ok else None
 
 
-__all__ = ["AuditContext", "ObserverGrid", "THEOREM_CHAIN", "engine_result"]
+def check_student_files(config: AuditConfig) -> None:
+    """Load the configured student folder and dataset once, so a corrupt one is bad input (exit 2) before any work."""
+    if config.student.model is not None:
+        load_model(config.student.model)
+    if config.student.dataset is not None:
+        learn_dataset.load(config.student.dataset)
+
+
+__all__ = ["AuditContext", "check_student_files", "ObserverGrid", "THEOREM_CHAIN", "engine_result"]

@@ -17,6 +17,7 @@ from certify.auditing.config import REPORTING_ITEMS
 from certify.auditing.context import THEOREM_CHAIN, AuditContext
 from certify.engine.classes import class_of
 from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value
+from certify.sim import scenario_coverage
 from certify.tolerances import AUDIT_FROZEN_NEAR, AUDIT_MIN_COVERAGE
 from certify.verdict import Verdict
 
@@ -296,7 +297,7 @@ def assumption_regimes(ctx: AuditContext) -> Finding:
         why = d.analysed_reason if d.certificate is None else "no dwell time keeps the state in E for the jump budget"
         return Finding(Status.INCONCLUSIVE, f"no dwell-time theorem: {why}")
     w = d.dwell
-    inside = sum(1 for s in d.scenarios if s.verdict == "inside")
+    inside = sum(1 for s in d.scenarios if s.verdict == scenario_coverage.INSIDE)
     scenarios = (f"{inside} of {len(d.scenarios)} scenario cases of Section 7 lie inside the theorem, the others only "
                  "empirically" if d.scenarios else "scenario classification: certify region or a written report")
     text = (f"regime changes of mass <= {format_value(w.jump_mass)} per window of N* = {w.samples} samples "

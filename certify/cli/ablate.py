@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import json
 
-from certify.errors import ExitCode, ParameterError
+from certify.cli.train import MAX_EPOCHS, check_epochs
+from certify.errors import ExitCode
 from certify.learn.ablation import format_ablation, run_ablation
 from certify.learn.student import TrainingConfig
 
@@ -18,19 +19,16 @@ DESCRIPTION = (
 
 def add_arguments(parser) -> None:
     parser.add_argument("--fast", action="store_true", help="small data, few epochs, two short trials")
-    parser.add_argument("--epochs", type=int, help="override the number of epochs")
+    parser.add_argument("--epochs", type=int, help=f"override the number of epochs (1 to {MAX_EPOCHS})")
     parser.add_argument("--json", action="store_true", help="print the rows as JSON")
 
 
 def run(args) -> int:
     from dataclasses import replace
 
-
     config = TrainingConfig.fast() if args.fast else TrainingConfig.full()
     if args.epochs is not None:
-        if args.epochs <= 0:
-            raise ParameterError(f"--epochs must be a positive integer, got {args.epochs}")
-        config = replace(config, fit=replace(config.fit, epochs=args.epochs))
+        config = replace(config, fit=replace(config.fit, epochs=check_epochs(args.epochs)))
     rows, extra = run_ablation(config, fast=args.fast)
     if args.json:
         print(json.dumps({"rows": [r.as_dict() for r in rows], **extra}, indent=2))

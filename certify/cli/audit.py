@@ -1,9 +1,9 @@
-"""``certify audit [CONFIG.toml] [--k1 X] [--k2 X] [--Tc X] [--rho LO HI] [--out DIR] [--json]``.
+"""``certify audit [CONFIG.toml] [--k1 X] [--k2 X] [--Tc X] [--rho LO HI] [--budget S] [--out DIR] [--json]``.
 
 Runs the checklist of :mod:`certify.auditing` on a configuration (default: the
 embedded ``audits/paper.toml``, flags override the file), prints the table to
 stdout (or, with ``--json``, exactly one JSON document) and exits with the
-verdict: 0 certified, 1 refuted / a required check failed, 3 inconclusive.
+verdict: 0 certified, 1 refuted / a required check failed, 2 bad input, 3 inconclusive, 130 interrupted.
 ``--out DIR`` writes report.md, a self-contained report.html, certificate.json
 and the PNG figures, atomically.
 """
@@ -16,6 +16,7 @@ from pathlib import Path
 from certify.atomic import check_output_dir
 from certify.auditing.checklist import format_table
 from certify.auditing.config import apply_overrides, load_audit_config
+from certify.auditing.context import check_student_files
 from certify.auditing.run import run_audit
 from certify.cli.arguments import seconds
 from certify.console import log
@@ -50,6 +51,7 @@ def run(args) -> int:
                              rho=tuple(args.rho) if args.rho else None)
     if args.out:
         check_output_dir(Path(args.out), "--out")  # fail fast (exit 2) before any work on an unwritable --out
+    check_student_files(config)  # a corrupt model folder or dataset: one line, before any work
     log(f"certify audit: {config.describe()}")
     result = run_audit(config, figures=bool(args.out), budget=Budget(args.budget, label="certify audit", report=True))
     cert_doc = certificate_document(result)

@@ -3,8 +3,9 @@ the grid, the hard transition, the eight 60-s trials and the noise sweep."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
-from certify.atomic import atomic_dir
+from certify.atomic import atomic_dir, check_output_dir
 from certify.errors import ExitCode, ParameterError
 from certify.learn.evaluation import SCENARIOS, evaluate, format_evaluation, grid_figure, hard_figure, omega_validation
 from certify.learn.model import load_student
@@ -29,6 +30,8 @@ def run(args) -> int:
     if bad or not names:
         raise ParameterError(f"--scenarios must name some of {', '.join(SCENARIOS)}, got {args.scenarios!r}")
     load_student(args.model)  # refuse a bad model before simulating
+    if args.out:
+        check_output_dir(Path(args.out), "--out")  # and a bad --out before minutes of simulation, not after
     if args.validation:
         scores = omega_validation(args.model)
         if args.json:

@@ -98,11 +98,11 @@ def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Bud
     if last.name == RATE:
         out["assumes"] = _rate_assumption(last.delta)
         if isinstance(out["refutation"], SwitchingWitness):
-            out["refutation"] = {"kind": "switching", **out["refutation"].to_json()}
+            out["refutation"] = {**out["refutation"].to_json(), "kind": "switching"}
     elif result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
         witness = refute_structured(system, lo, hi, _search_budget(budget))
         if witness is not None:
-            out.update({"verdict": Verdict.REFUTED.value, "refutation": {"kind": "switching", **witness.to_json()},
+            out.update({"verdict": Verdict.REFUTED.value, "refutation": {**witness.to_json(), "kind": "switching"},
                         "reason": "an endpoint switching sequence has spectral radius > 1 (proved): no certificate can exist"})
         elif budget.spent_in:
             out["reason"] = f"{result.reason}; switching search stopped: {budget.reason()}"
@@ -267,6 +267,8 @@ def run(args) -> int:
     rho_lo, rho_hi = _ends(args)
     if args.lower and rho_hi is None:
         raise ParameterError("--lower needs an upper end (--rho LO HI or --rho-hi HI)")
+    if args.lower and (args.classes is not None or args.delta is not None):
+        raise ParameterError("--lower searches the quadratic class only; drop --class / --delta")
     if args.out:
         check_output_file(Path(args.out), "--out")  # before any search: a bad --out costs nothing
     budget = Budget(args.budget, label="certify interval", report=True)
@@ -386,7 +388,7 @@ def _print_ranges(out: dict, exact: bool) -> None:
     if out.get("ranges"):
         r = out["ranges"]
         cert = f"[{_num(r['certified'][0], exact, False)}, {_num(r['certified'][1], exact, True)}]" if r["certified"] else "none"
-        width = f" ({r['unknown_percent']:.2f}% of rho_U)" if r.get("unknown_percent") is not None else ""
+        width = f" ({r['unknown_percent']:.2f}% of the refuted-from end)" if r.get("unknown_percent") is not None else ""
         print(f"ranges (rho_U)   certified {cert}; unknown ({_num(r['unknown'][0], exact, True)}, "
               f"{_num(r['unknown'][1], exact, False)}){width}; refuted from {_num(r['refuted_from'], exact, False)}")
     if out.get("mode") == "decide" and len(out.get("classes") or ()) > 1:

@@ -9,10 +9,12 @@ cvxpy is loaded only inside the solver step (:mod:`certify.engine.jsr.ellipsoida
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import replace
 
 from certify.engine.jsr.enclosure import DEFAULT_SEARCH, jsr_enclosure
 from certify.engine.jsr.file import load_matrix_set
+from certify.engine.sos.certificate import MAX_GRAM_SIZE
 from certify.errors import ExitCode, ParameterError
 
 NAME = "jsr"
@@ -70,10 +72,20 @@ def _render(enclosure) -> None:
     print(f"seconds       {enclosure.seconds:.2f}")
 
 
+def _check_basis(matrices, degree: int) -> None:
+    """Refuse a degree whose Gram matrix a certificate file could not hold (it would also take hours)."""
+    n = len(matrices.matrices[0])
+    size = math.comb(n + degree // 2 - 1, degree // 2)
+    if degree > 2 and size > MAX_GRAM_SIZE:
+        raise ParameterError(f"--degree {degree} on {n}x{n} matrices needs a basis of {size} monomials; "
+                             f"at most {MAX_GRAM_SIZE} are supported (choose a lower degree)")
+
+
 def run(args) -> int:
     degree = _degree(args.degree)
     seconds = _seconds(args.seconds)
     matrices = load_matrix_set(args.file)  # JsrInputError -> exit 2 in certify.cli.app.main
+    _check_basis(matrices, degree)
     budget = replace(DEFAULT_SEARCH, seconds=seconds)
     enclosure = jsr_enclosure(matrices, degree=degree, budget=budget)
     if args.json:

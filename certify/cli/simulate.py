@@ -11,11 +11,11 @@ from certify.atomic import atomic_dir
 from certify.engine.system import PAPER_GAINS
 from certify.errors import ModelError, ParameterError
 from certify.learn import model
-from certify.numbers import finite_float
+from certify.numbers import PARAMETER_MAX, finite_float, parameter
 from certify.observer import stability_map as observer_map
 from certify.sim import figures as fig
 from certify.sim.controllers import Observer
-from certify.sim.engine import PlantConfig
+from certify.sim.engine import PlantConfig, check_cases
 from certify.sim.estimators import MLPEstimator
 from certify.sim.runner import parse_controllers, run_scenario
 from certify.sim.scenarios import SCENARIOS, Scenario, get_scenario, transition_case
@@ -31,7 +31,7 @@ DESCRIPTION = (
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("scenario", help=f"one of: {', '.join(SCENARIOS)}, step")
+    parser.add_argument("scenario", help=f"one of: {', '.join(SCENARIO_NAMES)}")
     parser.add_argument("--controllers", default=None, help="comma list of expert,observer,student (default: the scenario's)")
     parser.add_argument("--student", metavar="DIR", help="trained estimator folder (certify.learn.model.load_student)")
     parser.add_argument("--json", action="store_true", help="print the rows as JSON instead of a table")
@@ -41,45 +41,59 @@ def add_arguments(parser) -> None:
     parser.add_argument("--horizon", default=None, help="override every case's horizon (s)")
     parser.add_argument("--noise", default=None, help="override sigma_x1 of every case (sigma_x2 = 10 sigma_x1)")
     parser.add_argument("--L", default=None, help="observer gain(s), comma list (default: the scenario's)")
-    parser.add_argument("--a", default="0.5:0.1", help="step scenario: a before:after (default 0.5:0.1)")
+    parser.add_argument("--a", default="0.5:0.1", help="step scenario: plant gain a [-], before:after (default 0.5:0.1)")
     parser.add_argument("--d", default="5:8", help="step scenario: d before:after (default 5:8)")
     parser.add_argument("--t-switch", default="1", help="step scenario: transition time in s (default 1)")
 
 
-def _pair(text: str, name: str):
+#: The scenarios of certify.sim.scenarios and the command line's own one-transition "step".
+SCENARIO_NAMES = (*SCENARIOS, "step")
+
+
+def _gain(text, name: str) -> float:
+    """A plant or observer gain (a, L) or Tc: inside certify's one supported parameter domain."""
+    return float(parameter(text, name))
+
+
+def _bounded(text, name: str, sign: str = "", limit: bool = True) -> float:
+    """A finite number, > 0 or >= 0 as ``sign`` says, of at most 1e9 in magnitude with ``limit`` (d, sigma_x1:
+    beyond it the float plant overflows; a horizon or switch time is bounded by check_cases' sample budget)."""
+    x = finite_float(text, name)
+    if (sign == ">" and x <= 0) or (sign == ">=" and x < 0):
+        raise ParameterError(f"{name} must be {sign} 0, got {text}")
+    if limit and abs(x) > PARAMETER_MAX:
+        raise ParameterError(f"{name} = {text} is outside the supported range [-1e9, 1e9]")
+    return x
+
+
+def _pair(text: str, name: str, parse):
     parts = str(text).split(":")
     if len(parts) not in (1, 2):
         raise ParameterError(f"{name} must be VALUE or BEFORE:AFTER, got {text!r}")
-    vals = [finite_float(p, name) for p in parts]
+    vals = [parse(p, name) for p in parts]
     return (vals[0], vals[-1])
 
 
 def _scenario(args):
     if args.scenario == "step":
-        a0, a1 = _pair(args.a, "--a")
-        d0, d1 = _pair(args.d, "--d")
-        if a0 <= 0 or a1 <= 0:
-            raise ParameterError(f"--a must be > 0 before and after, got {args.a}")
-        ts = finite_float(args.t_switch, "--t-switch")
-        if ts < 0:
-            raise ParameterError(f"--t-switch must be >= 0, got {args.t_switch}")
+        a0, a1 = _pair(args.a, "--a", _gain)
+        d0, d1 = _pair(args.d, "--d", _bounded)
+        ts = _bounded(args.t_switch, "--t-switch", ">=", limit=False)
         scenario = Scenario("step", "one rate-limited transition", (transition_case(f"a={a0:g}->{a1:g},d={d0:g}->{d1:g}", (a0, d0), (a1, d1), t_switch=ts, horizon=ts + 1.0),))
+    elif args.scenario not in SCENARIOS:
+        raise ParameterError(f"unknown scenario {args.scenario!r}; valid: {', '.join(SCENARIO_NAMES)}")
     else:
         scenario = get_scenario(args.scenario)
     cases = scenario.cases
     if args.horizon is not None:
-        horizon = finite_float(args.horizon, "--horizon")
-        if horizon <= 0:
-            raise ParameterError(f"--horizon must be > 0, got {args.horizon}")
+        horizon = _bounded(args.horizon, "--horizon", ">", limit=False)
         cases = tuple(replace(c, horizon=horizon, window=(min(c.window[0], horizon / 2), min(c.window[1], horizon))) for c in cases)
     if args.noise is not None:
-        sigma = finite_float(args.noise, "--noise")
-        if sigma < 0:
-            raise ParameterError(f"--noise must be >= 0, got {args.noise}")
+        sigma = _bounded(args.noise, "--noise", ">=")
         cases = tuple(replace(c, noise_x1=sigma, seed=c.seed or 7) for c in cases)
     gains = scenario.observer_gains
     if args.L is not None:
-        gains = tuple(Observer(finite_float(x, "--L")).L for x in str(args.L).split(","))
+        gains = tuple(Observer(_gain(x, "--L")).L for x in str(args.L).split(","))
     return replace(scenario, cases=cases, observer_gains=gains)
 
 
@@ -141,7 +155,8 @@ def run(args) -> int:
     scenario = _scenario(args)
     names = parse_controllers(args.controllers) if args.controllers is not None else scenario.default_controllers
     estimator = _student(args.student) if "student" in names else None
-    config = PlantConfig(Tc=_positive(args.Tc, "--Tc"))
+    config = PlantConfig(Tc=_gain(args.Tc, "--Tc"))
+    check_cases(scenario.cases, config.Tc)  # before the output folder (and its parents) is created
     out = Path(args.out) if args.out else Path("build") / "simulate" / scenario.name
     figures = not args.no_figures
     small = len(scenario.cases) <= 12
@@ -174,10 +189,3 @@ def run(args) -> int:
         print(table(rows))
         print(f"# written to {out}")
     return 0
-
-
-def _positive(text, name):
-    x = finite_float(text, name)
-    if x <= 0:
-        raise ParameterError(f"{name} must be > 0, got {text}")
-    return x

@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from certify.atomic import check_output_dir
 from certify.cli.arguments import positive_int
 from certify.console import log
 from certify.errors import ExitCode
@@ -45,8 +46,7 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     config = load_sweep_config(args.grid, max_points=args.max_points)
     workers = args.workers or max(1, os.cpu_count() or 1)
-    where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{workers} local worker(s)"
-    log(f"certify sweep: {len(config)} points from {config.source} on {where}")
+    check_output_dir(Path(args.out), "--out")  # a bad --out is one line, before anything is logged
     try:
         result = run_sweep(config, args.out, workers=workers, scheduler=args.scheduler, figures=not args.no_figures,
                            restart=args.restart)

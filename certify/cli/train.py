@@ -5,13 +5,17 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
-from certify.atomic import check_output_dir
+from certify.atomic import check_output_dir, check_output_file
 from certify.console import log
 from certify.errors import ExitCode, ParameterError
 from certify.learn import dataset as ds
 from certify.learn.realizability import diagnose, format_reports
 from certify.learn.student import VARIANTS, TrainingConfig, train_variant
+
+#: The most epochs one run trains (the full configuration uses 60; each takes seconds).
+MAX_EPOCHS = 10_000
 
 NAME = "train"
 HELP = "train the structured student's inverse-gain estimator (Sections 5-6)"
@@ -28,34 +32,38 @@ def add_arguments(parser) -> None:
     parser.add_argument("--out", default="build/student", help="model folder to write (default: build/student)")
     parser.add_argument("--variant", default="task-weighted",
                         help="training variant: task-weighted (default), action-derived, uniform, history-direct, static-direct")
-    parser.add_argument("--epochs", type=int, help="override the number of epochs")
-    parser.add_argument("--seed", type=int, help="override the data and network seed")
+    parser.add_argument("--epochs", type=int, help=f"override the number of epochs (1 to {MAX_EPOCHS})")
+    parser.add_argument("--seed", type=int, help="override the data and network seed (0 to 2**63 - 1)")
     parser.add_argument("--save-dataset", metavar="FILE", help="also write the generated dataset (.npz)")
     parser.add_argument("--json", action="store_true", help="print the sidecar metrics as JSON")
+
+
+def check_epochs(epochs: int, flag: str = "--epochs") -> int:
+    """A number of epochs in [1, MAX_EPOCHS] (ParameterError naming ``flag``)."""
+    if not 0 < epochs <= MAX_EPOCHS:
+        raise ParameterError(f"{flag} must be an integer in [1, {MAX_EPOCHS}], got {epochs}")
+    return epochs
 
 
 def run(args) -> int:
     from dataclasses import replace
 
-
     if args.variant not in VARIANTS:
         raise ParameterError(f"--variant must be one of {', '.join(VARIANTS)}, got {args.variant!r}")
     config = TrainingConfig.fast() if args.fast else TrainingConfig.full()
     if args.epochs is not None:
-        if args.epochs <= 0:
-            raise ParameterError(f"--epochs must be a positive integer, got {args.epochs}")
-        config = replace(config, fit=replace(config.fit, epochs=args.epochs))
+        config = replace(config, fit=replace(config.fit, epochs=check_epochs(args.epochs)))
     if args.seed is not None:
-        if args.seed < 0:
-            raise ParameterError(f"--seed must be >= 0, got {args.seed}")
+        ds.check_seed(args.seed, "--seed")
         config = replace(config, data=replace(config.data, seed=args.seed), fit=replace(config.fit, seed=args.seed))
-    # check the output location before spending minutes on training
-    from pathlib import Path
-
+    # check both output locations before spending minutes on training (the dataset's first: the default --out
+    # creates build/, which a refused --save-dataset would leave behind)
+    if args.save_dataset:
+        check_output_file(Path(args.save_dataset), "--save-dataset")
     check_output_dir(Path(args.out), "--out")
     data = ds.generate(config.data)
     if args.save_dataset:
-        path = data.save(args.save_dataset)
+        path = data.save(args.save_dataset, flag="--save-dataset")
         log(f"dataset written to {path}")
     reports = diagnose(data, max_samples=4000 if args.fast else 20000)
     log(format_reports(reports))

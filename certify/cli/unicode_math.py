@@ -67,7 +67,14 @@ def plain(expr) -> str:
         return str(expr)
     symbols = getattr(expr, "free_symbols", set())
     renamed = {s: sp.Symbol(display_name(s.name), **s.assumptions0) for s in symbols}
-    return sp.pretty(expr.xreplace(renamed) if renamed else expr, use_unicode=True, wrap_line=False)
+    return sp.pretty(_renamed(expr, renamed) if renamed else expr, use_unicode=True, wrap_line=False)
+
+
+def _renamed(expr, renamed: dict):
+    """``expr`` with symbols renamed; a relation is rebuilt unevaluated (xreplace would turn Eq(x, Matrix) into False)."""
+    if isinstance(expr, sp.core.relational.Relational):
+        return type(expr)(_renamed(expr.lhs, renamed), _renamed(expr.rhs, renamed), evaluate=False)
+    return expr.xreplace(renamed)
 
 
 __all__ = ["display_name", "plain"]

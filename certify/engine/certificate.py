@@ -258,7 +258,7 @@ def decode(text: str, source: str = "certificate") -> Any:
             parse_constant=_no_constant,
         )
     except json.JSONDecodeError as exc:
-        raise CertificateFormatError(f"{source} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
+        raise CertificateFormatError(f"{source} is not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})") from None
     except RecursionError:
         raise CertificateFormatError(f"{source} is nested too deeply") from None
 

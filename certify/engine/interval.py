@@ -3,11 +3,11 @@
 For fixed rho_L the set of rho_U for which (lmi) has a solution is an interval
 (a certificate of [rho_L, rho_U] certifies every sub-interval, by the Lemma),
 so the largest rho_U is found by bisection on the sign of the maximised
-normalised margin of :func:`certify.lmi.solve_endpoint_lmi`.  A bisection point
-counts as certified only when its rounded P passes :func:`certify.exact.verify`;
+normalised margin of :func:`certify.engine.lmi.solve_endpoint_lmi`.  A bisection point
+counts as certified only when its rounded P passes :func:`certify.engine.exact.verify`;
 the reported end carries that exactly verified certificate and the bracket
 (certified, failed) where the bisection stopped.  The frozen-rho Schur limit
-(:func:`certify.necessary.frozen_interval`) caps the search: past it no
+(:func:`certify.engine.frozen.frozen_interval`) caps the search: past it no
 certificate can exist.  Symmetrically for the smallest rho_L given rho_U
 (bisection in log rho, since rho = 0 is always on the stability boundary), and
 the frontier rho_U*(rho_L) is max_upper over a list of rho_L.

@@ -22,13 +22,15 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
+import zlib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from certify.console import log, progress
-from certify.errors import DataError, ParameterError
+from certify.errors import CertifyError, DataError, ParameterError
 from certify.sim.cases import Case
 from certify.sim.controllers import Expert
 from certify.sim.laws import law_source
@@ -39,6 +41,16 @@ from .domain import Domain
 
 SPLITS = ("train", "validation", "test")
 FORMAT = "certify.dataset/1"
+#: The largest seed of data generation: numpy takes any, torch and the simulator's generators 64 bits, and
+#: the seeds derived from it (training seed + a fixed offset, certify.learn.coverage) must stay below 2**64.
+MAX_SEED = 2**63 - 1
+
+
+def check_seed(value, name: str) -> int:
+    """``value`` as a seed: an integer in [0, MAX_SEED]; ParameterError naming ``name`` otherwise."""
+    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= MAX_SEED:
+        raise ParameterError(f"{name} must be an integer in [0, 2**63 - 1], got {value!r:.60}")
+    return value
 #: per-sample columns and their trailing shapes (None: the feature count)
 COLUMNS = {
     "features": (None,),
@@ -68,6 +80,7 @@ class DatasetConfig:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v <= 0:
                 raise ParameterError(f"{name} must be a positive integer, got {v!r}")
+        check_seed(self.seed, "seed")
         if len(self.fractions) != 3 or any(f < 0 for f in self.fractions) or abs(sum(self.fractions) - 1) > 1e-9:
             raise ParameterError(f"fractions must be three non-negative numbers summing to 1, got {self.fractions!r}")
         counts = split_counts(self.n_trajectories, self.fractions)
@@ -124,18 +137,20 @@ class Dataset:
         mask = self.sample_split() == SPLITS.index(name)
         return {k: v[mask] for k, v in self.columns.items()}
 
-    def save(self, path: str | os.PathLike) -> Path:
-        """Write the ``.npz`` atomically (temporary file, then rename)."""
+    def save(self, path: str | os.PathLike, flag: str = "--save-dataset") -> Path:
+        """Write the ``.npz`` atomically (temporary file, then rename); errors name ``flag``."""
         import tempfile
 
         path = Path(path)
         if path.suffix != ".npz":  # numpy would append it anyway; say so in the returned path
             path = path.with_name(path.name + ".npz")
+        if path.is_dir():
+            raise ParameterError(f"{flag} {path} is a directory, expected a file name")
         parent = path.resolve().parent
         try:
             parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            raise ParameterError(f"--out {path} cannot be created: {exc.strerror}") from None
+            raise ParameterError(f"{flag} {path} cannot be created: {exc.strerror}") from None
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".npz", dir=parent)
         os.close(fd)
         try:
@@ -151,7 +166,8 @@ def validate(columns: dict, traj_split: np.ndarray, meta: dict) -> None:
     missing = [c for c in COLUMNS if c not in columns]
     if missing:
         raise DataError(f"dataset lacks column(s) {', '.join(missing)}")
-    n = columns["q"].shape[0] if hasattr(columns["q"], "shape") else -1
+    q = columns["q"]
+    n = q.shape[0] if isinstance(q, np.ndarray) and q.ndim >= 1 else -1
     n_feat = meta.get("n_features") if isinstance(meta, dict) else None
     for name, trailing in COLUMNS.items():
         arr = columns[name]
@@ -159,10 +175,15 @@ def validate(columns: dict, traj_split: np.ndarray, meta: dict) -> None:
         if not isinstance(arr, np.ndarray) or arr.shape[:1] != (n,) or (None not in want and arr.shape[1:] != want):
             expected = (n, *want)
             raise DataError(f"dataset column {name} has shape {getattr(arr, 'shape', None)}, expected {expected}")
+        if arr.dtype.kind not in "biuf":
+            raise DataError(f"dataset column {name} has dtype {arr.dtype}, expected numbers")
         if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
             raise DataError(f"dataset column {name} holds NaN or infinity")
     if n == 0:
         raise DataError("dataset holds no sample")
+    if not isinstance(traj_split, np.ndarray) or traj_split.ndim != 1 or traj_split.dtype.kind not in "iu":
+        raise DataError(f"dataset traj_split must be a 1-D integer array, got {getattr(traj_split, 'dtype', None)} "
+                        f"of shape {getattr(traj_split, 'shape', None)}")
     traj = columns["traj"]
     if traj.dtype.kind not in "iu" or traj.min() < 0 or traj.max() >= len(traj_split):
         raise DataError("dataset column traj does not index traj_split")
@@ -172,24 +193,60 @@ def validate(columns: dict, traj_split: np.ndarray, meta: dict) -> None:
             raise DataError(f"dataset split {name} is empty")
 
 
+#: What np.load raises on a file that is no readable archive (EOFError: empty; BadZipFile, zlib.error:
+#: truncated or corrupted; ValueError: neither .npz nor .npy, or an object array, which needs pickle).
+_UNREADABLE = (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error)
+
+
+def _unreadable(exc: BaseException) -> str:
+    """Why np.load refused a file, in certify's words (never numpy's hint to load it with pickle)."""
+    text = str(exc)
+    if "Object arrays" in text:
+        return "it holds object arrays, which certify never loads (they would run pickled code)"
+    if "pickle" in text:
+        return "it is neither an .npz archive nor a .npy array"
+    if isinstance(exc, EOFError):
+        return "it is empty or truncated"
+    if isinstance(exc, (zipfile.BadZipFile, zlib.error)):
+        return f"truncated or corrupted archive: {text}"
+    return f"{type(exc).__name__}: {text}"
+
+
 def load(path: str | os.PathLike) -> Dataset:
     """Load and schema-check a dataset written by :meth:`Dataset.save`."""
     path = Path(path)
+    if path.is_dir():
+        raise DataError(f"dataset {path} is a directory, expected a .npz file")
     if not path.is_file():
         raise DataError(f"dataset {path} does not exist")
     try:
-        with np.load(path, allow_pickle=False) as npz:
+        npz = np.load(path, allow_pickle=False)
+    except _UNREADABLE as exc:
+        raise DataError(f"dataset {path} is not a readable .npz file: {_unreadable(exc)}") from None
+    if not isinstance(npz, np.lib.npyio.NpzFile):
+        raise DataError(f"dataset {path} is a single .npy array, not an .npz archive of columns")
+    try:
+        with npz:
             data = {k: npz[k] for k in npz.files}
-    except (OSError, ValueError) as exc:
-        raise DataError(f"dataset {path} is not a readable .npz file: {exc}") from None
+    except _UNREADABLE as exc:
+        raise DataError(f"dataset {path} is not a readable .npz file: {_unreadable(exc)}") from None
     if "traj_split" not in data or "meta" not in data:
         raise DataError(f"dataset {path} lacks {'traj_split' if 'traj_split' not in data else 'meta'}")
     try:
         meta = json.loads(str(data.pop("meta")))
     except json.JSONDecodeError:
         raise DataError(f"dataset {path}: metadata is not JSON") from None
+    if not isinstance(meta, dict):
+        raise DataError(f"dataset {path}: metadata must be a JSON object, got {type(meta).__name__}")
     if meta.get("format") != FORMAT:
-        raise DataError(f"dataset {path} has format {meta.get('format')!r}, expected {FORMAT!r}")
+        raise DataError(f"dataset {path} has format {meta.get('format')!r:.60}, expected {FORMAT!r}")
+    try:
+        domain = Domain.from_dict(meta.get("domain"))
+    except CertifyError as exc:
+        raise DataError(f"dataset {path}: metadata {exc}") from None
+    if meta.get("n_features") != domain.n_features:
+        raise DataError(f"dataset {path}: metadata n_features is {meta.get('n_features')!r:.40}, but its domain "
+                        f"declares {domain.n_features} features")
     traj_split = data.pop("traj_split")
     try:
         return Dataset(data, traj_split, meta)

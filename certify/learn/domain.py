@@ -33,12 +33,28 @@ import json
 from dataclasses import asdict, dataclass, field
 
 from certify.errors import ConfigError
-from certify.numbers import finite_float
+from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, finite_float
 from certify.sim.schedules import A_RATE, D_RATE
 
 #: The sparse causal delays of (features), in samples.
 DELAYS: tuple[int, ...] = (0, 1, 5, 10, 50, 100, 200, 500, 1000)
 A_DISTRIBUTIONS = ("uniform", "log-uniform")
+#: The longest trajectory a domain may declare, in samples (200 s at the paper's Tc = 1e-4 s; training uses
+#: 6 s, the longest trial 60 s).  Trajectories are simulated and featurised whole (27 float64 columns per
+#: sample), so a declaration beyond it (an edited sidecar with duration = 1e9 s) is refused instead of
+#: exhausting memory or running for days.
+MAX_STEPS = 2_000_000
+_LOW, _HIGH = float(PARAMETER_MIN), float(PARAMETER_MAX)  #: the supported domain of every parameter
+
+
+def _number(value, name: str, low: float = -_HIGH, high: float = _HIGH) -> float:
+    """A real number (int or float, not bool or text) in [low, high]; ConfigError naming ``name`` otherwise."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"domain {name} must be a number, got {type(value).__name__} {value!r}")
+    x = finite_float(value, f"domain {name}")
+    if not low <= x <= high:
+        raise ConfigError(f"domain {name} = {value!r} is outside the supported range [{low:g}, {high:g}]")
+    return x
 
 
 @dataclass(frozen=True)
@@ -66,21 +82,35 @@ class Domain:
         if self.a_distribution not in A_DISTRIBUTIONS:
             raise ConfigError(f"domain a_distribution must be one of {', '.join(A_DISTRIBUTIONS)}, got {self.a_distribution!r}")
         for name in ("a_period", "d_period", "duration", "k1", "k2", "Tc", "u_max"):
-            value = finite_float(getattr(self, name), name)
+            value = _number(getattr(self, name), name)
             if value <= 0:
                 raise ConfigError(f"domain {name} must be > 0, got {value!r}")
+            if not _LOW <= value <= _HIGH:
+                raise ConfigError(f"domain {name} = {value!r} is outside the supported range [{_LOW:g}, {_HIGH:g}]")
         for name in ("a_rate", "d_rate"):
-            value = float(getattr(self, name))
-            if not value > 0:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
                 raise ConfigError(f"domain {name} must be > 0 (inf for steps), got {value!r}")
         for name in ("a_range", "d_range"):
-            lo, hi = (finite_float(v, f"{name}[{i}]") for i, v in enumerate(getattr(self, name)))
+            pair = getattr(self, name)
+            if not isinstance(pair, tuple) or len(pair) != 2:
+                raise ConfigError(f"domain {name} must be a pair [low, high], got {pair!r}")
+            lo, hi = (_number(v, f"{name}[{i}]") for i, v in enumerate(pair))
             if hi < lo:
                 raise ConfigError(f"domain {name} must satisfy low <= high, got [{lo}, {hi}]")
-        if self.a_range[0] <= 0:
+        if self.a_range[0] < _LOW:
             raise ConfigError(f"domain a_range must be > 0 (a is an input gain), got {self.a_range[0]!r}")
-        if not self.delays or sorted(set(self.delays)) != list(self.delays) or self.delays[0] < 0:
-            raise ConfigError(f"domain delays must be distinct, increasing and >= 0, got {self.delays!r}")
+        _number(self.reference, "reference")
+        if (not isinstance(self.delays, tuple) or not self.delays
+                or any(isinstance(k, bool) or not isinstance(k, int) for k in self.delays)
+                or sorted(set(self.delays)) != list(self.delays) or self.delays[0] < 0):
+            raise ConfigError(f"domain delays must be distinct, increasing integers >= 0, got {self.delays!r}")
+        if self.steps > MAX_STEPS:
+            raise ConfigError(f"domain duration {self.duration} s at Tc = {self.Tc} s holds {self.steps} samples per "
+                              f"trajectory; at most {MAX_STEPS} are supported")
+        for name in ("a_period", "d_period"):
+            if getattr(self, name) < self.Tc:
+                raise ConfigError(f"domain {name} = {getattr(self, name)!r} s is shorter than one sample (Tc = {self.Tc} s)")
         if self.history_samples >= self.steps:
             raise ConfigError(
                 f"domain duration {self.duration} s holds {self.steps} samples, fewer than the "
@@ -111,6 +141,8 @@ class Domain:
 
     @classmethod
     def from_dict(cls, data: dict) -> "Domain":
+        if not isinstance(data, dict):
+            raise ConfigError(f"domain must be an object of named fields, got {type(data).__name__} {data!r:.40}")
         try:
             kwargs = dict(data)
             for key in ("a_rate", "d_rate"):

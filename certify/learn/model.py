@@ -27,10 +27,12 @@ from pathlib import Path
 import numpy as np
 
 from certify.atomic import atomic_dir
-from certify.errors import ModelError
+from certify.errors import CertifyError, ModelError
 from certify.sim.controllers import MLPPolicy
 from certify.sim.estimators import MLPEstimator
 
+from .dataset import MAX_SEED
+from .domain import Domain
 from .network import LOG_ALPHA_BOUNDS, alpha_from_output, mlp_forward
 from .scaling import Scaler
 
@@ -169,7 +171,8 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
     """Load a model folder, refusing any mismatch between sidecar and weights."""
     directory = Path(directory)
     if not directory.is_dir():
-        raise ModelError(f"model folder {directory} does not exist")
+        what = "is not a folder" if directory.exists() else "does not exist"
+        raise ModelError(f"model folder {directory} {what}")
     side_path, weights_path = directory / SIDECAR, directory / WEIGHTS
     for p in (side_path, weights_path):
         if not p.is_file():
@@ -206,6 +209,7 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
     config = side.get("config")
     if config is not None and config_digest(config) != side.get("config_hash"):
         raise ModelError(f"{side_path}: config_hash does not match the stored config")
+    _check_unhashed(side, side_path)
     try:
         return TrainedModel(
             arrays=arrays,
@@ -222,6 +226,25 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise ModelError(f"{side_path} is malformed: {exc}") from None
+
+
+def _check_unhashed(side: dict, side_path: Path) -> None:
+    """The sidecar fields model_sha256 does not cover but coverage and evaluation read: the declared
+    domain (it sizes the fresh trajectories) and the training seed (fresh seeds are derived from it)."""
+    config = side.get("config")
+    if config is not None and not isinstance(config, dict):
+        raise ModelError(f"{side_path}: config must be an object, got {type(config).__name__}")
+    data = (config or {}).get("data")
+    if data is not None and not isinstance(data, dict):
+        raise ModelError(f"{side_path}: config.data must be an object, got {type(data).__name__}")
+    seed = (data or {}).get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise ModelError(f"{side_path}: config.data.seed must be an integer in [0, 2**63 - 1], got {seed!r:.40}")
+    if side.get("domain") is not None:
+        try:
+            Domain.from_dict(side["domain"])
+        except CertifyError as exc:
+            raise ModelError(f"{side_path}: {exc}") from None
 
 
 def to_estimator(model: TrainedModel):

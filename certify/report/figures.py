@@ -315,4 +315,5 @@ def draw_all(result, folder: Path) -> dict[str, tuple[str | None, str, str]]:
     return out
 
 
-__all__ = ["draw_all", "FigureUnavailable", "frozen_spectral_radius", "endpoint_margin", "frontier", "lyapunov_ellipsoid", "observer_map"]
+__all__ = ["draw_all", "FigureUnavailable", "frozen_spectral_radius", "endpoint_margin", "frontier", "lyapunov_ellipsoid", "observer_map",
+           "deployed_tradeoff", "rate_delta_max"]

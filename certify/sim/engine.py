@@ -348,6 +348,114 @@ def _callable_inputs(ctrl: CallablePolicy, items, x1, x2, x1m_prev, hist, N1, N2
     return out
 
 
+def check_cases(cases: Sequence[Case], Tc: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(samples per case, first and end sample of each metric window), checked before anything is allocated:
+    ParameterError when the cases would hold more than MAX_HELD_SAMPLES or a metric window holds no sample.
+    Cheap, so callers run it before they create any output."""
+    if not cases:
+        raise ParameterError("no cases to simulate")
+    counts = [int(round(case.horizon / Tc)) + 1 for case in cases]
+    N = max(counts)
+    if len(counts) * N > MAX_HELD_SAMPLES:
+        raise ParameterError(
+            f"{len(counts)} cases x {N} samples (horizon {max(c.horizon for c in cases):g} s at Tc = {Tc:g} s) exceed "
+            f"{MAX_HELD_SAMPLES:.0e} held samples; shorten the horizon or raise Tc"
+        )
+    nsteps = np.array(counts, dtype=np.int64)
+    # window [t0, t1): samples with t0 <= k Tc < t1 (SIM_WINDOW_EDGE guards t/Tc rounding)
+    win_lo = np.array([math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
+    win_hi = np.array([math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
+    for c, case in enumerate(cases):
+        if not win_lo[c] < min(win_hi[c], nsteps[c]):
+            # no sample would enter the metrics: every row would read as an (unfounded) task failure
+            raise ParameterError(
+                f"case {case.name}: the metric window [{case.window[0]:g}, {case.window[1]:g}) s holds no sample "
+                f"at Tc = {Tc:g} s (horizon {case.horizon:g} s)"
+            )
+    return nsteps, win_lo, win_hi
+
+
+def _regimes(cases: tuple[Case, ...], nsteps: np.ndarray, Tc: float):
+    """(A, D, N1, N2, R): held a and d per case and sample (padded with the last value), sensor noise, references."""
+    C, N = len(cases), int(nsteps.max())
+    noisy = any(case.noise_x1 > 0 for case in cases)
+    A = np.empty((C, N)); D = np.empty((C, N))
+    N1 = np.zeros((C, N if noisy else 1)); N2 = np.zeros((C, N if noisy else 1))
+    for c, case in enumerate(cases):
+        A[c, : nsteps[c]] = held_values(case.a, int(nsteps[c]), Tc)
+        D[c, : nsteps[c]] = held_values(case.d, int(nsteps[c]), Tc)
+        A[c, nsteps[c]:] = A[c, nsteps[c] - 1]
+        D[c, nsteps[c]:] = D[c, nsteps[c] - 1]
+        if case.noise_x1 > 0:
+            rng = np.random.default_rng(case.seed)
+            # symmetric sensor noise, sigma_x2 = 10 sigma_x1 (Section 7)
+            N1[c] = case.noise_x1 * rng.standard_normal(N)
+            N2[c] = 10.0 * case.noise_x1 * rng.standard_normal(N)
+    if not np.all(A > 0):
+        raise ParameterError("a must be > 0 at every sample")
+    return A, D, N1, N2, np.array([case.r for case in cases])
+
+
+def _controller_codes(controllers: tuple[Controller, ...], controller_of: np.ndarray):
+    """(kind, gainL, est_kind, est_const, mlp_of) per run: what the kernel dispatches on."""
+    net_index = {}
+    for j, ctrl in enumerate(controllers):
+        if (isinstance(ctrl, Student) and isinstance(ctrl.estimator, MLPEstimator)) or isinstance(ctrl, MLPPolicy):
+            net_index[j] = len(net_index)
+    B = len(controller_of)
+    kind = np.empty(B, np.int64); gainL = np.zeros(B); est_kind = np.zeros(B, np.int64)
+    est_const = np.ones(B); mlp_of = np.zeros(B, np.int64)
+    for b in range(B):
+        ctrl = controllers[controller_of[b]]
+        if isinstance(ctrl, Expert):
+            kind[b] = K_EXPERT
+        elif isinstance(ctrl, Observer):
+            kind[b] = K_OBSERVER; gainL[b] = ctrl.L
+        elif isinstance(ctrl, Student):
+            kind[b] = K_STUDENT
+            if isinstance(ctrl.estimator, OracleEstimator):
+                est_kind[b] = E_ORACLE
+            elif isinstance(ctrl.estimator, ConstantEstimator):
+                est_kind[b] = E_CONSTANT; est_const[b] = ctrl.estimator.alpha
+            elif isinstance(ctrl.estimator, SequenceEstimator):
+                est_kind[b] = E_SEQUENCE
+            else:
+                est_kind[b] = E_MLP; mlp_of[b] = net_index[controller_of[b]]
+        elif isinstance(ctrl, MLPPolicy):
+            kind[b] = K_MLP; mlp_of[b] = net_index[controller_of[b]]
+        elif isinstance(ctrl, CallablePolicy):
+            kind[b] = K_CALLABLE
+        else:
+            raise ParameterError(f"unknown controller {ctrl!r}")
+    return kind, gainL, est_kind, est_const, mlp_of
+
+
+def _window_metrics(acc: np.ndarray, diverged: np.ndarray, sat_count: np.ndarray) -> tuple[WindowMetrics, ...]:
+    metrics = []
+    for b in range(len(acc)):
+        count = acc[b, 5]
+        sat = float(sat_count[b]) / count if count else 0.0
+        if diverged[b] or count == 0:
+            nan = float("nan")
+            metrics.append(WindowMetrics(nan, nan, nan, nan, nan, bool(diverged[b]), sat))
+        else:
+            # an unstable loop bounded only by the actuator limit counts as diverged (metrics module)
+            metrics.append(WindowMetrics(
+                rmse_e1=math.sqrt(acc[b, 0] / count), max_abs_e1=acc[b, 1], rms_x2=math.sqrt(acc[b, 2] / count),
+                rms_u=math.sqrt(acc[b, 3] / count), max_abs_u=acc[b, 4], diverged=bool(sat >= DIVERGENCE_SATURATION),
+                saturated_fraction=sat,
+            ))
+    return tuple(metrics)
+
+
+def _chunks(N: int, Tc: float, chunk_seconds: float, step_synchronous: bool) -> list[tuple[int, int]]:
+    """Kernel calls as (first, end) sample ranges: one step each when a Python policy must run every step."""
+    if step_synchronous:
+        return [(k, k + 1) for k in range(N)]
+    chunk = max(1, int(round(chunk_seconds / Tc)))
+    return [(k, min(k + chunk, N)) for k in range(0, N, chunk)]
+
+
 def simulate(
     cases: Sequence[Case],
     controllers: Sequence[Controller],
@@ -375,73 +483,14 @@ def simulate(
         raise ParameterError(f"record_every must be a positive integer, got {record_every!r}")
     Tc = config.Tc
     C, J = len(cases), len(controllers)
-    nsteps = np.array([int(round(case.horizon / Tc)) + 1 for case in cases], dtype=np.int64)
+    nsteps, win_lo, win_hi = check_cases(cases, Tc)
     N = int(nsteps.max())
-    if C * N > MAX_HELD_SAMPLES:
-        raise ParameterError(
-            f"{C} cases x {N} samples (horizon {max(c.horizon for c in cases):g} s at Tc = {Tc:g} s) exceed "
-            f"{MAX_HELD_SAMPLES:.0e} held samples; shorten the horizon or raise Tc"
-        )
-    noisy = any(case.noise_x1 > 0 for case in cases)
-    A = np.empty((C, N)); D = np.empty((C, N))
-    N1 = np.zeros((C, N if noisy else 1)); N2 = np.zeros((C, N if noisy else 1))
-    for c, case in enumerate(cases):
-        A[c, : nsteps[c]] = held_values(case.a, int(nsteps[c]), Tc)
-        D[c, : nsteps[c]] = held_values(case.d, int(nsteps[c]), Tc)
-        A[c, nsteps[c]:] = A[c, nsteps[c] - 1]
-        D[c, nsteps[c]:] = D[c, nsteps[c] - 1]
-        if case.noise_x1 > 0:
-            rng = np.random.default_rng(case.seed)
-            # symmetric sensor noise, sigma_x2 = 10 sigma_x1 (Section 7)
-            N1[c] = case.noise_x1 * rng.standard_normal(N)
-            N2[c] = 10.0 * case.noise_x1 * rng.standard_normal(N)
-    if not np.all(A > 0):
-        raise ParameterError("a must be > 0 at every sample")
-    R = np.array([case.r for case in cases])
-    # window [t0, t1): samples with t0 <= k Tc < t1 (SIM_WINDOW_EDGE guards t/Tc rounding)
-    win_lo = np.array([math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
-    win_hi = np.array([math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
-    for c, case in enumerate(cases):
-        if not win_lo[c] < min(win_hi[c], nsteps[c]):
-            # no sample would enter the metrics: every row would read as an (unfounded) task failure
-            raise ParameterError(
-                f"case {case.name}: the metric window [{case.window[0]:g}, {case.window[1]:g}) s holds no sample "
-                f"at Tc = {Tc:g} s (horizon {case.horizon:g} s)"
-            )
+    A, D, N1, N2, R = _regimes(cases, nsteps, Tc)
     B = C * J
     case_of = np.repeat(np.arange(C), J)
     controller_of = np.tile(np.arange(J), C)
     bank, nets = _pack_mlps(controllers)
-    net_index = {}
-    m = 0
-    for j, ctrl in enumerate(controllers):
-        if (isinstance(ctrl, Student) and isinstance(ctrl.estimator, MLPEstimator)) or isinstance(ctrl, MLPPolicy):
-            net_index[j] = m
-            m += 1
-    kind = np.empty(B, np.int64); gainL = np.zeros(B); est_kind = np.zeros(B, np.int64)
-    est_const = np.ones(B); mlp_of = np.zeros(B, np.int64)
-    for b in range(B):
-        ctrl = controllers[controller_of[b]]
-        if isinstance(ctrl, Expert):
-            kind[b] = K_EXPERT
-        elif isinstance(ctrl, Observer):
-            kind[b] = K_OBSERVER; gainL[b] = ctrl.L
-        elif isinstance(ctrl, Student):
-            kind[b] = K_STUDENT
-            if isinstance(ctrl.estimator, OracleEstimator):
-                est_kind[b] = E_ORACLE
-            elif isinstance(ctrl.estimator, ConstantEstimator):
-                est_kind[b] = E_CONSTANT; est_const[b] = ctrl.estimator.alpha
-            elif isinstance(ctrl.estimator, SequenceEstimator):
-                est_kind[b] = E_SEQUENCE
-            else:
-                est_kind[b] = E_MLP; mlp_of[b] = net_index[controller_of[b]]
-        elif isinstance(ctrl, MLPPolicy):
-            kind[b] = K_MLP; mlp_of[b] = net_index[controller_of[b]]
-        elif isinstance(ctrl, CallablePolicy):
-            kind[b] = K_CALLABLE
-        else:
-            raise ParameterError(f"unknown controller {ctrl!r}")
+    kind, gainL, est_kind, est_const, mlp_of = _controller_codes(controllers, controller_of)
     x1 = np.zeros(B); x2 = np.zeros(B); x1m_prev = np.zeros(B); x2m_prev = np.zeros(B)
     p = np.zeros(B); dhat = np.zeros(B); hist = np.zeros((B, HISTORY, 3))
     acc = np.zeros((B, 6)); diverged = np.zeros(B, np.bool_); div_step = np.full(B, -1, np.int64)
@@ -452,15 +501,8 @@ def simulate(
     seq_bank, seq_len, seq_of = _pack_sequences(controllers, controller_of)
     run = _kernel()
     callable_items = [(ctrl, np.flatnonzero(controller_of == j)) for j, ctrl in enumerate(controllers) if isinstance(ctrl, CallablePolicy)]
-    if callable_items:
-        # step-synchronous path: one Python call per step per callable policy
-        bounds = [(k, k + 1) for k in range(N)]
-    else:
-        chunk = max(1, int(round(chunk_seconds / Tc)))
-        bounds = [(k, min(k + chunk, N)) for k in range(0, N, chunk)]
-    iterator = bounds
-    if progress:
-        iterator = bar(bounds, total=len(bounds), desc=f"simulate {B} runs")
+    bounds = _chunks(N, Tc, chunk_seconds, bool(callable_items))
+    iterator = bar(bounds, total=len(bounds), desc=f"simulate {B} runs") if progress else bounds
     for k_lo, k_hi in iterator:
         for ctrl, items in callable_items:
             live = items[~diverged[items]]
@@ -474,24 +516,9 @@ def simulate(
             x1, x2, x1m_prev, x2m_prev, p, dhat, hist,
             acc, diverged, div_step, sat_count,
             rec, record_every, feat_rec, DELAY_ARRAY)
-    metrics = []
-    for b in range(B):
-        c = case_of[b]
-        count = acc[b, 5]
-        sat = float(sat_count[b]) / count if count else 0.0
-        if diverged[b] or count == 0:
-            nan = float("nan")
-            metrics.append(WindowMetrics(nan, nan, nan, nan, nan, bool(diverged[b]), sat))
-        else:
-            # an unstable loop bounded only by the actuator limit counts as diverged (metrics module)
-            metrics.append(WindowMetrics(
-                rmse_e1=math.sqrt(acc[b, 0] / count), max_abs_e1=acc[b, 1], rms_x2=math.sqrt(acc[b, 2] / count),
-                rms_u=math.sqrt(acc[b, 3] / count), max_abs_u=acc[b, 4], diverged=bool(sat >= DIVERGENCE_SATURATION),
-                saturated_fraction=sat,
-            ))
     t = np.arange(n_rec) * record_every * Tc if record else None
     return BatchResult(
         cases=cases, controllers=controllers, case_of=case_of, controller_of=controller_of,
-        metrics=tuple(metrics), diverged_at=div_step, t=t, records=rec if record else None,
+        metrics=_window_metrics(acc, diverged, sat_count), diverged_at=div_step, t=t, records=rec if record else None,
         features=feat_rec if record_features else None, a=A, d=D, config=config,
     )

@@ -20,7 +20,7 @@ def parse_controllers(text: str | Sequence[str]) -> tuple:
         raise ParameterError(f"--controllers is empty; valid: {', '.join(CONTROLLER_NAMES)}")
     for n in names:
         if n not in CONTROLLER_NAMES:
-            raise ParameterError(f"unknown controller {n!r}; valid: {', '.join(CONTROLLER_NAMES)}")
+            raise ParameterError(f"--controllers: unknown controller {n!r:.40}; valid: {', '.join(CONTROLLER_NAMES)}")
     return tuple(dict.fromkeys(names))
 
 

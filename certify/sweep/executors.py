@@ -43,8 +43,8 @@ def connect(scheduler: Any):
         raise ParameterError("--scheduler needs dask[distributed] installed") from None
     try:
         return Client(scheduler, timeout="10s") if isinstance(scheduler, str) else Client(scheduler)
-    except (OSError, TimeoutError) as exc:
-        raise ParameterError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+    except (OSError, TimeoutError, ValueError) as exc:  # ValueError: a malformed address ("", "foo", "tcp://")
+        raise ParameterError(f"--scheduler {scheduler!r}: cannot connect ({' '.join(str(exc).split())})") from None
 
 
 def _dask(fn: Callable, points: list, client: Any) -> Iterator[Any]:

@@ -64,6 +64,8 @@ def run_sweep(
     keys = [point_key(p) for p in points]
     client = executors.connect(scheduler) if scheduler is not None else None  # before anything is written
     done = open_folder(out, config, restart)
+    where = f"Dask scheduler {scheduler}" if scheduler is not None else f"{workers} local worker(s)"
+    log(f"sweep: {len(points)} points from {config.source} on {where}")  # after every input check
     todo = [{n: format_exact(p[n]) for n in SWEEP_AXES} for p, k in zip(points, keys) if k not in done]
     resumed = len(points) - len(todo)
     if resumed:

@@ -19,10 +19,12 @@ The modules, one concept each:
 * ``solve`` -- the Tc-scaled LMIs on whole pieces (cvxpy + Clarabel, Markov-Lukacs form): candidates;
 * ``decide`` -- :func:`certify_rate`: refutations, candidate, exact check -> a ``Verdict``;
 * ``search`` -- delta_max(rho_U) by bisection on delta with exact checks, and the curve for a figure;
+* ``interval`` -- the largest rho_U certified at a fixed delta: the ``rate`` class of ``certify interval``;
 * ``slew`` -- the rho rate bound implied by an a-rate limit and an alphahat slew limit (rateslew);
+* ``deployed`` -- the rate a declared domain implies and the verdict on its rho box (the audit's ``rate`` item);
 * ``figure`` -- the matplotlib figure of delta_max against rho_U.
 
 Only :mod:`certify.engine.rate.check` (pure ``Fraction``/integer arithmetic) decides "valid".
 The derivations are in ``derivations/rate.py`` (labels ``ratedecrease``, ``ratewindow``,
-``ratepivots``, ``rateslew``); the draft documentation is ``docs/rate.md``.
+``ratepivots``, ``rateslew``); the documentation is ``docs/rate.md``.
 """

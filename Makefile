@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: audit test bench generate clean
+.PHONY: audit test mutation bench generate clean
 
 $(STAMP): pyproject.toml requirements-test.txt
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,13 @@ audit: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2
+
+# Mutation testing of the trust-critical list (tests/trust_critical.py, docs/testing.md): runs mutmut on
+# exactly those functions, prints the score and every surviving mutant, and fails on a survivor that
+# docs/testing.md does not judge equivalent.  nice: it shares the cores with other work.
+MUTATION_CHILDREN ?= 2
+mutation: $(STAMP)
+	nice -n 10 $(BIN)/python tests/mutation_run.py --max-children $(MUTATION_CHILDREN)
 
 # Rewrite certify/derived.py from the derivations (tests/test_derived.py fails when it is stale).
 generate: $(STAMP)

@@ -9,6 +9,7 @@ input the same way.
 from __future__ import annotations
 
 import math
+import sys
 import re
 from fractions import Fraction
 from numbers import Rational
@@ -69,7 +70,7 @@ def parse_exact(value: Any, name: str) -> Fraction:
     if isinstance(value, float):
         if not math.isfinite(value):
             raise ParameterError(f"{name} must be finite, got {value!r}")
-        return Fraction(repr(value))
+        return Fraction(repr(float(value)))  # float(): numpy 2's repr of np.float64 is 'np.float64(0.1)'
     if isinstance(value, str):
         text = value.strip()
         check_size(text, name)
@@ -230,13 +231,17 @@ def format_upper_bound(x: Fraction, digits: int = 8) -> str:
 def lower_bound_float(x: Fraction) -> float:
     """The largest float <= x (a lower bound that stays a lower bound as a JSON float)."""
     f = _float_or_inf(x)
-    return f if Fraction(f) <= x or not math.isfinite(f) else math.nextafter(f, -math.inf)
+    if not math.isfinite(f):  # beyond the float range: inf is too large, the largest float is below x
+        return f if f < 0 else sys.float_info.max
+    return f if Fraction(f) <= x else math.nextafter(f, -math.inf)
 
 
 def upper_bound_float(x: Fraction) -> float:
     """The smallest float >= x (an upper bound that stays an upper bound as a JSON float)."""
     f = _float_or_inf(x)
-    return f if Fraction(f) >= x or not math.isfinite(f) else math.nextafter(f, math.inf)
+    if not math.isfinite(f):
+        return f if f > 0 else -sys.float_info.max
+    return f if Fraction(f) >= x else math.nextafter(f, math.inf)
 
 
 def _float_or_inf(x: Fraction) -> float:

@@ -1,0 +1,137 @@
+"""``make mutation``: mutmut on the trust-critical list, its score, and every surviving mutant.
+
+    python tests/mutation_run.py [--max-children N] [--report-only]
+
+1. checks that pyproject.toml's ``[tool.mutmut]`` names every module and test file of
+   tests/trust_critical.py (the one list);
+2. runs ``mutmut run`` on the mutants of exactly the trust-critical functions (name globs built
+   from the list; named mutants are always re-run, so every run is a full, fresh measurement), with
+   ``CI=1`` so hypothesis draws the same examples every time (tests/conftest.py);
+3. prints the score over those mutants and lists every one that was not killed, with its diff;
+4. exits 1 if any survivor is not judged equivalent in docs/testing.md (section "Surviving mutants
+   judged equivalent"), or if a mutant had no test, was suspicious or was not checked.
+
+Not a test module (no ``test_`` prefix): it is the Makefile's entry point.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+import tomllib
+from collections import Counter
+from fnmatch import fnmatch
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+import trust_critical
+
+DOC = ROOT / "docs" / "testing.md"
+EQUIVALENT_SECTION = "## Surviving mutants judged equivalent"
+
+
+def config_problems() -> list[str]:
+    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+    problems = []
+    listed = {m.path for m in trust_critical.modules()}
+    if set(cfg.get("only_mutate", [])) != listed:
+        problems.append(f"pyproject [tool.mutmut] only_mutate must be exactly {sorted(listed)}")
+    selection = {a for a in cfg.get("pytest_add_cli_args_test_selection", []) if a.endswith(".py")}
+    if selection != set(trust_critical.test_files()):
+        problems.append(f"pyproject [tool.mutmut] pytest_add_cli_args_test_selection must be exactly "
+                        f"{trust_critical.test_files()}")
+    return problems
+
+
+def globs() -> list[str]:
+    out = []
+    for module in trust_critical.modules():
+        source = (ROOT / module.path).read_text(encoding="utf-8")
+        out += [trust_critical.mutant_glob(module.path, f) for f in trust_critical.critical_functions(module, source)]
+    return out
+
+
+def documented_equivalent() -> set[str]:
+    text = DOC.read_text(encoding="utf-8") if DOC.exists() else ""
+    if EQUIVALENT_SECTION not in text:
+        return set()
+    section = text.split(EQUIVALENT_SECTION, 1)[1].split("\n## ", 1)[0]
+    return set(re.findall(r"`([\w.ǁ]+__mutmut_\d+)`", section))
+
+
+def results(mutants_dir: Path, patterns: list[str]) -> dict[str, int | None]:
+    out: dict[str, int | None] = {}
+    for meta in mutants_dir.rglob("*.py.meta"):
+        for key, code in json.loads(meta.read_text(encoding="utf-8"))["exit_code_by_key"].items():
+            if any(fnmatch(key, p) for p in patterns):
+                out[key] = code
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    parser.add_argument("--max-children", type=int, default=2)
+    parser.add_argument("--report-only", action="store_true", help="do not run mutmut; report the last run")
+    args = parser.parse_args()
+    os.chdir(ROOT)
+    problems = config_problems()
+    if problems:
+        print("\n".join(problems), file=sys.stderr)
+        return 2
+    patterns = globs()
+    mutmut = Path(sys.executable).with_name("mutmut")
+    start = time.perf_counter()
+    if not args.report_only:
+        env = dict(os.environ, CI="1")
+        run = subprocess.run([str(mutmut), "run", "--max-children", str(args.max_children), *patterns], env=env, check=False)
+        if run.returncode not in (0,):
+            print(f"mutmut run exited {run.returncode}", file=sys.stderr)
+            return run.returncode or 1
+    seconds = time.perf_counter() - start
+    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+    from mutmut.stats import status_by_exit_code  # the installed mutmut's own table of exit codes
+
+    found = results(ROOT / cfg.get("mutants_dir", "mutants"), patterns)
+    status = {key: status_by_exit_code[code] for key, code in found.items()}
+    counts = Counter(status.values())
+    killed = counts["killed"] + counts["timeout"] + counts["caught by type check"]
+    total = len(status)
+    print()
+    print(f"trust-critical list: {total} mutants, {killed} killed ({dict(counts)})")
+    print(f"mutation score (critical list): {100 * killed / total:.2f}%" if total else "no mutants")
+    if not args.report_only:
+        print(f"mutmut run took {seconds / 60:.1f} min")
+    equivalent = documented_equivalent()
+    not_killed = sorted(k for k, s in status.items() if s not in ("killed", "timeout", "caught by type check"))
+    undocumented = [k for k in not_killed if not (status[k] == "survived" and k in equivalent)]
+    if not_killed:
+        from mutmut.mutation.diff_apply import find_mutant, get_diff_for_mutant
+
+        print(f"\nnot killed ({len(not_killed)}; {len(not_killed) - len(undocumented)} judged equivalent in {DOC.name}):")
+        for key in not_killed:
+            mark = "equivalent" if key in equivalent and status[key] == "survived" else "UNEXPLAINED"
+            print(f"\n  {key}: {status[key]} [{mark}]")
+            try:
+                diff = get_diff_for_mutant(key, path=find_mutant(key).path)
+                print("\n".join("    " + line for line in diff.splitlines() if line[:1] in "+-" and line[:3] not in ("+++", "---")))
+            except Exception as exc:  # noqa: BLE001 - a missing diff must not hide the list
+                print(f"    (no diff: {exc})")
+    stale = sorted(equivalent - set(not_killed))
+    if stale:
+        print(f"\nnote: {len(stale)} mutant(s) judged equivalent in {DOC.name} no longer survive (or no longer exist): "
+              + ", ".join(stale))
+    if undocumented:
+        print(f"\nFAIL: {len(undocumented)} mutant(s) neither killed nor judged equivalent in {DOC.name}")
+        return 1
+    print("\nOK: every mutant of the trust-critical list is killed or judged equivalent")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

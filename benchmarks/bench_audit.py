@@ -78,10 +78,42 @@ def main() -> None:
             sweep_time = time.perf_counter() - t0
         counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
         rows.append((f"sweep of {len(res.rows)} configurations, {args.workers} workers (+ heatmaps)", sweep_time, counts))
+        rows.append(_large_sweep(args.workers))
     print(f"import of certify.auditing + cvxpy: {t_import:.2f} s (not counted below)")
     print(f"{'what':58s} {'seconds':>9s} {'x baseline':>11s}  notes")
     for what, secs, note in rows:
         print(f"{what:58s} {secs:9.3f} {secs / baseline:11.1f}  {note}")
+
+
+LARGE_GRID = """title = "1000 points of the sweep-example kind: k2 x Tc at k1 = 10, rho_L = 0.1"
+[system]
+k1 = "10"
+[certificate]
+rho_L = "0.1"
+[grid]
+k2 = { start = "10", stop = "1000", num = 40, spacing = "log" }
+Tc = { start = "1e-6", stop = "1e-3", num = 25, spacing = "log" }
+"""
+
+
+def _large_sweep(workers: int) -> tuple[str, float, str]:
+    """The 1000-point sweep of issue 'sweeps' (target <= 60 s on 2 cores), without heatmaps."""
+    from pathlib import Path
+
+    from certify.sweep.config import load_sweep_config
+    from certify.sweep.run import run_sweep
+
+    with tempfile.TemporaryDirectory() as tmp:
+        grid_file = Path(tmp) / "grid.toml"
+        grid_file.write_text(LARGE_GRID)
+        grid = load_sweep_config(str(grid_file))
+        t0 = time.perf_counter()
+        res = run_sweep(grid, Path(tmp) / "out", workers=workers, figures=False, show_progress=False)
+        seconds = time.perf_counter() - t0
+    per_point = sum(float(r["seconds"]) for r in res.rows) / len(res.rows)
+    counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
+    return f"sweep of {len(res.rows)} configurations, {workers} workers (CSV only)", seconds, \
+        f"{counts}; {per_point:.3f} s per point per worker"
 
 
 if __name__ == "__main__":

@@ -191,6 +191,7 @@ def test_coverage_item_uses_the_measured_fraction(fraction, status, monkeypatch,
         return SimpleNamespace(coverage=fraction, n_valid=1000, leaving=({"trajectory": 3},), source="fake")
 
     monkeypatch.setattr(coverage, "measure_coverage", fake)
+    monkeypatch.setattr("certify.auditing.context.load_model", lambda folder: None)  # the folder is a stand-in
     (tmp_path / "model").mkdir()
     cfg = tmp_path / "a.toml"
     cfg.write_text('[system]\nk1 = "10"\nk2 = "100"\nTc = "1e-4"\n[certificate]\nrho = ["0.1", "4"]\n[student]\nmodel = "model"\n')

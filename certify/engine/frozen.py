@@ -150,7 +150,53 @@ def frozen_interval(system: SampledSystem) -> FrozenInterval:
     )
 
 
+# the same end, fast and in floats: a cap for searches and a sweep column, never a claim ----------------
+JURY_DEGREE = 4  # the Jury conditions of A_d(rho) are polynomials of degree <= 4 in rho
+
+
+def _jury_polynomials(system: SampledSystem) -> list[list[Fraction]]:
+    """Exact coefficients (constant first) of each Jury condition in rho, by Newton interpolation at rho = 0..4."""
+    nodes = range(JURY_DEGREE + 1)
+    values = [derived.frozen_jury(system.k1, system.k2, system.Tc, Fraction(r)) for r in nodes]
+    polys = []
+    for i in range(len(values[0])):
+        table = [values[r][i] for r in nodes]  # divided differences at integer nodes, in place
+        for order in range(1, len(table)):
+            for j in range(len(table) - 1, order - 1, -1):
+                table[j] = (table[j] - table[j - 1]) / order
+        coeffs = [Fraction(0)] * len(table)  # expand the Newton form: sum table[j] prod_{m<j} (rho - m)
+        for j in range(len(table) - 1, -1, -1):
+            coeffs = [(coeffs[m - 1] if m else 0) - j * coeffs[m] for m in range(len(coeffs))]
+            coeffs[0] += table[j]
+        polys.append(coeffs)
+    return polys
+
+
+def frozen_upper_float(system: SampledSystem) -> float | None:
+    """``frozen_interval(system).upper_float`` without sympy (about 1 ms instead of 40): float roots of the Jury
+    polynomials, each piece's stability decided exactly at a rational point inside it.  None: rho just above 0
+    is not stable; inf: no upper end.  A float estimate for capping searches, never a verdict."""
+    import numpy as np
+
+    roots = set()
+    for coeffs in _jury_polynomials(system):
+        while coeffs and coeffs[-1] == 0:
+            coeffs = coeffs[:-1]
+        if len(coeffs) > 1:
+            for r in np.roots([float(c) for c in reversed(coeffs)]):
+                if abs(r.imag) <= 1e-7 * max(1.0, abs(r.real)) and r.real > 0:
+                    roots.add(float(r.real))
+    cuts = [0.0, *sorted(roots), math.inf]
+    end = None
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        inside = Fraction(lo + 1.0) if hi == math.inf else Fraction((lo + hi) / 2)
+        if not all(v > 0 for v in derived.frozen_jury(system.k1, system.k2, system.Tc, inside)):
+            break
+        end = hi  # stable here: the piece from 0 reaches at least hi (a root without a sign change merges)
+    return end
+
+
 __all__ = [
-    "FrozenInterval", "frozen_interval", "frozen_schur_exact", "spectral_radius", "cubic_is_schur_exact",
+    "FrozenInterval", "frozen_interval", "frozen_upper_float", "JURY_DEGREE", "frozen_schur_exact", "spectral_radius", "cubic_is_schur_exact",
     "charpoly_coefficients", "has_root_outside",
 ]

@@ -7,7 +7,7 @@ normalised margin of :func:`certify.engine.lmi.solve_endpoint_lmi`.  A bisection
 counts as certified only when its rounded P passes :func:`certify.engine.exact.verify`;
 the reported end carries that exactly verified certificate and the bracket
 (certified, failed) where the bisection stopped.  The frozen-rho Schur limit
-(:func:`certify.engine.frozen.frozen_interval`) caps the search: past it no
+(:func:`certify.engine.frozen.frozen_upper_float`, a float estimate) caps the search: past it no
 certificate can exist.  Symmetrically for the smallest rho_L given rho_U
 (bisection in log rho, since rho = 0 is always on the stability boundary), and
 the frontier rho_U*(rho_L) is max_upper over a list of rho_L.
@@ -26,7 +26,7 @@ from typing import Any, Callable, Sequence
 from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
-from certify.engine.frozen import frozen_interval, frozen_schur_exact
+from certify.engine.frozen import frozen_schur_exact, frozen_upper_float
 from certify.engine.system import SampledSystem
 from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_exact, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
@@ -192,7 +192,7 @@ def _before_limit(system: SampledSystem, interval_of, x: Fraction) -> bool:
 
 
 def _frozen_upper(system: SampledSystem) -> float:
-    upper = frozen_interval(system).upper_float
+    upper = frozen_upper_float(system)  # a cap only: the exact check decides every certified end
     return math.inf if upper is None else upper
 
 

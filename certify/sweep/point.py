@@ -52,7 +52,7 @@ def evaluate_point(point: dict[str, str]) -> dict[str, str]:
     try:
         system = SampledSystem(point["k1"], point["k2"], point["Tc"])
         rho_L = Fraction(point["rho_L"])
-        limit = frozen.frozen_interval(system).upper_float
+        limit = frozen.frozen_upper_float(system)
         row["frozen_limit"] = "" if limit is None else repr(float(limit))
         if not frozen.frozen_schur_exact(system, rho_L):
             row.update(status=Verdict.REFUTED.value, reason="A_d(rho_L) is not Schur stable (exact Jury test)")

@@ -113,3 +113,14 @@ def test_negative_slew_is_bad_input(tmp_path):
     path = _config(tmp_path, '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["0.5", "12"]\nslew = "-1"\n')
     run = subprocess.run([sys.executable, "-m", "certify", "audit", str(path)], capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 2 and "student.slew must be >= 0" in run.stderr and len(run.stderr.strip().splitlines()) == 1
+
+
+def test_a_refuted_box_is_refuted_not_inconclusive(tmp_path):
+    """clip (1, 112): the box [0.1, 100.8] holds a proved unstable switching product (from 100.46), so no
+    certificate of any kind covers it: the audit warns (informative item) and certify region exits 1."""
+    path = _config(tmp_path, '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["1", "112"]\n')
+    item = run_audit(load_audit_config(path)).item("assumption.rho")
+    assert item.status is Status.WARN and "refuted" in item.detail and not item.data["certified"]
+    run = subprocess.run([sys.executable, "-m", "certify", "region", str(path), "--fast", "--json"],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 1 and json.loads(run.stdout)["verdict"] == "refuted"

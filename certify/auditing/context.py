@@ -201,7 +201,7 @@ class AuditContext:
         a_range, d_range, u_max, clip, rates = declared
         r = self.config.residuals
         return deployed_loop(self.system, a_range, d_range, u_max, clip, rates,
-                             None if r is None else (r.nu_bar, r.eps_u_bar), box_certifier=classes.certifier(),
+                             None if r is None else (r.nu_bar, r.eps_u_bar), box_certifier=classes.certifier(refute=True),
                              # the slower evidence only for a written report (certify region has all of it)
                              scenarios=self.thorough, falsify=self.thorough, tradeoff_points=6 if self.thorough else 0,
                              protected_links=10 if self.thorough else 0, own_optima=False)

@@ -72,7 +72,7 @@ def run(args) -> int:
         f"clip ({s(clip[0])}, {s(clip[1])})")
     r = config.residuals
     result = deployed_loop(config.system, plant.a_range, plant.d_range, config.u_max, clip, (plant.d_rate, plant.a_rate),
-                           None if r is None else (r.nu_bar, r.eps_u_bar), box_certifier=classes.certifier(),
+                           None if r is None else (r.nu_bar, r.eps_u_bar), box_certifier=classes.certifier(refute=True),
                            region_clip=region_clip, falsify=not args.fast, tradeoff_points=0 if args.fast else 6)
     doc = region_document(result)
     if args.out:

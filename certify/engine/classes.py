@@ -25,11 +25,14 @@ from typing import Any, Callable
 
 from certify.engine import decide, interval
 from certify.engine.budget import Budget
+from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
 from certify.engine.rate import decide as rate_decide
 from certify.engine.rate import interval as rate_interval
 from certify.engine.sos import search as sos_search
 from certify.engine.system import SampledSystem
+from certify.engine.witness.block_search import SearchBudget
+from certify.engine.witness.refutation import refute_structured
 from certify.errors import ParameterError
 from certify.verdict import Verdict
 
@@ -102,9 +105,13 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
     return chosen
 
 
-def certifier(names: str | None = "quadratic,sos4,sos6") -> Callable[[SampledSystem, Fraction, Fraction], Any]:
+def certifier(names: str | None = "quadratic,sos4,sos6", refute: bool = False) -> Callable[[SampledSystem, Fraction, Fraction], Any]:
     """A ``certifier(system, lo, hi)`` that tries the classes in order and returns the first certified result
-    (else the last one), for the routines that take one (:mod:`certify.engine.region.clip`)."""
+    (else the last one), for the routines that take one (:mod:`certify.engine.region.clip`).
+
+    ``refute``: when no class certifies, look for a proof that none can (a frozen-unstable end, or a structured
+    switching product proved in ball arithmetic) and return that refuted result instead.
+    """
     chosen = select(names)
 
     def certify(system: SampledSystem, lo: Fraction, hi: Fraction) -> Any:
@@ -112,10 +119,37 @@ def certifier(names: str | None = "quadratic,sos4,sos6") -> Callable[[SampledSys
         for cls in chosen:
             result = cls.decide(system, lo, hi)
             if result.verdict is Verdict.CERTIFIED:
-                break
+                return result
+        if refute:
+            refuted = _refutation(system, lo, hi)
+            if refuted is not None:
+                return refuted
         return result
 
     return certify
+
+
+@dataclass(frozen=True)
+class Refuted:
+    """No certificate of any class exists on [lo, hi]: the proof in ``refutation``."""
+
+    rho: tuple[Fraction, Fraction]
+    reason: str
+    refutation: Any
+    verdict: Verdict = Verdict.REFUTED
+    certificate: None = None
+    verification: None = None
+
+
+def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Refuted | None:
+    for end in (lo, hi):
+        if not frozen_schur_exact(system, end):
+            return Refuted((lo, hi), f"A_d({end}) is not Schur stable (exact Jury test)", {"kind": "frozen", "rho": str(end)})
+    witness = refute_structured(system, lo, hi, SearchBudget(seconds=5.0))
+    if witness is None:
+        return None
+    return Refuted((lo, hi), "an endpoint switching product has spectral radius > 1 (proved in ball arithmetic)",
+                   {"kind": "switching", **witness.to_json()})
 
 
 def class_of(result: Any) -> str:

@@ -124,9 +124,10 @@ def _analysed_clip(box, recommended, region_clip):
     if region_clip is not None:
         return clip_mod.clip_range(region_clip), "the clip requested for the regional analysis"
     if box.certified:
-        return box.clip, "the given clip (its rho box has a quadratic certificate)"
+        return box.clip, "the given clip: its rho box has a quadratic certificate"
     if recommended.clip is not None:
-        return recommended.clip, "the recommended clip (the given clip's rho box has no quadratic certificate)"
+        return recommended.clip, ("the recommended clip: the regional certificate needs a quadratically certified "
+                                  "box, and the given clip's rho box has no quadratic certificate")
     return None, "no certified clip contains [1/a_max, 1/a_min]: no regional analysis"
 
 

@@ -1,14 +1,21 @@
 """``certify evaluate``: the trained student against expert and tuned observer on
-the grid, the hard transition, the eight 60-s trials and the noise sweep."""
+the grid, the hard transition, the eight 60-s trials and the noise sweep; with
+``--clip-compare`` instead the student with and without its output clip on the
+canonical cases and out of domain (:func:`certify.sim.runner.run_clip`, the table of
+``certify simulate clip``)."""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
 from certify.atomic import atomic_dir, check_output_dir
+from certify.cli.simulate import clip_exit_code, clip_figure, clip_report
 from certify.errors import ExitCode, ParameterError
 from certify.learn.evaluation import SCENARIOS, evaluate, format_evaluation, grid_figure, hard_figure, omega_validation
 from certify.learn.model import load_student
+from certify.sim.estimators import MLPEstimator
+from certify.sim.runner import deployment, run_clip
+from certify.sim.scenarios import get_scenario
 
 NAME = "evaluate"
 HELP = "evaluate a trained student on the Section 7 scenarios (grid, hard, trials60, noise)"
@@ -22,6 +29,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--validation", action="store_true",
                         help="instead of the Section 7 test scenarios, run the Omega validation suite "
                              "(random transitions, drops to low a, 20-s trials; the suite training designs are chosen on)")
+    parser.add_argument("--clip-compare", action="store_true",
+                        help="instead of the Section 7 test scenarios, run the student with and without its output clip "
+                             "on the canonical cases and at a = 0.05, 1.5 (outside the declared a-range of the embedded "
+                             "audits/paper.toml): RMSE, saturation, and how often rho = a alpha_hat left the certified "
+                             "interval, the clip's box and the clip range; --out gets clip_compare.json and clip_rho.png")
 
 
 def run(args) -> int:
@@ -29,9 +41,15 @@ def run(args) -> int:
     bad = [s for s in names if s not in SCENARIOS]
     if bad or not names:
         raise ParameterError(f"--scenarios must name some of {', '.join(SCENARIOS)}, got {args.scenarios!r}")
-    load_student(args.model)  # refuse a bad model before simulating
+    if args.validation and args.clip_compare:
+        raise ParameterError("--validation and --clip-compare exclude each other: give one")
+    estimator = load_student(args.model)  # refuse a bad model before simulating
+    if args.clip_compare and not isinstance(estimator, MLPEstimator):
+        raise ParameterError(f"--clip-compare needs a structured (log-alpha) student; {args.model} holds a direct-action policy")
     if args.out:
         check_output_dir(Path(args.out), "--out")  # and a bad --out before minutes of simulation, not after
+    if args.clip_compare:
+        return _clip_compare(args, estimator)
     if args.validation:
         scores = omega_validation(args.model)
         if args.json:
@@ -54,3 +72,16 @@ def run(args) -> int:
     else:
         print(format_evaluation(result))
     return int(ExitCode.CERTIFIED)
+
+
+def _clip_compare(args, estimator) -> int:
+    """The clip comparison of ``certify simulate clip --student DIR`` on the embedded paper config; exit 1 only if a
+    clipped run left its clip range [a alpha_L, a alpha_U]."""
+    result = run_clip(get_scenario("clip"), deployment(None), estimator)
+    doc = result.to_json()
+    if args.out:
+        with atomic_dir(args.out) as tmp:
+            (tmp / "clip_compare.json").write_text(json.dumps(doc, indent=2) + "\n")
+            clip_figure(result, tmp / "clip_rho.png")
+    print(json.dumps(doc, indent=2) if args.json else clip_report(result))
+    return clip_exit_code(result)

@@ -4,13 +4,16 @@ Implements (alphaout): alpha = exp(clip(f_theta(z), log alpha_L, log alpha_U))
 with f_theta a 27-H1-H2-1 ReLU network and z the clipped, scaled features of
 (features).  :class:`OracleEstimator` (alpha = 1/a, privileged) and
 :class:`ConstantEstimator` serve tests and references; :class:`SequenceEstimator`
-(an externally given alpha_k sequence) serves falsification.  The compiled loop
-evaluates the same formula as :meth:`MLPEstimator.alpha`.
+(an externally given alpha_k sequence) serves falsification and, through
+:func:`clipped_oracle`, the oracle behind the output clip.  The compiled loop
+evaluates the same formula as :meth:`MLPEstimator.alpha`; :meth:`MLPEstimator.unclipped`
+is the same network without the output clip (bounds -inf, +inf: the loop's clip is then
+inert, nothing else changes).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -28,6 +31,13 @@ def _array(value, shape, name) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise ModelError(f"{name} holds NaN or infinity")
     return np.ascontiguousarray(arr)
+
+
+def _log_bound(value, name: str, infinity: float) -> float:
+    """A finite log-alpha bound, or the one infinity that switches that side of the clip off."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and float(value) == infinity:
+        return infinity
+    return finite_float(value, name)
 
 
 def check_mlp(obj, n_in: int) -> None:
@@ -119,6 +129,17 @@ class SequenceEstimator:
         return cls(_with_prefix(prefix, np.where(state == 0, float(high), float(low))), name=f"random/{p_switch:g}#{seed}")
 
 
+def clipped_oracle(a_held, low: float, high: float) -> SequenceEstimator:
+    """The oracle behind the output clip: alpha_k = clip(1/a_k, low, high) for one case's held a_k
+    (:func:`certify.sim.schedules.held_values`, one entry per sample).  With the clip inactive it is
+    bit-identical to :class:`OracleEstimator` (the same IEEE division)."""
+    low, high = finite_float(low, "alpha_L"), finite_float(high, "alpha_U")
+    if not 0 < low < high:
+        raise ParameterError(f"the clip must satisfy 0 < alpha_L < alpha_U, got ({low:g}, {high:g})")
+    a = np.asarray(a_held, dtype=np.float64)
+    return SequenceEstimator(np.clip(1.0 / a, low, high), name="oracle-clipped")
+
+
 def _with_prefix(prefix, values: np.ndarray) -> np.ndarray:
     return values if prefix is None else np.concatenate([np.asarray(prefix, dtype=np.float64), values])
 
@@ -154,12 +175,27 @@ class MLPEstimator(MLPWeights):
 
     def __post_init__(self):
         check_mlp(self, N_FEATURES)
-        lo = finite_float(self.log_alpha_lo, "log_alpha_lo")
-        hi = finite_float(self.log_alpha_hi, "log_alpha_hi")
+        lo = _log_bound(self.log_alpha_lo, "log_alpha_lo", -math.inf)
+        hi = _log_bound(self.log_alpha_hi, "log_alpha_hi", math.inf)
         if not lo < hi:
             raise ModelError(f"log_alpha_lo must be < log_alpha_hi, got {lo} and {hi}")
         object.__setattr__(self, "log_alpha_lo", lo)
         object.__setattr__(self, "log_alpha_hi", hi)
+
+    @property
+    def clipped(self) -> bool:
+        """True when the output clip (alphaout) acts (finite bounds); False for :meth:`unclipped`."""
+        return math.isfinite(self.log_alpha_lo) or math.isfinite(self.log_alpha_hi)
+
+    @property
+    def alpha_bounds(self) -> tuple[float, float]:
+        """(alpha_L, alpha_U) = exp of the log bounds (0 and inf when unclipped)."""
+        return math.exp(self.log_alpha_lo), math.exp(self.log_alpha_hi)
+
+    def unclipped(self) -> MLPEstimator:
+        """The same network without its output clip: alpha = exp(f_theta(z)) (for comparison only; not the
+        deployed student, and no clip guarantee holds for it)."""
+        return replace(self, log_alpha_lo=-math.inf, log_alpha_hi=math.inf)
 
     def log_alpha(self, features: np.ndarray) -> np.ndarray:
         """clip(f_theta(z), log alpha_L, log alpha_U) for raw features of shape (n, 27)."""

@@ -41,6 +41,8 @@ SWITCH_PROBABILITIES = (0.5, 0.1, 0.01)
 AFTER = 0.3
 #: seconds the loop settles (alphahat = 1/a, rho = 1) before an a-step at the worst rest state
 SETTLE = 1.5
+#: the dwell claim is simulated only when its 4 windows of N* samples fit in this many samples
+MAX_DWELL_SAMPLES = 400_000
 
 
 def plant_config(cert: RegionCertificate) -> PlantConfig:
@@ -198,7 +200,7 @@ def gains_to_test(domain: Domain) -> tuple[float, ...]:
 
 
 def claim_trials(cert: RegionCertificate, factor: float = FACTOR, greedy: bool = True,
-                 max_dwell_samples: int = 400_000) -> list[Trial]:
+                 max_dwell_samples: int = MAX_DWELL_SAMPLES) -> list[Trial]:
     """Every claim of the certificate at ``factor`` times its bound, at every tested a."""
     claims, dom = cert.claims, cert.domain
     b, J = float(claims.reference_step), float(claims.d_step)
@@ -308,7 +310,7 @@ def falsify(cert: RegionCertificate, factor: float = FACTOR, greedy: bool = True
     return FalsificationSummary(trials, tuple(conservatism(cert)) if ratios else ())
 
 
-__all__ = ["FACTOR", "SquareWave", "open_loop_adversaries", "GreedyAdversary", "Trial", "claim_trials",
+__all__ = ["FACTOR", "MAX_DWELL_SAMPLES", "SquareWave", "open_loop_adversaries", "GreedyAdversary", "Trial", "claim_trials",
            "reference_step_case", "d_step_case", "a_step_case", "dwell_case", "Conservatism", "conservatism_of",
            "conservatism", "FalsificationSummary", "falsify", "plant_config", "gains_to_test"]
 

@@ -9,7 +9,12 @@ hard           the grid's hardest transition (0.5, 5) -> (0.1, 8)
 gain-scan      observer gains 1e3 .. 1e5 on four tuning seeds (60-s random trials)
 trials60       eight unseen 60-s trials: d redrawn every 1 s, a every 10 s, window [1, 60)
 noise          the hard and a mild transition at sigma_x1 in {0, 1e-5, 1e-4, 1e-3}, sigma_x2 = 10 sigma_x1
+clip           the canonical cases plus a = 0.05 and a = 1.5 (outside a in [0.1, 0.9]; d as in the
+               canonical cases), for the student with and without its output clip (runner.run_clip)
 =============  ==========================================================================
+
+``certify simulate region`` is not a case library: it runs the falsification of
+:mod:`certify.sim.falsify` (:func:`certify.sim.runner.run_region`).
 
 Every regime change goes through the rate limiters of
 :mod:`certify.sim.schedules` (d 1000/s, a 100/s).  Random ranges, which the paper
@@ -39,6 +44,8 @@ GAIN_SCAN_L = (1000.0, 2000.0, 5000.0, 10000.0, 15000.0, 19000.0, 20000.0, 30000
 TUNING_SEEDS = (101, 102, 103, 104)
 TRIAL_SEEDS = tuple(range(1, 9))
 NOISE_SIGMAS = (0.0, 1e-5, 1e-4, 1e-3)
+#: out-of-domain plant gains of the clip scenario: 1/0.05 = 20 > alpha_U = 12 (the clip acts), 1/1.5 inside the clip
+OUT_OF_DOMAIN_A = (0.05, 1.5)
 RANDOM_A = (0.1, 0.9)
 RANDOM_D = (0.0, 8.0)
 
@@ -94,11 +101,13 @@ def random_cases(n: int, *, seed: int, horizon: float = 60.0, a_range=RANDOM_A, 
     return out
 
 
+def canonical_case(name: str, a: float, d: float) -> Case:
+    """a constant, d: 0 -> d at t = 2 s through the limiter, 4 s, window [2, 4) (tab:canonical_complete_metrics)."""
+    return Case(name, Constant(a), RateLimited(2.0, 0.0, d, D_RATE), 4.0, window=(2.0, 4.0), params={"a": a, "d": d})
+
+
 def canonical() -> Scenario:
-    cases = tuple(
-        Case(name, Constant(a), RateLimited(2.0, 0.0, d, D_RATE), 4.0, window=(2.0, 4.0), params={"a": a, "d": d})
-        for name, a, d in CANONICAL
-    )
+    cases = tuple(canonical_case(name, a, d) for name, a, d in CANONICAL)
     return Scenario("canonical", "six canonical regimes, d: 0 -> 2 at t = 2 s, metrics on [2, 4) s", cases,
                     paper_table="tab:canonical_complete_metrics")
 
@@ -142,6 +151,14 @@ def noise() -> Scenario:
     return Scenario("noise", "sensor-noise sweep, sigma_x2 = 10 sigma_x1", tuple(cases), case_keys=("a", "d", "sigma_x1"))
 
 
+def clip() -> Scenario:
+    """The canonical cases and two constant out-of-domain gains with d: 0 -> 2 at t = 2 s (the canonical d)."""
+    outside = tuple(canonical_case(f"a={a:g}", a, 2.0) for a in OUT_OF_DOMAIN_A)
+    return Scenario("clip", "the student with and without its output clip: canonical cases and a = 0.05, 1.5 "
+                    "(outside the declared a-range), d: 0 -> 2 at t = 2 s, metrics on [2, 4) s",
+                    canonical().cases + outside, default_controllers=("student",))
+
+
 SCENARIOS: dict[str, Callable[[], Scenario]] = {
     "canonical": canonical,
     "observer-scan": observer_scan,
@@ -150,6 +167,7 @@ SCENARIOS: dict[str, Callable[[], Scenario]] = {
     "gain-scan": gain_scan,
     "trials60": trials60,
     "noise": noise,
+    "clip": clip,
 }
 
 

@@ -1,6 +1,6 @@
 """``make mutation``: mutmut on the trust-critical list, its score, and every surviving mutant.
 
-    python tests/mutation_run.py [--max-children N] [--report-only]
+    python tests/mutation_run.py [--max-children N] [--report-only] [--kind NAME ...]
 
 1. checks that pyproject.toml's ``[tool.mutmut]`` names every module and test file of
    tests/trust_critical.py (the one list);
@@ -49,9 +49,12 @@ def config_problems() -> list[str]:
     return problems
 
 
-def globs() -> list[str]:
+def globs(kinds: list[str] | None = None) -> list[str]:
+    """Mutant-name globs of the critical functions (of the named kinds only, if given)."""
+    chosen = None if not kinds else [k for k in trust_critical.KINDS if k.name in kinds]
+    modules = trust_critical.modules() if chosen is None else [m for k in chosen for m in k.modules]
     out = []
-    for module in trust_critical.modules():
+    for module in modules:
         source = (ROOT / module.path).read_text(encoding="utf-8")
         out += [trust_critical.mutant_glob(module.path, f) for f in trust_critical.critical_functions(module, source)]
     return out
@@ -78,13 +81,20 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     parser.add_argument("--max-children", type=int, default=2)
     parser.add_argument("--report-only", action="store_true", help="do not run mutmut; report the last run")
+    parser.add_argument("--kind", action="append", metavar="NAME",
+                        help="only this entry of tests/trust_critical.py (e.g. certify.rate/1, core); repeatable")
     args = parser.parse_args()
+    names = {k.name for k in trust_critical.KINDS}
+    unknown = sorted(set(args.kind or ()) - names)
+    if unknown:
+        print(f"unknown kind {unknown[0]!r}; known: {', '.join(sorted(names))}", file=sys.stderr)
+        return 2
     os.chdir(ROOT)
     problems = config_problems()
     if problems:
         print("\n".join(problems), file=sys.stderr)
         return 2
-    patterns = globs()
+    patterns = globs(args.kind)
     mutmut = Path(sys.executable).with_name("mutmut")
     start = time.perf_counter()
     if not args.report_only:

@@ -38,6 +38,9 @@ STATEMENTS = {
     "verdict": "the verdict (certified / refuted / inconclusive) and its exit code",
     "certificate": "what a certificate file is: strict decoding and the canonical sha256",
     "supplied": "the supplied-P audit (appendix): valid only by the exact check",
+    "polynomial": "'valid' for a polynomial (SOS) certificate (Q > 0, S_i > 0, the decrease identities) and its JSR bound",
+    "rate": "'valid' for a rate-bounded certificate (P_j > 0, M(rho) > 0 on every piece) and its proved margin",
+    "region": "'valid' for a regional certificate (invariance, |u| <= u_max at the four corners, canonical claims)",
 }
 
 
@@ -156,6 +159,41 @@ MUTANTS = (
            "        return self.verification.valid",
            "        return self.lambda_min_P > 0 and all(m > 0 for m in self.endpoint_min_eigs)",
            (A + "verdict.py::test_supplied_P_audit_takes_its_verdict_from_the_exact_check_not_the_float_numbers",)),
+    Mutant("sos-Q-positive-by-float", "polynomial", "certify/engine/sos/check.py",
+           "    if not is_positive_definite(cert.Q):", "    if not lam_Q > 0:",
+           (A + "sos.py::test_an_indefinite_Q_the_floats_call_positive_cannot_certify_an_unstable_matrix",)),
+    Mutant("sos-S-ldl-skipped", "polynomial", "certify/engine/sos/check.py",
+           "        if not is_positive_definite(S):", "        if not margins[-1] > 0:",
+           (A + "sos.py::test_a_singular_S_the_floats_call_positive_cannot_certify_a_matrix_of_spectral_radius_one",)),
+    Mutant("sos-basis-drops-monomials", "polynomial", "certify/engine/sos/polynomial.py",  # lru_cache: mutmut skips it
+           "    for first in range(degree, -1, -1):", "    for first in range(degree, 0, -1):",
+           (A + "sos.py::test_the_proved_numbers_of_a_valid_certificate_are_bounds",)),
+    Mutant("rate-determinant-root-check-deleted", "rate", "certify/engine/rate/definite.py",
+           "    return a == b or positive_on(determinant(M), a, b)", "    return True",
+           (A + "rate.py::test_an_interior_dip_between_the_float_samples_is_caught_by_the_determinant_alone",)),
+    Mutant("rate-margin-of-the-last-piece", "rate", "certify/engine/rate/check.py",
+           "        margin = t if margin is None else min(margin, t)", "        margin = t",
+           (A + "rate.py::test_the_papers_P_is_a_rate_certificate_and_every_proved_number_is_a_bound",)),
+    Mutant("rate-hash-always-matches", "rate", "certify/engine/rate/certificate.py",  # a property: mutmut skips it
+           "        return None if self.stored_sha256 is None else self.stored_sha256 == self.sha256()",
+           "        return None if self.stored_sha256 is None else True",
+           (A + "rate.py::test_check_rate_certificate_reads_the_file_fields",)),
+    Mutant("rate-grid-span-property", "rate", "certify/engine/rate/parametrisation.py",  # a property: mutmut skips it
+           "        return self.grid[0], self.grid[-1]\n", "        return self.grid[0], self.grid[1]\n",
+           (A + "rate.py::test_the_papers_P_is_a_rate_certificate_and_every_proved_number_is_a_bound",)),
+    Mutant("region-fast-plant-corners-skipped", "region", "certify/engine/region/ellipsoid.py",
+           "        for s in domain.s_range for alpha in domain.clip", "        for s in domain.s_range[1:] for alpha in domain.clip",
+           (A + "region.py::test_one_corner_a_hair_past_the_limit_is_caught_though_floats_cannot_see_it",)),
+    Mutant("region-corner-margin-strict", "region", "certify/engine/region/certificate.py",
+           "all(m is not None and m >= 0 for m in margins)", "all(m is not None and m > 0 for m in margins)",
+           (A + "region.py::test_a_corner_exactly_on_the_actuator_limit_is_valid_and_the_action_bound_is_u_max",)),
+    Mutant("region-claims-not-compared", "region", "certify/engine/region/certificate.py",
+           "    items[\"claims are the canonical ones of this P and domain\"] = canonical == claims",
+           "    items[\"claims are the canonical ones of this P and domain\"] = True",
+           (A + "region.py::test_claims_that_hold_but_are_not_canonical_are_invalid",)),
+    Mutant("region-s-range-one-end", "region", "certify/engine/region/domain.py",  # a property: mutmut skips it
+           "        return 1 / self.a_range[1], 1 / self.a_range[0]", "        return 1 / self.a_range[1], 1 / self.a_range[1]",
+           (A + "region.py::test_the_corners_are_the_four_of_the_box",)),
 )
 
 

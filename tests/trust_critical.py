@@ -104,15 +104,88 @@ KINDS: tuple[Kind, ...] = (
         ),
         tests=("tests/test_certificate.py", "tests/test_verify_cli.py"),
     ),
+    Kind(
+        "certify.polynomial/1",  # homogeneous polynomial (SOS) V: JSR of the endpoint set < gamma
+        modules=(
+            Module("certify/engine/sos/check.py"),  # the exact checker: basis, T invertible, Q > 0, identities, S_i > 0
+            Module("certify/engine/sos/certificate.py", except_={
+                "PolynomialCertificate.dump": "atomic file writing (certify.atomic), tested by tests/test_atomic.py",
+                "dump": "alias of PolynomialCertificate.dump",
+            }),
+            Module("certify/engine/sos/polynomial.py", except_={
+                "substitution_matrix": "the linear map of the SOS solver's constraints (sos/solve.py): candidates only",
+                "coefficient_vector": "used by no checker (solver-side helper)",
+            }),  # monomial_basis and _groups are lru_cached (mutmut skips them): guarded by hand-picked mutants
+            Module("certify/engine/sos/gram.py", only=("decrease_form", "gram_mismatch")),
+            # not on the list: project_gram (rounds a solver's Gram matrix onto the identity: a candidate) and
+            # gram_product (builds the lifted candidate of sos/lift.py); the checker re-derives both identities
+            Module("certify/engine/sos/coordinates.py", only=("inverse", "transform")),
+            # not on the list: identity / exact_matrix build candidates' coordinates, dyadic_balancing is a float hint;
+            # whatever T a file holds, the checker inverts it exactly and fails on a singular one
+        ),
+        tests=("tests/test_adversarial_sos.py", "tests/test_sos_certificate.py", "tests/test_sos_polynomial.py"),
+    ),
+    Kind(
+        "certify.rate/1",  # parameter-dependent P(rho) under |rho_{k+1} - rho_k| <= delta
+        modules=(
+            Module("certify/engine/rate/check.py"),  # P_j > 0 at the grid, M(rho) > 0 on every piece
+            Module("certify/engine/rate/roots.py"),  # Sturm sequences in integers: det M root-free on a piece
+            Module("certify/engine/rate/polynomial.py", except_={
+                "degree": "used by no checker (a reading helper)",
+            }),
+            Module("certify/engine/rate/pieces.py", except_={
+                "DecreasePiece.describe": "the text of a failure reason (rho' as text)",
+                "DecreasePiece.to_json": "serialisation of a piece for reports; the checker uses lo, hi, slope, offset",
+            }),
+            Module("certify/engine/rate/decrease.py", except_={
+                "decrease_at": "M at one exact pair, for tests and float samples; the checker uses decrease_matrix",
+            }),
+            Module("certify/engine/rate/definite.py", except_={
+                "margin_candidates": "float samples choosing which margin t to try; every t is proved by positive_definite_on",
+            }),
+            Module("certify/engine/rate/parametrisation.py", except_={
+                "Parametrisation.at": "P at one point, for decrease_at and restricted (search side); the checker uses on_cell",
+                "Parametrisation.restricted": "sub-interval restriction used by the delta_max search; re-checked exactly",
+                "Parametrisation.affine_form": "used by no checker",
+                "uniform_grid": "the solver's grid proposal (rate/solve.py); a file's grid is validated and checked as given",
+                "vertex_weights": "interpolation weights of the solver's constraints (rate/solve.py)",
+            }),
+            Module("certify/engine/rate/certificate.py", except_={
+                "RateCertificate.dump": "atomic file writing (certify.atomic), tested by tests/test_atomic.py",
+                "RateCertificate.__repr__": "debug representation (hash prefix)",
+            }),
+        ),
+        tests=("tests/test_adversarial_rate.py", "tests/test_rate_exact.py", "tests/test_rate_certificate.py"),
+    ),
+    Kind(
+        "certify.region/1",  # invariant, unsaturated ellipsoid of the deployed loop, with step, jump and dwell claims
+        modules=(
+            Module("certify/engine/region/certificate.py", except_={
+                "RegionCertificate.dump": "atomic file writing (certify.atomic), tested by tests/test_atomic.py",
+                "RegionCertificate.P_float": "float copy of P for plots and the simulator",
+            }),
+            Module("certify/engine/region/ellipsoid.py"),  # Lyapunov, contraction, corner Schur complements (exact LDL^T)
+            Module("certify/engine/region/dwell.py", only=("jump_norms", "jump_mass_bound", "dwell_holds", "dwell_samples")),
+            # not on the list: the dwell theorem's report (dwell_theorem, residual_level, comparison_bound, the
+            # envelope) is not what check() decides; check() re-derives the dwell claim with the four above
+            Module("certify/engine/region/domain.py", except_={
+                "rho_box": "the box of a CLI domain (region/clip.py); check() compares the file's box with Domain.rho_box",
+                "Domain.with_clip": "the clip search (region/clip.py, tradeoff.py); a file's domain is checked as given",
+            }),  # the properties rho_box, s_range, d_abs_max, x2_rest_max are decorated: mutmut skips them
+            Module("certify/engine/rational.py", except_={
+                "pow_lower": "used by no checker",
+            }),
+            Module("certify/derived.py", only=("action_per_gain", "reference_step_direction", "regime_jump_direction",
+                                               "action_jump_direction")),  # (cornerbound), (reststep), (jumpdir)
+        ),
+        tests=("tests/test_adversarial_region.py", "tests/test_region.py", "tests/test_region_saturation.py",
+               "tests/test_dwell.py"),
+    ),
 )
 
 #: Kinds of certify.engine.kinds.KINDS not yet on the list (first pass: other engineers are adding them).
 #: Moving one to KINDS above is the whole job; the guard test refuses a kind that is in neither.
-PENDING_KINDS = {
-    "certify.polynomial/1": "SOS certificates (certify/engine/sos*): in progress, not yet on the list",
-    "certify.region/1": "regional certificates (certify/engine/region*): in progress, not yet on the list",
-    "certify.rate/1": "rate-bounded certificates (certify/engine/rate*): in progress, not yet on the list",
-}
+PENDING_KINDS: dict[str, str] = {}
 
 
 def modules() -> list[Module]:

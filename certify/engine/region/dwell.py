@@ -92,19 +92,32 @@ def dwell_holds(gamma_squared: Fraction, samples: int, beta: Fraction) -> bool:
 
 
 def dwell_samples(gamma_squared: Fraction, beta: Fraction, limit: int = 10**9) -> int | None:
-    """The smallest N with :func:`dwell_holds` (None if beta >= 1, gamma_squared >= 1 or N > limit)."""
+    """The smallest N with :func:`dwell_holds` (None if beta >= 1, gamma_squared >= 1 or N > limit).
+
+    A float estimate of N* = log(1 - beta)/log(gamma) seeds the search; the answer is decided exactly:
+    galloping brackets it between a failing lo and a holding hi, and bisection closes the bracket, so
+    the number of exact checks is logarithmic in the float's error (near gamma = 1 it is off by ~1e-5
+    relative, tens of thousands of samples).
+    """
     g2 = Fraction(gamma_squared)
     if not beta < 1 or not 0 < g2 < 1:
         return None
-    estimate = math.log(1 - float(beta)) / (0.5 * math.log(float(g2)))  # N* = log(1 - beta)/log(gamma)
-    n = max(1, math.ceil(estimate))
-    while not dwell_holds(g2, n, beta):  # the upward-rounded powers can need a sample more
-        n += 1 + n // 10**6
-        if n > limit:
+    # log1p keeps the estimate finite where float(g2) rounds to 1
+    estimate = math.log1p(-float(beta)) / (0.5 * math.log1p(-float(1 - g2)))
+    hi = max(1, min(limit, math.ceil(estimate) if math.isfinite(estimate) else limit))
+    lo, step = 0, 1  # dwell_holds(g2, 0, beta) is False by definition
+    while not dwell_holds(g2, hi, beta):
+        if hi >= limit:
             return None
-    while n > 1 and dwell_holds(g2, n - 1, beta):
-        n -= 1
-    return n
+        lo, hi, step = hi, min(limit, hi + step), 2 * step
+    step = 1
+    while hi - step > lo and dwell_holds(g2, hi - step, beta):
+        hi, step = hi - step, 2 * step
+    lo = max(lo, hi - step)
+    while hi - lo > 1:  # invariant: not dwell_holds(lo), dwell_holds(hi)
+        mid = (lo + hi) // 2
+        lo, hi = (lo, mid) if dwell_holds(g2, mid, beta) else (mid, hi)
+    return hi
 
 
 def gamma_upper(gamma_squared: Fraction) -> Fraction:

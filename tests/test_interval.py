@@ -104,13 +104,13 @@ def test_search_steered_by_the_solver_still_returns_only_exactly_verified_ends(m
     from certify.engine.interval import max_upper
     from certify.engine.system import SampledSystem
 
-    real_verify = exact.verify
+    real_verify, real_decide = exact.verify, exact.decide
 
-    def strict_verify(cert):
-        check = real_verify(cert)
-        return dataclasses.replace(check, valid=False) if cert.rho[1] > 50 else check
+    def strict_decide(system, rho, P):  # the one exact decision, used by the probes and by verify
+        decision = real_decide(system, rho, P)
+        return dataclasses.replace(decision, valid=False) if rho[1] > 50 else decision
 
-    monkeypatch.setattr(exact, "verify", strict_verify)
+    monkeypatch.setattr(exact, "decide", strict_decide)
     result = max_upper(SampledSystem.paper(), "0.1")
     assert result.rho_hi is not None and result.rho_hi <= 50
     assert result.certificate.rho == (result.rho_lo, result.rho_hi)

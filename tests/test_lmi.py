@@ -94,3 +94,36 @@ def test_contraction_parameter_tightens_the_margin():
     plain = solve_endpoint_lmi(s, "0.1", "4")
     contracted = solve_endpoint_lmi(s, "0.1", "4", contraction=2.0)
     assert contracted.margin < plain.margin
+
+
+@pytest.mark.parametrize("system, lo, hi, contraction", [
+    (("10", "100", "1e-4"), "0.1", "66", 0.0),      # interior, near the quadratic edge 66.48
+    (("10", "100", "1e-4"), "0.1", "70", 0.0),      # past it: negative margin
+    (("10", "100", "1e-6"), "0.1", "6665", 0.0),    # small Tc, near its edge
+    (("10", "77", "1e-3"), "0.05", "5", 0.0),
+    (("10", "100", "1e-4"), "0.1", "4", 2.0),       # with a contraction
+    (("10", "100", "1e-7"), "0.1", "1e4", 0.0),
+])
+def test_the_direct_clarabel_solve_is_the_problem_cvxpy_states(system, lo, hi, contraction):
+    """solve_endpoint_lmi poses (lmi) for Clarabel itself; EndpointProblem states it in cvxpy: same optimum."""
+    s = SampledSystem(*system)
+    direct = solve_endpoint_lmi(s, lo, hi, contraction)
+    stated = endpoint_problem().solve(s, lo, hi, contraction)
+    assert direct.ok and stated.ok and direct.rho == stated.rho
+    assert abs(direct.margin - stated.margin) <= 1e-6 * max(1.0, abs(stated.margin))
+    assert np.abs(direct.P_scaled - stated.P_scaled).max() <= 1e-5  # both normalised: trace P~ = 1
+    assert abs(np.trace(direct.P_scaled) - 1) <= 1e-8
+
+
+def test_the_direct_form_maps_svec_as_clarabel_reads_it():
+    from certify.engine import clarabel_form
+
+    M = np.array([[1.0, 2.0, 3.0], [2.0, 4.0, 5.0], [3.0, 5.0, 6.0]])
+    assert np.allclose(clarabel_form.svec(M), [1, 2 * np.sqrt(2), 4, 3 * np.sqrt(2), 5 * np.sqrt(2), 6])
+    # the inner product of two svecs is the trace inner product: the cone is the PSD cone itself
+    N = np.diag([1.0, -1.0, 2.0]) + 0.5
+    assert np.isclose(clarabel_form.svec(M) @ clarabel_form.svec(N), np.trace(M @ N))
+    # a non-finite map gives no usable candidate (Clarabel's numerical error), never a crash
+    K = np.full((9, 9), np.nan)
+    _, _, status = clarabel_form.solve(K, K, 0.0, 1e-9)
+    assert status not in clarabel_form.SOLUTION_PRESENT

@@ -145,35 +145,50 @@ def gamma_squared_upper_bound(system: SampledSystem, rho: tuple[Fraction, Fracti
     return None
 
 
-def check_matrix(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactVerification:
-    """Exact check of (lmi) for a given exact symmetric P on [rho_L, rho_U]."""
-    start = time.perf_counter()
+@dataclass(frozen=True)
+class ExactDecision:
+    """Whether (lmi) holds for an exact P on [rho_L, rho_U], decided by LDL^T pivots, without any bound."""
+
+    valid: bool
+    reasons: tuple[str, ...]
+    P_positive: bool
+    endpoint: tuple[ExactMatrix, ExactMatrix]  # P - A_d(rho_i)^T P A_d(rho_i), exactly
+
+
+def decide(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactDecision:
+    """The decision of (lmi): P symmetric, P > 0 and both endpoint matrices > 0, exactly.
+
+    What :func:`check_matrix` reports as ``valid``; a search calls it alone on its probes (a quarter of
+    the cost of the full check) and verifies the end it reports in full.
+    """
     reasons: list[str] = []
     symmetric = all(P[i][j] == P[j][i] for i in range(3) for j in range(i))
     if not symmetric:
         reasons.append("P is not symmetric")
-    lam_P = min_eig_estimate(P)
-    lam_P_lower = min_eig_lower_bound(P)
     P_pd = symmetric and is_positive_definite(P)
     if not P_pd:
         reasons.append("P is not positive definite (an LDL^T pivot is <= 0)")
-    margins, margins_lower = [], []
-    for r, M in zip(rho, endpoint_matrices(system, rho, P)):
-        est = min_eig_estimate(M)
-        margins.append(est)
-        margins_lower.append(min_eig_lower_bound(M))
+    endpoint = endpoint_matrices(system, rho, P)
+    for r, M in zip(rho, endpoint):
         if not is_positive_definite(M):
+            est = min_eig_estimate(M)
             reasons.append(f"P - A_d(rho)^T P A_d(rho) is not positive definite at rho = {format_exact(r)} (lambda_min ~ {est:.6g})")
-    valid = not reasons
-    gamma = gamma_estimate(system, rho, P) if P_pd else None
-    g2_upper = gamma_squared_upper_bound(system, rho, P, gamma) if (valid and gamma is not None) else None
+    return ExactDecision(not reasons, tuple(reasons), P_pd, endpoint)
+
+
+def check_matrix(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactVerification:
+    """Exact check of (lmi) for a given exact symmetric P on [rho_L, rho_U]: :func:`decide` and the bounds."""
+    start = time.perf_counter()
+    decision = decide(system, rho, P)
+    gamma = gamma_estimate(system, rho, P) if decision.P_positive else None
+    g2_upper = gamma_squared_upper_bound(system, rho, P, gamma) if (decision.valid and gamma is not None) else None
     return ExactVerification(
-        valid=valid,
-        reasons=tuple(reasons),
-        lambda_min_P_lower=lam_P_lower,
-        endpoint_margin_lower=(margins_lower[0], margins_lower[1]),
-        lambda_min_P=lam_P,
-        endpoint_margins=(margins[0], margins[1]),
+        valid=decision.valid,
+        reasons=decision.reasons,
+        lambda_min_P_lower=min_eig_lower_bound(P),
+        endpoint_margin_lower=(min_eig_lower_bound(decision.endpoint[0]), min_eig_lower_bound(decision.endpoint[1])),
+        lambda_min_P=min_eig_estimate(P),
+        endpoint_margins=(min_eig_estimate(decision.endpoint[0]), min_eig_estimate(decision.endpoint[1])),
         gamma=gamma,
         gamma_squared_upper=g2_upper,
         seconds=time.perf_counter() - start,
@@ -185,4 +200,4 @@ def verify(cert) -> ExactVerification:
     return check_matrix(cert.system, cert.rho, cert.P)
 
 
-__all__ = ["ExactVerification", "verify", "check_matrix", "endpoint_matrices", "gamma_estimate", "gamma_squared_upper_bound"]
+__all__ = ["ExactVerification", "ExactDecision", "decide", "verify", "check_matrix", "endpoint_matrices", "gamma_estimate", "gamma_squared_upper_bound"]

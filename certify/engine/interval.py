@@ -17,6 +17,7 @@ carry short exact decimals.
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass
@@ -83,8 +84,22 @@ class IntervalSearch:
         return repr(self)[1:-1]
 
 
+def _exactly_valid(cert) -> bool:
+    """The decision of :func:`certify.engine.exact.verify` without its bounds (lambda_min, gamma).
+
+    The search's probes need only the decision; the one end it reports is verified in full
+    (:func:`_verified`), so every number a search returns still comes from ``exact.verify``.
+    """
+    return exact.decide(cert.system, cert.rho, cert.P).valid
+
+
+def _verified(best):
+    """(certificate, full exact verification) of a search's end (None stays None)."""
+    return None if best is None else (best[0], exact.verify(best[0]))
+
+
 def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
-    """(certificate, verification) if [lo, hi] is exactly certified by the maximised-margin P, else None.
+    """(certificate, None) if [lo, hi] is exactly certified by the maximised-margin P, else None.
 
     Near the edge the solver's margin is of its own accuracy and may come out negative for an interval
     whose rounded P still passes: any candidate is checked, whatever the sign of its margin.
@@ -93,8 +108,7 @@ def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
     if not solution.ok:
         return None
     cert = lmi.candidate_certificate(system, solution)
-    check = exact.verify(cert)
-    return (cert, check) if check.valid else None
+    return (cert, None) if _exactly_valid(cert) else None
 
 
 def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
@@ -113,8 +127,8 @@ def _bracket(system: SampledSystem, candidates: Sequence[Fraction], interval_of,
     returned is always exactly verified (the hint only saves the checks of the ends passed on the way).
     """
     good, cert, bad, steps = bracket_outwards(candidates, lambda x: _candidate(system, *interval_of(x)), missing, budget)
-    if cert is not None and (check := exact.verify(cert)).valid:
-        return good, (cert, check), bad, steps
+    if cert is not None and _exactly_valid(cert):
+        return good, (cert, None), bad, steps
     good, best, bad, more = bracket_outwards(candidates, lambda x: _attempt(system, *interval_of(x)), missing, budget)
     return good, best, bad, steps + more
 
@@ -133,9 +147,8 @@ def _search(system: SampledSystem, interval_of: Callable[[Fraction], tuple[Fract
                                digits=digits, midpoint=midpoint, steps=steps, budget=budget)
     if cert is None:
         return g, b, best, steps
-    check = exact.verify(cert)
-    if check.valid:
-        best = (cert, check)
+    if _exactly_valid(cert):
+        best = (cert, None)
     else:
         # the hinted end is not exactly certified: it bounds the search from the bad side
         g, b, found, steps = bisect(good, g, lambda x: _attempt(system, *interval_of(x)), rel_width=width,
@@ -191,6 +204,7 @@ def _before_limit(system: SampledSystem, interval_of, x: Fraction) -> bool:
     return lo < hi and float(hi) < _frozen_upper(system) and lo >= PARAMETER_MIN
 
 
+@functools.lru_cache(maxsize=64)  # a float cap the searches ask for at every probe; SampledSystem is frozen
 def _frozen_upper(system: SampledSystem) -> float:
     upper = frozen_upper_float(system)  # a cap only: the exact check decides every certified end
     return math.inf if upper is None else upper
@@ -220,6 +234,7 @@ def max_upper(system: SampledSystem, rho_lo: Any, rho_hi_max: Any | None = None,
     # geometric midpoints while the bracket spans more than a factor 2, then arithmetic
     good, bad, best, iterations = _search(system, lambda mid: (lo, mid), good, best, bad, width=width,
                                           digits=RHO_DIGITS, midpoint="mixed", steps=iterations, budget=budget)
+    best = _verified(best)
     return IntervalSearch("upper", lo, good, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start,
                           _stopped(budget))
 
@@ -250,10 +265,11 @@ def min_lower(system: SampledSystem, rho_hi: Any, floor: Any = "1e-8", rel_width
                               _stopped(budget))
     if bad == fl:  # every bracketing point was certified: try the floor itself
         iterations += 1
-        if (result := _attempt(system, fl, hi)) is not None:
+        if (result := _verified(_attempt(system, fl, hi))) is not None:
             return IntervalSearch("lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start)
     good, bad, best, iterations = _search(system, lambda mid: (mid, hi), good, best, bad, width=width,
                                           digits=RHO_DIGITS, midpoint="geometric", steps=iterations, budget=budget)
+    best = _verified(best)
     return IntervalSearch("lower", good, hi, best[0], best[1], (good, bad), iterations, limit, time.perf_counter() - start,
                           _stopped(budget))
 

@@ -26,6 +26,10 @@ Modelling decisions
   map K(rho) = K0 + rho K1 + rho^2 K2 of the system (G(rho) = G0 + rho G1).  The two
   maps and c are cvxpy Parameters, so one compiled problem serves every system and
   every interval: searches and sweep workers compile once and only re-solve.
+* **Solving.**  :func:`solve_endpoint_lmi` hands the same problem to Clarabel directly
+  (:mod:`certify.engine.clarabel_form`): it is small enough that cvxpy's per-solve work cost
+  twice the solve.  :class:`EndpointProblem` stays its readable statement, and the template of
+  the contraction problems (:mod:`certify.engine.contraction`); a test compares the two.
 
 Strict definiteness cannot be imposed numerically; the solver's P is only a
 candidate.  :func:`candidate_certificate` rounds it to rationals and maps it back
@@ -43,6 +47,7 @@ from typing import Any
 
 import numpy as np
 
+from certify.engine import clarabel_form
 from certify.engine.certificate import Certificate, rationalize_symmetric
 from certify.engine.linalg import ExactMatrix, matmul, subtract, transpose
 from certify.engine.system import SampledSystem
@@ -141,18 +146,11 @@ class EndpointProblem:
             constraints.append((M + M.T) / 2 >> self.t * np.eye(3))
         self.problem = cp.Problem(cp.Maximize(self.t), constraints)
         assert self.problem.is_dpp()
-        self._maps: dict[SampledSystem, tuple] = {}
 
     def set_parameters(self, system: SampledSystem, lo: Fraction, hi: Fraction, contraction: float) -> None:
         """Load the endpoint maps of ``system`` at rho = lo, hi and the contraction c."""
-        if system not in self._maps:
-            if len(self._maps) > 64:
-                self._maps.clear()
-            self._maps[system] = endpoint_maps(system)
-        K0, K1, K2 = self._maps[system]
-        for K, r in zip(self.K, (lo, hi)):
-            rf = float(r)
-            K.value = K0 + rf * K1 + (rf * rf) * K2
+        for K, value in zip(self.K, endpoint_values(system, lo, hi)):
+            K.value = value
         self.c.value = float(contraction)
 
     def solve(self, system: SampledSystem, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
@@ -172,30 +170,54 @@ class EndpointProblem:
         except cp.error.SolverError as exc:
             status = f"solver_error: {exc}"
         seconds = time.perf_counter() - start
-        Ps = self.P.value
-        t = self.t.value
         present = status in cp.settings.SOLUTION_PRESENT
-        if Ps is None or t is None or not np.all(np.isfinite(Ps)):
-            return LmiSolution(None, None, float("-inf"), status, "CLARABEL", seconds, (lo, hi), float(contraction), present)
-        Ps = (Ps + Ps.T) / 2
-        return LmiSolution(to_original_float(Ps), Ps, float(t), status, "CLARABEL", seconds, (lo, hi), float(contraction), present)
+        return _solution(self.P.value, self.t.value, status, present, seconds, (lo, hi), contraction)
+
+
+def _solution(Ps, t, status: str, present: bool, seconds: float, rho: tuple[Fraction, Fraction], contraction: float) -> LmiSolution:
+    if Ps is None or t is None or not np.all(np.isfinite(Ps)):
+        return LmiSolution(None, None, float("-inf"), status, "CLARABEL", seconds, rho, float(contraction), present)
+    Ps = (Ps + Ps.T) / 2
+    return LmiSolution(to_original_float(Ps), Ps, float(t), status, "CLARABEL", seconds, rho, float(contraction), present)
+
+
+@lru_cache(maxsize=64)  # a sweep worker or a search asks for the maps of one system at every probe
+def cached_maps(system: SampledSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return endpoint_maps(system)
+
+
+def endpoint_values(system: SampledSystem, lo: Fraction, hi: Fraction) -> tuple[np.ndarray, np.ndarray]:
+    """K(rho_L), K(rho_U): the endpoint maps of :func:`endpoint_maps` at the two ends."""
+    K0, K1, K2 = cached_maps(system)
+    return tuple(K0 + rf * K1 + (rf * rf) * K2 for rf in (float(lo), float(hi)))  # type: ignore[return-value]
 
 
 @lru_cache(maxsize=1)
 def endpoint_problem() -> EndpointProblem:
-    """The one compiled DPP problem of this process (a sweep worker compiles it once for all its points)."""
+    """The one compiled DPP problem of this process: the cvxpy statement of the problem the direct solve poses."""
     return EndpointProblem()
 
 
 def solve_endpoint_lmi(system: SampledSystem, rho_lo: Any, rho_hi: Any, contraction: float = 0.0) -> LmiSolution:
-    """Maximise the normalised margin of (lmi) on [rho_lo, rho_hi] (optionally with gamma^2 = 1 - c Tc)."""
-    return endpoint_problem().solve(system, rho_lo, rho_hi, contraction)
+    """Maximise the normalised margin of (lmi) on [rho_lo, rho_hi] (optionally with gamma^2 = 1 - c Tc).
+
+    Posed directly in Clarabel's conic form (:mod:`certify.engine.clarabel_form`): the same problem as
+    :class:`EndpointProblem`, at a third of its per-solve cost (tests/test_lmi.py compares the two).
+    """
+    lo, hi = interval(rho_lo, rho_hi, "rho")
+    K_lo, K_hi = endpoint_values(system, lo, hi)
+    start = time.perf_counter()
+    try:
+        Ps, t, status = clarabel_form.solve(K_lo, K_hi, float(contraction), LMI_SOLVER_EPS)
+    except (ValueError, RuntimeError, OverflowError) as exc:  # Clarabel refuses non-finite data: no candidate
+        Ps, t, status = None, None, f"solver_error: {exc}"
+    present = status in clarabel_form.SOLUTION_PRESENT
+    return _solution(Ps, t, status, present, time.perf_counter() - start, (lo, hi), contraction)
 
 
 def candidate_certificate(system: SampledSystem, solution: LmiSolution):
     """Round the solver's P~ to decimals, map to xi exactly, and wrap it as a Certificate."""
-    import clarabel  # deferred on purpose (see EndpointProblem): the versions go into the certificate's meta
-    import cvxpy
+    import clarabel  # deferred on purpose (see EndpointProblem): the version goes into the certificate's meta
 
 
     P_exact = to_original(rationalize_symmetric(solution.P_scaled, ROUND_DIGITS))
@@ -207,13 +229,15 @@ def candidate_certificate(system: SampledSystem, solution: LmiSolution):
         "contraction_c": solution.contraction,
         "coordinates": "P is for xi = [e_k, w_k, w_{k-1}]; solved in eta = [e_k, w_k, w_k - w_{k-1}]",
         "tolerances": {"LMI_SOLVER_EPS": LMI_SOLVER_EPS, "ROUND_DIGITS": ROUND_DIGITS},
-        "versions": {"cvxpy": cvxpy.__version__, "clarabel": getattr(clarabel, "__version__", "?"), "numpy": np.__version__},
+        "versions": {"clarabel": getattr(clarabel, "__version__", "?"), "numpy": np.__version__},
+        "interface": "certify.engine.clarabel_form (the problem of EndpointProblem, posed directly)",
         "seconds": solution.seconds,
     }
     return Certificate(system=system, rho=solution.rho, P=P_exact, meta=meta)
 
 
 __all__ = [
-    "LmiSolution", "EndpointProblem", "endpoint_problem", "solve_endpoint_lmi", "candidate_certificate",
+    "LmiSolution", "EndpointProblem", "endpoint_problem", "solve_endpoint_lmi", "candidate_certificate", "cached_maps",
+    "endpoint_values",
     "scaled_generator", "to_original", "to_original_float", "SCALING",
 ]

@@ -116,3 +116,15 @@ def test_exact_jury_agrees_with_eigenvalues_near_the_frozen_limit(k1, k2, Tc, of
     radius = spectral_radius(s, float(rho))
     assume(abs(radius - 1) > 1e-9)  # float eigenvalues cannot decide within ~1e-12 of the circle
     assert frozen_schur_exact(s, rho) == (radius < 1)
+
+
+def test_the_batched_float_radii_rank_nothing_on_an_overflowed_product():
+    import numpy as np
+
+    from certify.engine.switching import _radii, _runs
+
+    stack = np.stack([np.diag([2.0, 0.5, 0.1]), np.full((3, 3), np.inf), np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 0.3]])])
+    radii = _radii(stack)
+    assert radii[0] == 2.0 and np.isnan(radii[1]) and abs(radii[2] - 1.0) < 1e-15  # a rotation: |lambda| = 1
+    assert len(_radii(np.zeros((0, 3, 3)))) == 0
+    assert _runs(["a", "a", "b", "a"]) == [("a", 2), ("b", 1), ("a", 1)]

@@ -102,6 +102,27 @@ def _block_lengths(max_block: int) -> list[int]:
     return sorted(out)
 
 
+def _radii(stack: np.ndarray) -> np.ndarray:
+    """Float spectral radii of a stack of square matrices (nan where a product overflowed)."""
+    out = np.full(len(stack), np.nan)
+    finite = np.all(np.isfinite(stack), axis=(1, 2)) if len(stack) else np.zeros(0, dtype=bool)
+    if finite.any():
+        with np.errstate(over="ignore", invalid="ignore"):
+            out[finite] = np.abs(np.linalg.eigvals(stack[finite])).max(axis=1)
+    return out
+
+
+def _runs(word: list) -> list:
+    """A word as its blocks [(letter, run length), ...]."""
+    blocks: list = []
+    for x in word:
+        if blocks and blocks[-1][0] == x:
+            blocks[-1] = (x, blocks[-1][1] + 1)
+        else:
+            blocks.append((x, 1))
+    return blocks
+
+
 def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length: int = 10, max_block: int | None = None,
                      budget: Budget | None = None) -> SwitchingWitness | None:
     """Search endpoint switching sequences for a product with spectral radius > 1; prove it exactly.
@@ -112,35 +133,22 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
     """
     lo, hi = interval(rho_lo, rho_hi, "rho")
     A = {lo: system.A(float(lo)), hi: system.A(float(hi))}
-    candidates: list[tuple[float, list]] = []
+    candidates: list[tuple[float, list, float]] = []
 
-    def consider(blocks, M) -> None:
-        if not np.all(np.isfinite(M)):  # a float power overflowed: rank nothing on it (the exact check decides)
-            return
-        rad = float(max(abs(np.linalg.eigvals(M))))
-        if np.isfinite(rad) and rad > 1:
-            length = sum(n for _, n in blocks)
-            candidates.append((rad ** (1.0 / length), blocks, rad))
+    def consider(block_lists: list[list], stack: np.ndarray) -> None:
+        """Rank the products with a float spectral radius > 1 (computed for the whole stack at once)."""
+        for blocks, rad in zip(block_lists, _radii(stack)):
+            if np.isfinite(rad) and rad > 1:
+                candidates.append((float(rad) ** (1.0 / sum(n for _, n in blocks)), blocks, float(rad)))
 
-    for r in (lo, hi):
-        consider([(r, 1)], A[r])
-    # binary words (cyclic products): grow them one letter at a time
-    words = [([lo], A[lo]), ([hi], A[hi])]
+    consider([[(lo, 1)], [(hi, 1)]], np.stack([A[lo], A[hi]]))
+    # binary words (cyclic products): grow them one letter at a time, a level as one stack
+    words, stack = [[lo], [hi]], np.stack([A[lo], A[hi]])
     for _ in range(max_length - 1):
-        grown = []
-        for seq, M in words:
-            for r in (lo, hi):
-                seq2, M2 = seq + [r], A[r] @ M
-                grown.append((seq2, M2))
-                if lo in seq2 and hi in seq2:
-                    blocks: list = []
-                    for x in seq2:
-                        if blocks and blocks[-1][0] == x:
-                            blocks[-1] = (x, blocks[-1][1] + 1)
-                        else:
-                            blocks.append((x, 1))
-                    consider(blocks, M2)
-        words = grown
+        words = [seq + [r] for seq in words for r in (lo, hi)]
+        stack = np.stack([A[lo] @ stack, A[hi] @ stack], axis=1).reshape(-1, 3, 3)
+        mixed = [i for i, seq in enumerate(words) if lo in seq and hi in seq]
+        consider([_runs(words[i]) for i in mixed], stack[mixed])
     # two-block words: powers by repeated multiplication over a geometric grid
     if max_block is None:
         # the slowest endpoint mode sets how long a block may need to be (e.g. rho_L = 0.01:
@@ -151,15 +159,14 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
     powers = {}
     with np.errstate(over="ignore", invalid="ignore"):  # long powers of unstable endpoints overflow: skipped
         for r in (lo, hi):
-            P, k, table = np.eye(3), 0, {}
+            P, k, table = np.eye(3), 0, []
             for n in lengths:
                 P = np.linalg.matrix_power(A[r], n - k) @ P
                 k = n
-                table[n] = P
-            powers[r] = table
-        for m in lengths:
-            for n in lengths:
-                consider([(lo, n), (hi, m)], powers[hi][m] @ powers[lo][n])
+                table.append(P)
+            powers[r] = np.stack(table)
+        products = np.einsum("mij,njk->mnik", powers[hi], powers[lo]).reshape(-1, 3, 3)  # A_hi^m A_lo^n
+    consider([[(lo, n), (hi, m)] for m in lengths for n in lengths], products)
     for _, blocks, rad in sorted(candidates, key=lambda c: -c[0])[:5]:
         if budget is not None and budget.expired("the switching-witness search"):
             return None

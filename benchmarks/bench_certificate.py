@@ -44,8 +44,8 @@ def main() -> None:
     refute_switching(system, "0.1", "100.8")
     rows = [
         ("plain cvxpy+Clarabel solve (baseline)", baseline),
-        ("first solve on a new system (build + DPP compile)", build),
-        ("one endpoint LMI re-solve (DPP, cached)", timed(lambda: solve_endpoint_lmi(system, "0.1", "4"), args.repeat)),
+        ("first solve on a new system (its endpoint maps)", build),
+        ("one endpoint LMI re-solve (direct Clarabel form)", timed(lambda: solve_endpoint_lmi(system, "0.1", "4"), args.repeat)),
         ("one exact check of an LMI certificate", timed(lambda: verify(cert), args.repeat)),
         ("one exact check of the paper's P", timed(lambda: verify(paper), args.repeat)),
         ("one max-interval search (rho_L = 0.1)", timed(lambda: max_upper(system, "0.1"), max(1, args.repeat // 2))),

@@ -177,8 +177,11 @@ def test_sigint_stops_a_two_worker_sweep_within_a_second_and_keeps_rows(tmp_path
     grid.write_text('[system]\nk1 = "10"\n[certificate]\nrho_L = "0.1"\n[grid]\n'
                     'k2 = { start = "10", stop = "1000", num = 20 }\nTc = { start = "1e-6", stop = "1e-3", num = 20 }\n')
     out = tmp_path / "o"
+    # a background job of a non-interactive shell inherits SIGINT ignored, and Python then keeps ignoring it:
+    # give the command the default disposition, as a terminal would
     proc = subprocess.Popen([sys.executable, "-m", "certify", "sweep", str(grid), "--out", str(out), "--workers", "2",
-                             "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not ((out / "sweep.csv").exists() and len(read_rows(out / "sweep.csv")) >= 3):
         time.sleep(0.1)

@@ -41,8 +41,11 @@ def main() -> None:
     t0 = time.perf_counter()
     first = run_audit(config)
     audit_cold = time.perf_counter() - t0
+    from certify.engine.sos.search import interval_balancing
+
     warm = []
     for _ in range(3):
+        interval_balancing.cache_clear()  # warm = imports and compiled problems reused, no result of the last audit
         t0 = time.perf_counter()
         run_audit(config)
         warm.append(time.perf_counter() - t0)

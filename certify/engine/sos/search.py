@@ -25,6 +25,7 @@ checks at every probe if that end fails.
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -84,6 +85,7 @@ class SosResult:
 BALANCING_SHRINK = Fraction(4, 5)
 
 
+@functools.lru_cache(maxsize=64)  # deterministic (no warm start); sos4, sos6 and sos8 of one ladder balance the same box
 def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12):
     """Dyadic R from the max-margin quadratic (degree-2) candidate on the largest interval [lo, h], h = lo +
     0.8^k (hi - lo), where that candidate has a positive margin.

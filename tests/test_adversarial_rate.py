@@ -38,10 +38,10 @@ from hypothesis import strategies as st
 from certify.engine.rate import certificate as rate_file
 from certify.engine.rate.check import RateVerification, check_parametrisation, check_rate_certificate
 from certify.engine.rate.decrease import affine_dynamics, decrease_matrix
-from certify.engine.rate.definite import MARGIN_SAMPLES, positive_definite_on, proved_margin
+from certify.engine.rate.definite import MARGIN_SAMPLES, margin_candidates, positive_definite_on, proved_margin
 from certify.engine.rate.parametrisation import AFFINE, PIECEWISE_AFFINE, Parametrisation, from_affine
 from certify.engine.rate.pieces import DOWN, FROZEN, UP, VERTEX, _split, decrease_pieces
-from certify.engine.rate.polynomial import determinant, evaluate_matrix, poly
+from certify.engine.rate.polynomial import determinant, evaluate_matrix, poly, shift_diagonal
 from certify.engine.rate.roots import (
     distinct_roots_between,
     negated_remainder,
@@ -206,6 +206,51 @@ def test_every_grid_point_where_P_is_not_positive_definite_is_named():
                                   for g in ("1", "4"))
     assert (check.lambda_min_P_lower, check.lambda_max_P_upper, check.decrease_margin_lower, check.scaled_margin_lower,
             check.gamma_squared_upper) == (None,) * 5
+
+
+def test_a_failed_later_piece_leaves_no_proved_number_of_the_pieces_before_it():
+    """P = Pnum on [0.1, 1] (whose piece is proved, with a margin), then towards I on [1, 4] (P > 0 at every grid
+    point, but I - A^T A is not > 0 at rho = 4): the check stops at the second piece.  The margin, its Tc scaling,
+    gamma^2 and the P bounds were computed on the way, but they bound nothing for an invalid certificate: a report
+    must not print them (a reader of the JSON would take a non-null margin for a proof)."""
+    param = Parametrisation((LO, F(1), HI), (PAPER_P, PAPER_P, I3))
+    pieces = decrease_pieces((LO, HI), F(0), param.grid)
+    assert [(p.lo, p.hi) for p in pieces] == [(LO, F(1)), (F(1), HI)]
+    first = proved_margin(decrease_matrix(PAPER, param, pieces[0]), LO, F(1))
+    assert first is not None and first > 0  # premise: a margin was proved before the failure
+    assert not sylvester_pd(sub(I3, congruence(printed_A(10, 100, PAPER.Tc, HI), I3)))
+    check = check_parametrisation(PAPER, (LO, HI), F(0), param)
+    assert check.valid is False and check.pieces == 2
+    assert check.reasons == ("the decrease condition is not proved for rho in [1, 4] (frozen: rho' = rho)",)
+    assert (check.lambda_min_P_lower, check.lambda_max_P_upper, check.decrease_margin_lower, check.scaled_margin_lower,
+            check.gamma_squared_upper) == (None,) * 5
+
+
+def test_when_every_float_candidate_fails_the_proved_margin_is_zero_not_none_nor_more():
+    """M(rho) = diag((rho - 1/8)^2 + 1e-6, 1, 1) on [0, 1]: M > 0 everywhere, but its minimum 1e-6 sits between the
+    float samples (0, 1/4, ...), where lambda_min ~ 1/64: every candidate t (0.99, 0.5, 0.01 of 1/64) is refused by
+    Sturm, and only t = 0 is proved.  The margin is then exactly 0 (valid, no decay rate claimed): not None (a true
+    decrease refused) and not any positive number (a margin nobody proved)."""
+    q = poly([F(1, 64) + F(1, 10**6), F(-1, 4), 1])
+    M = ((q, (), ()), ((), poly([1]), ()), ((), (), poly([1])))
+    assert positive_definite_on(M, F(0), F(1))
+    candidates = margin_candidates(M, F(0), F(1))
+    assert candidates and all(c > F(1, 10**4) for c in candidates)  # premise: the floats aim far above the minimum
+    assert not any(positive_definite_on(shift_diagonal(M, c), F(0), F(1)) for c in candidates)
+    t = proved_margin(M, F(0), F(1))
+    assert t == 0 and type(t) is Fraction
+
+
+def test_both_ends_must_pass_ldlt_even_where_the_determinant_never_vanishes():
+    """(ratepivots) needs M(a) > 0 *and* M(b) > 0 from LDL^T; the root-free determinant carries definiteness across
+    [a, b] only for a symmetric M.  M(rho) = [[1, rho, 0], [0, 1, 0], [0, 0, 1]] is I (symmetric, > 0) at rho = 0,
+    has det = 1 everywhere, and is not symmetric for rho > 0: one good end and the determinant would say "M > 0
+    on [0, 1]" for a matrix that is no symmetric positive definite matrix at rho = 1."""
+    one, zero = poly([1]), ()
+    M = ((one, poly([0, 1]), zero), (zero, one, zero), (zero, zero, one))
+    assert determinant(M) == one and positive_on(determinant(M), F(0), F(1))  # premise: det alone would pass
+    assert positive_definite_on(M, F(0), F(0)) is True
+    assert positive_definite_on(M, F(0), F(1)) is False and positive_definite_on(M, F(1), F(2)) is False
 
 
 def test_a_grid_that_does_not_span_the_interval_is_invalid_not_an_error():

@@ -254,6 +254,56 @@ def test_the_x2_bound_must_hold_for_the_dwell_claim():
     assert check.items["dwell: beta/(1 - gamma^N) <= 1"] is False
 
 
+def test_claims_exactly_on_their_bound_are_valid():
+    """(reststep)/(jumpdir) are non-strict: J^2 h^T P h <= 1, Dd^2 h^T P h <= 1, (Da x2)^2 h^T P h <= 1.  With
+    P = c Pnum scaled so that h^T P h = 4 exactly, the canonical J = Dd = Da = 1/2 sit *on* their bound (6 digits
+    round nothing away) and are below 1: a strict '<', a claim floor of 1 or a '*' for '**' would refuse this true
+    certificate.  (A float J^2 h^T P h would be 1 +- 1 ulp: whether floats accept it is luck.)"""
+    hPh_num = form(PAPER_P, (-TC, 1, 1))
+    cert = certificate(4 / hPh_num, budget=None)
+    hPh = form(cert.P, (-TC, 1, 1))
+    cl = cert.claims
+    assert hPh == 4 and cl.regime_jump == cl.d_step == cl.a_step == F(1, 2)
+    assert cl.regime_jump**2 * hPh == 1 and (cl.a_step * 1) ** 2 * hPh == 1  # x2_rest = max|d| / a_min = 1
+    check = region.check(cert)
+    assert check.valid is True, check.reasons
+    for name in ("regime jump: J^2 h^T P h <= 1", "d-step: Dd^2 h^T P h <= 1", "a-step at the worst rest x2"):
+        assert check.items[name] is True
+
+
+def test_an_over_claim_fails_its_own_defining_inequality():
+    """Each claim is proved by its defining inequality; the comparison with the canonical claim is a second check,
+    not the proof.  A claim 20% beyond its bound (d-step, a-step: the square overshoots 1 by 44%, below 2) and an x2
+    bound 3/2 below the truth (inside the 2 max|d| that a '+' for '-' in the room a_min X - max|d| would add) must
+    fail their *own* item, so a canonical_claims that rounded the wrong way would still be caught."""
+    cert = certificate()
+    cl, P = cert.claims, cert.P
+    hPh = form(P, (-TC, 1, 1))
+    w2 = form(inverse3(P), (0, 1, 0))
+    over = {"d_step": cl.d_step * F(6, 5), "a_step": cl.a_step * F(6, 5)}
+    for name, value in over.items():
+        assert 1 < value**2 * hPh <= 2  # premise: the overshoot is below a loosened '<= 2'
+    X = cl.x2_bound - F(3, 2)
+    assert (X - 1) ** 2 < w2 <= (X + 1) ** 2  # premise: a_min = 1, max|d| = 1
+    items = {"d_step": "d-step: Dd^2 h^T P h <= 1", "a_step": "a-step at the worst rest x2",
+             "x2_bound": "x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2"}
+    for name, value in (*over.items(), ("x2_bound", X)):
+        check = region.check(certificate(**{name: value}))
+        assert check.valid is False
+        assert check.items[items[name]] is False, name
+        assert check.items["claims are the canonical ones of this P and domain"] is False
+
+
+def test_a_zero_claim_holds_and_is_refused_only_as_not_canonical():
+    """b = 0 and Dd = 0 are true (trivial) bounds: the defining inequality b >= 0, b^2 P_11 <= 1 holds, so the
+    only failing item is the canonical comparison (a strict b > 0 would misreport which step failed)."""
+    for name in ("reference_step", "d_step"):
+        check = region.check(certificate(**{name: F(0)}))
+        assert check.valid is False
+        failing = [k for k, ok in check.items.items() if not ok]
+        assert failing == ["claims are the canonical ones of this P and domain"], name
+
+
 # ---------------------------------------------------------------------------------------------- (a) and the bookkeeping items
 def test_contraction_and_lyapunov_items():
     P = scaled_P(C_STAR)
@@ -426,6 +476,7 @@ MALFORMED = [
     (_drop(["level"]), "missing field 'level'"),
     (_drop(["sha256"]), "missing field 'sha256'"),
     (_drop(["rho_box"]), "missing field 'rho_box'"),
+    (_drop(["domain"]), "missing field 'domain'"),  # a missing part is a format error, never a crash
     (_drop(["claims", "dwell"]), "missing field claims.'dwell'"),
     (_set(["system"], {"k1": "10", "k2": "100"}), "system must hold exactly Tc, k1, k2; found"),
     (_set(["system"], []), "system must hold exactly Tc, k1, k2; found list"),
@@ -434,6 +485,8 @@ MALFORMED = [
     (_set(["domain", "u_max"], "x"), r"domain\.u_max"),
     (_set(["domain", "u_max"], "-1"), "^domain: u_max must be > 0"),
     (_set(["domain", "clip"], ["2", "1"]), "^domain: clip"),
+    (_set(["domain", "clip"], ["0", "2"]), "^domain: clip: alpha_L must be > 0"),  # alpha_L = 0: the clip floor is gone
+    (_set(["domain", "clip"], ["1", "1"]), "^domain: clip: alpha_L must be < alpha_U"),
     (_set(["domain", "a_range"], ["1"]), r"domain\.a_range must be a list of 2 exact numbers"),
     (_set(["domain", "d_range"], ["x", "1"]), r"domain\.d_range\[0\]"),
     (_set(["domain", "x"], "1"), "domain must hold exactly"),

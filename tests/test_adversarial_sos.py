@@ -34,6 +34,7 @@ from certify.engine.sos.certificate import (
     MATRICES_COVERAGE,
     MAX_DEGREE,
     MAX_DIMENSION,
+    MAX_GRAM_SIZE,
     MAX_MATRICES,
     SCHEMA,
     SYSTEM_COVERAGE,
@@ -152,6 +153,50 @@ def test_a_gram_matrix_that_adds_or_drops_a_monomial_is_caught():
         check = check_polynomial_certificate(cert(S))
         assert check.valid is False
         assert check.reasons == (f"z^T S[0] z differs from (gamma^4 V(y) - V(A~_0 y))/scale at 1 monomial(s), e.g. {monomial}",)
+
+
+def test_a_monomial_only_one_side_has_is_compared_as_zero_on_the_other():
+    """Q = I in 2 variables: V = x^2 + y^2 has no xy term, but V(A y) has one.
+
+    Step 4 compares z^T S z with (gamma^2 V - V(A y))/scale monomial by monomial; a monomial missing from V, from the
+    decrease form or from z^T S z has coefficient 0 there (not 1, not an error).
+    """
+    basis = ((1, 0), (0, 1))
+
+    def cert(S, A, scale):
+        return PolynomialCertificate(degree=2, basis=basis, Q=I2, S=(S,), scaling=I2, balancing=I2, matrices=(A,),
+                                     scale=scale)
+
+    # A = [[1/2, -1/4], [0, 1/2]], scale 1/4: (V - V(A y))/scale = 3 x^2 + 1 xy + 11/4 y^2 (xy only from the image)
+    A = ((F(1, 2), F(-1, 4)), (F(0), F(1, 2)))
+    good = ((F(3), F(1, 2)), (F(1, 2), F(11, 4)))
+    check = check_polynomial_certificate(cert(good, A, F(1, 4)))
+    assert check.valid is True, check.reasons
+    # S without the xy term, whose true coefficient is exactly 1: a false identity
+    dropped = diag(3, F(11, 4))
+    assert float_min_eig(dropped) > 0
+    check = check_polynomial_certificate(cert(dropped, A, F(1, 4)))
+    assert check.valid is False
+    assert check.reasons == ("z^T S[0] z differs from (gamma^2 V(y) - V(A~_0 y))/scale at 1 monomial(s), e.g. (1, 1)",)
+    # A = I/2, scale 1: the decrease form is 3/4 (x^2 + y^2); an S with an xy coefficient of exactly 1 is false
+    half = diag(F(1, 2), F(1, 2))
+    assert check_polynomial_certificate(cert(diag(F(3, 4), F(3, 4)), half, F(1))).valid is True
+    extra = ((F(3, 4), F(1, 2)), (F(1, 2), F(3, 4)))
+    assert float_min_eig(extra) > 0
+    check = check_polynomial_certificate(cert(extra, half, F(1)))
+    assert check.valid is False
+    assert check.reasons == ("z^T S[0] z differs from (gamma^2 V(y) - V(A~_0 y))/scale at 1 monomial(s), e.g. (1, 1)",)
+
+
+def test_the_float_estimate_of_lambda_min_Q_is_reported():
+    # lambda_min_Q is the float estimate the verification prints (and the Q > 0 reason quotes), valid or not
+    A = diag(F(1, 2), F(1, 2), F(1, 2))
+    good = check_polynomial_certificate(matrices_certificate(diag(2, 3, 5), [diag(F(3, 2), F(9, 4), F(15, 4))], [A]))
+    assert good.valid is True and good.lambda_min_Q == pytest.approx(2.0)
+    assert good.to_json()["lambda_min_Q"] == good.lambda_min_Q
+    bad = check_polynomial_certificate(matrices_certificate(diag(-1, 3, 5), [I3], [A]))
+    assert bad.valid is False and bad.lambda_min_Q == pytest.approx(-1.0)
+    assert bad.reasons[0] == "Q is not positive definite (lambda_min ~ -1)"
 
 
 def test_gamma_above_one_proves_nothing_about_the_system():
@@ -378,6 +423,7 @@ def _replace(obj: dict, path, value) -> dict:
     (["Q", 0], ["1", "2"], r"Q row 0 must have 6 entries, found 2"),
     (["Q"], [["1"] * 6] * 5, "Q must have 6 rows, found 5"),
     (["Q"], "Q", "Q must have 6 rows, found str"),
+    (["Q", 0], 7, "Q row 0 must have 6 entries, found int"),  # a number as a row: a named refusal, not a TypeError
     (["Q", 0, 1], "12345", r"Q must be symmetric: Q\[1\]\[0\] != Q\[0\]\[1\]"),
     (["Q", 2, 3], "x", r"Q\[2\]\[3\]"),
     (["S"], [], r"S must list one Gram matrix per vertex matrix \(2\)"),
@@ -438,6 +484,7 @@ def test_a_missing_gamma_is_one_and_the_vertex_mode_is_exclusive(degree4):
     ([[["1"]]] * (MAX_MATRICES + 1), r"matrices must be a list of 1 to 32 square matrices"),
     ("A", r"matrices must be a list of 1 to 32 square matrices"),
     ([[]], r"matrices must be n x n with 1 <= n <= 12"),
+    ([7], r"matrices must be n x n with 1 <= n <= 12"),  # a number as the first matrix: refused, not a TypeError
     ([[["1"] * (MAX_DIMENSION + 1)] * (MAX_DIMENSION + 1)], r"matrices must be n x n with 1 <= n <= 12"),
     ([[["1", "0"], ["0", "1"]], [["1", "0", "0"]] * 3], r"matrices\[1\] must have 2 rows"),
     ([[["1", "x"], ["0", "1"]]], r"matrices\[0\]\[0\]\[1\]"),
@@ -458,6 +505,29 @@ def test_the_largest_sizes_are_allowed():
                                  S=(tuple(tuple(x * F(3, 4) for x in row) for row in eye),), scaling=eye, balancing=eye,
                                  matrices=(tuple(tuple(x / 2 for x in row) for row in eye),))
     assert wide.dimension == n and check_polynomial_certificate(wide).valid is True
+
+
+def test_the_gram_size_cap_is_inclusive():
+    # the caps bound the work of the checker, and a file at the cap is read (the checker then judges it): a basis of
+    # MAX_GRAM_SIZE exponent tuples is data, one more is a malformed file (exit 2, not an invalid verdict)
+    eye = [[int(i == j) for j in range(MAX_GRAM_SIZE)] for i in range(MAX_GRAM_SIZE)]
+    one = ((F(1),),)
+    at_cap = PolynomialCertificate(degree=2, basis=((1,),) * MAX_GRAM_SIZE, Q=eye, S=(eye,), scaling=one, balancing=one,
+                                   matrices=(((F(1, 2),),),))
+    assert len(at_cap.basis) == MAX_GRAM_SIZE
+    with pytest.raises(CertificateFormatError, match="basis must be a list of 1 to 400 exponent tuples"):
+        PolynomialCertificate(degree=2, basis=((1,),) * (MAX_GRAM_SIZE + 1), Q=eye, S=(eye,), scaling=one,
+                              balancing=one, matrices=(((F(1, 2),),),))
+
+
+def test_a_matrices_file_may_not_carry_a_rho():
+    # the mode is exclusive in the file too: "rho" is outside the hashed core of a matrices certificate, so a
+    # file over 'matrices' that also names an interval would match its sha256 while claiming an interval it never covers
+    cert = matrices_certificate(I3, [diag(F(3, 4), F(3, 4), F(3, 4))], [diag(F(1, 2), F(1, 2), F(1, 2))])
+    obj = json.loads(json.dumps(cert.to_json()))
+    assert loads(json.dumps(obj)) == cert
+    with pytest.raises(CertificateFormatError, match="rho belongs to a system certificate"):
+        loads(json.dumps({**obj, "rho": ["1/10", "4"]}))
 
 
 def test_load_names_the_file(tmp_path, degree4):

@@ -608,3 +608,132 @@ def test_dwell_samples_needs_few_exact_checks_near_gamma_one(monkeypatch):
     # time (3.07e7 exact power checks, about 8 hours inside region.check())
     n = dwell.dwell_samples(F(1) - F(1, 10**12), F(1, 2), limit=10**13)
     assert len(calls) < 200 and n is not None and original(F(1) - F(1, 10**12), n, F(1, 2)) and not original(F(1) - F(1, 10**12), n - 1, F(1, 2))
+
+
+# ------------------------------------------------------------------------------ digits and edges pinned (mutation survivors)
+def test_the_claims_have_exactly_six_digits_for_two_scalings():
+    # CLAIM_DIGITS: every claim is a 6-digit decimal (what the file prints and the sha256 covers); a claim on
+    # its safe side with 16 digits would still pass the yardstick test above.  2 c* makes the action bound
+    # irrational (12000/sqrt 2), so its own rounding is exercised too.
+    for c in (C_STAR, 2 * C_STAR):
+        cl = certificate(c).claims
+        for name in NAMES:
+            value = getattr(cl, name)
+            assert rational.round_down(value, 6) == value == rational.round_up(value, 6), (c, name)
+    assert certificate(2 * C_STAR).claims.action_bound == F(848529, 100)  # 12000/sqrt 2 = 8485.2813.. rounded up
+    # (jumpdir) a-step J / x2_rest: with a_min = 3 (x2_rest = 1/3) the quotient 3 J has 7 digits until rounded
+    fast = Domain.of(("3", "6"), ("-1", "1"), ("1/10", "2"), "12000")
+    cl = region.canonical_claims(PAPER, fast, scaled_P(C_STAR), G2, None)
+    assert cl.regime_jump == F(575631, 10000) and cl.a_step == F(172689, 1000)  # 3 J = 172.6893 rounded down
+
+
+def test_the_action_bound_takes_its_inner_root_to_twenty_digits():
+    # (cornerbound) u_bar = round_up(k2 sqrt_upper(max v^T P^-1 v, 20), 6): with k2 = 3 and the root
+    # s = 3333.33333333333333 (18 digits, 3 s = 10000 - 1e-14), a 16-digit inner root 3333.333333333334 would
+    # push the claim to 10000.1 -- still a bound, but a different claim and file.
+    system = SampledSystem("10", "3", "1e-4")
+    s = F(10**22 - 10**4, 3 * 10**18)
+    q0 = max(v for _, v in corner_values(PAPER_P))
+    P = scaled_P(q0 / s**2)
+    assert max(ellipsoid.inverse_form(P, v) for _, _, v in ellipsoid.corner_vectors(system, DOMAIN)) == s**2
+    assert region.canonical_claims(system, DOMAIN, P, G2, None).action_bound == 10000
+
+
+def test_an_x2_bound_exactly_on_a_room_below_one_is_valid():
+    # (x2 bound) (a_min X - max|d|)^2 >= e_2^T P^-1 e_2 with room = a_min X - max|d| >= 0 (not >= 1, and
+    # equality counts): P = 4 w0 Pnum gives max_E |w| = 1/2 exactly, so X = 3/2 and the room 1/2 sits on it.
+    w0 = inverse3(PAPER_P)[1][1]
+    cert = certificate(4 * w0)
+    assert ellipsoid.inverse_form(cert.P, ellipsoid.action_direction()) == F(1, 4)
+    assert cert.claims.x2_bound == F(3, 2)
+    check = region.check(cert)
+    assert check.items["x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2"] is True
+    assert check.valid is True, check.reasons
+
+
+def test_an_error_bound_below_the_truth_fails_its_own_item():
+    # (error bound) e_E >= 0 *and* e_E^2 >= e_1^T P^-1 e_1: a positive claim half the true max_E |e| fails
+    cert = certificate()
+    check = region.check(certificate(error_bound=cert.claims.error_bound / 2))
+    assert check.items["error bound on E: e_E^2 >= e_1^T P^-1 e_1"] is False
+    assert check.valid is False
+
+
+def test_a_file_without_a_step_writes_null_and_reads_back():
+    # d = 0 on the domain: the a_step claim is null in the file (the sha256 covers it) and reads back as None
+    dom = Domain.of(("1", "2"), ("0", "0"), ("1/10", "2"), "12000")
+    P = scaled_P(C_STAR)
+    cert = region.RegionCertificate(PAPER, dom, P, G2, region.canonical_claims(PAPER, dom, P, G2, None))
+    obj = json.loads(json.dumps(cert.to_json()))
+    assert obj["claims"]["a_step"] is None
+    back = region.from_json(obj)
+    assert back.claims.a_step is None and back.sha256() == cert.sha256() == obj["sha256"]
+    assert region.check(back).valid is True
+
+
+def test_dwell_holds_needs_beta_below_one_whatever_gamma():
+    # (dwell) S <= beta/(1 - gamma^N) is used only with beta < 1: beta = 3/2 with g2^N = (1 - beta)^2 = 1/4 is
+    # no bound (3/2 / (1 - 1/2) = 3 > 1), and beta = 1 is refused even at gamma = 0, as dwell_samples does
+    assert dwell.dwell_holds(F(1, 4), 1, F(3, 2)) is False
+    assert dwell.dwell_holds(F(0), 1, F(1)) is False and dwell.dwell_holds(F(0), 1, F(1) - F(1, 10**30)) is True
+
+
+def test_dwell_samples_finds_the_least_N_when_the_float_seed_is_off():
+    # the answer is decided exactly, the float only seeds: at the tie g2 = (1 - beta)^2 = 1/25 the float estimate
+    # is 1.0000000000000042 (seed 2) but N = 1 holds; at g2 = 1/3, g2^2 = (1 - 2/3)^2 the seed 2 fails by rounding
+    # (pow_upper(1/3, 2) > 1/9), so the search gallops up to 3; with limit 1 the N = 2 of (1/4, 3/4) is beyond it
+    assert math.log1p(-0.8) / (0.5 * math.log1p(-float(F(24, 25)))) > 1
+    assert dwell.dwell_samples(F(1, 25), F(4, 5)) == 1
+    assert math.log1p(-float(F(2, 3))) / (0.5 * math.log1p(-float(F(2, 3)))) == 2
+    assert dwell.dwell_holds(F(1, 3), 2, F(2, 3)) is False and dwell.dwell_holds(F(1, 3), 3, F(2, 3)) is True
+    assert dwell.dwell_samples(F(1, 3), F(2, 3)) == 3
+    assert dwell.dwell_samples(F(1, 4), F(3, 4)) == 2 and dwell.dwell_samples(F(1, 4), F(3, 4), limit=1) is None
+    assert dwell.dwell_samples(F(1, 4), F(3, 4), limit=2) == 2
+
+
+def test_dwell_samples_with_an_infinite_float_seed_searches_up_to_the_limit():
+    # 1 - g2 = 2^-1070 is a subnormal float: the estimate is inf, so the seed is the limit (no math.ceil(inf))
+    g2 = 1 - F(1, 2**1070)
+    assert math.isinf(math.log1p(-0.5) / (0.5 * math.log1p(-float(1 - g2))))
+    assert dwell.dwell_samples(g2, F(1, 2), limit=10) is None
+
+
+def test_pow_upper_rounds_to_thirty_digits_by_default():
+    # dwell_holds decides g2^N <= (1 - beta)^2 with pow_upper's 30 digits: the digit count moves ties of N
+    assert rational.pow_upper(F(1, 3), 1) == F(10**30 // 3 + 1, 10**30)
+    assert rational.pow_upper(F(1, 3), 2) == F(10**30 // 9 + 1, 10**30)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_roundings_agree_with_decimal_ceiling_and_floor(seed):
+    # round_up/round_down are decimal's ROUND_CEILING/ROUND_FLOOR to `digits` significant digits (printed values)
+    import decimal
+    import random
+
+    rng = random.Random(seed)
+    for _ in range(300):
+        x = F(rng.randint(1, 10 ** rng.randint(1, 40)), rng.randint(1, 10 ** rng.randint(1, 40))) * rng.choice([1, -1])
+        digits = rng.choice([1, 2, 3, 6, 16, 20])
+        ctx = decimal.Context(prec=digits)
+        num, den = decimal.Decimal(x.numerator), decimal.Decimal(x.denominator)
+        for fn, rounding in ((rational.round_up, decimal.ROUND_CEILING), (rational.round_down, decimal.ROUND_FLOOR)):
+            ctx.rounding = rounding
+            assert fn(x, digits) == F(ctx.divide(num, den)), (x, digits, fn)
+        assert rational._exponent10(abs(x)) == decimal.Context(prec=200).divide(abs(num), den).adjusted()
+    assert rational.round_up(F(123456789, 1000), 3) == 124000 and rational.round_down(F(123456789, 1000), 3) == 123000
+    assert rational.round_up(F(-123456789, 1000), 3) == -123000 and rational.round_down(F(-123456789, 1000), 3) == -124000
+    assert rational.round_up(F(123456789, 10**9), 3) == F(124, 1000) and rational.round_down(F(99999, 10**5), 3) == F(999, 1000)
+
+
+def test_sqrt_lower_refuses_a_negative_argument_by_name():
+    with pytest.raises(ParameterError, match="^sqrt argument must be >= 0"):
+        rational.sqrt_lower(F(-1))
+
+
+def test_dwell_samples_where_floats_cannot_seed_the_search():
+    # beta = 1 - 1e-20 rounds to the float 1.0 and 1 - g2 = 2^-1100 to 0.0: the float seed once raised
+    # (math domain error, ZeroDivisionError) inside region.check() of a crafted file; now the exact search decides
+    n = dwell.dwell_samples(F(1, 4), 1 - F(1, 10**20))
+    assert n == 67 and dwell.dwell_holds(F(1, 4), 67, 1 - F(1, 10**20)) and not dwell.dwell_holds(F(1, 4), 66, 1 - F(1, 10**20))
+    # g2 rounds up to 1 at the power's 30 digits: nothing is provable, so no N is claimed
+    assert dwell.dwell_samples(1 - F(1, 2**1100), F(1, 2)) is None

@@ -167,7 +167,9 @@ KINDS: tuple[Kind, ...] = (
             Module("certify/engine/region/ellipsoid.py"),  # Lyapunov, contraction, corner Schur complements (exact LDL^T)
             Module("certify/engine/region/dwell.py", only=("jump_norms", "jump_mass_bound", "dwell_holds", "dwell_samples")),
             # not on the list: the dwell theorem's report (dwell_theorem, residual_level, comparison_bound, the
-            # envelope) is not what check() decides; check() re-derives the dwell claim with the four above
+            # envelope) is not what check() decides; check() re-derives the dwell claim with the four above;
+            # _float_seed only says where dwell_samples' exact search starts (pow_upper(g2, n) does not increase
+            # with n, so the least N that dwell_holds is found from any start)
             Module("certify/engine/region/domain.py", except_={
                 "rho_box": "the box of a CLI domain (region/clip.py); check() compares the file's box with Domain.rho_box",
                 "Domain.with_clip": "the clip search (region/clip.py, tradeoff.py); a file's domain is checked as given",

@@ -91,6 +91,16 @@ def dwell_holds(gamma_squared: Fraction, samples: int, beta: Fraction) -> bool:
     return pow_upper(Fraction(gamma_squared), samples) <= (1 - beta) ** 2
 
 
+def _float_seed(g2: Fraction, beta: Fraction, limit: int) -> int:
+    """ceil(log(1 - beta) / log(gamma)) in floats, or ``limit`` where floats cannot say (1 - beta or 1 - g2
+    below the float range): only where the exact search starts."""
+    try:  # log1p keeps the estimate finite where float(g2) rounds to 1
+        estimate = math.log(float(1 - beta)) / (0.5 * math.log1p(-float(1 - g2)))
+    except (ValueError, ZeroDivisionError, OverflowError):
+        return limit
+    return math.ceil(estimate) if math.isfinite(estimate) else limit
+
+
 def dwell_samples(gamma_squared: Fraction, beta: Fraction, limit: int = 10**9) -> int | None:
     """The smallest N with :func:`dwell_holds` (None if beta >= 1, gamma_squared >= 1 or N > limit).
 
@@ -102,9 +112,7 @@ def dwell_samples(gamma_squared: Fraction, beta: Fraction, limit: int = 10**9) -
     g2 = Fraction(gamma_squared)
     if not beta < 1 or not 0 < g2 < 1:
         return None
-    # log1p keeps the estimate finite where float(g2) rounds to 1
-    estimate = math.log1p(-float(beta)) / (0.5 * math.log1p(-float(1 - g2)))
-    hi = max(1, min(limit, math.ceil(estimate) if math.isfinite(estimate) else limit))
+    hi = max(1, min(limit, _float_seed(g2, Fraction(beta), limit)))
     lo, step = 0, 1  # dwell_holds(g2, 0, beta) is False by definition
     while not dwell_holds(g2, hi, beta):
         if hi >= limit:

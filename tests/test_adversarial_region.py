@@ -737,3 +737,33 @@ def test_dwell_samples_where_floats_cannot_seed_the_search():
     assert n == 67 and dwell.dwell_holds(F(1, 4), 67, 1 - F(1, 10**20)) and not dwell.dwell_holds(F(1, 4), 66, 1 - F(1, 10**20))
     # g2 rounds up to 1 at the power's 30 digits: nothing is provable, so no N is claimed
     assert dwell.dwell_samples(1 - F(1, 2**1100), F(1, 2)) is None
+
+
+@pytest.mark.parametrize("seed", [1, 2, 100, 137, 138, 139, 1000, 10**4])
+def test_dwell_samples_finds_the_least_N_from_any_float_seed(monkeypatch, seed):
+    # the float seed only says where the exact search starts: from far below (gallop up), far above (gallop down,
+    # then bisection) or exactly on N*, the answer is the least N that dwell_holds, in O(log) exact checks
+    g2, beta = F(99, 100), F(1, 2)
+    truth = next(n for n in range(1, 1000) if dwell.dwell_holds(g2, n, beta))
+    assert truth == 138 and not dwell.dwell_holds(g2, truth - 1, beta)
+    calls = []
+    original = dwell.dwell_holds
+    monkeypatch.setattr(dwell, "_float_seed", lambda *_: seed)
+    monkeypatch.setattr(dwell, "dwell_holds", lambda *a: calls.append(1) or original(*a))
+    assert dwell.dwell_samples(g2, beta) == truth
+    assert len(calls) <= 4 * 14 + 4
+
+
+def test_dwell_samples_is_none_without_contraction_even_for_a_zero_jump():
+    # gamma^2 = 1: no N ever proves beta/(1 - gamma^N) <= 1, though g2^N <= (1 - 0)^2 holds for every N
+    assert dwell.dwell_samples(F(1), F(0)) is None and dwell.dwell_holds(F(1), 5, F(0))
+    assert dwell.dwell_samples(F(1), F(1, 2)) is None
+
+
+@pytest.mark.parametrize("seed", [1, 2, 50, 100])
+def test_dwell_samples_from_above_reaches_an_answer_of_one(monkeypatch, seed):
+    # N* = 1 (g2 = (1 - beta)^2 exactly): the downward gallop must be able to reach 1, so its floor is N = 0
+    # (never a holding N): a search that assumed N = 1 fails would return 2
+    monkeypatch.setattr(dwell, "_float_seed", lambda *_: seed)
+    assert dwell.dwell_holds(F(1, 25), 1, F(4, 5))
+    assert dwell.dwell_samples(F(1, 25), F(4, 5)) == 1

@@ -92,13 +92,19 @@ def dwell_holds(gamma_squared: Fraction, samples: int, beta: Fraction) -> bool:
 
 
 def _float_seed(g2: Fraction, beta: Fraction, limit: int) -> int:
-    """ceil(log(1 - beta) / log(gamma)) in floats, or ``limit`` where floats cannot say (1 - beta or 1 - g2
-    below the float range): only where the exact search starts."""
-    try:  # log1p keeps the estimate finite where float(g2) rounds to 1
-        estimate = math.log(float(1 - beta)) / (0.5 * math.log1p(-float(1 - g2)))
-    except (ValueError, ZeroDivisionError, OverflowError):
+    """ceil(log(1 - beta) / log(gamma)) in floats: where :func:`dwell_samples`' exact search starts.
+
+    The logs are taken of the integers of the fractions, so a tiny 1 - beta does not underflow; where 1 - g2 is
+    below the float range the seed is the limit (g2^n then stays near 1, cheap to bound exactly).
+    """
+    room = 1 - beta
+    log_room = math.log(room.numerator) - math.log(room.denominator)
+    gap = float(1 - g2)
+    log_g2 = math.log1p(-gap) if gap < 0.5 else math.log(g2.numerator) - math.log(g2.denominator)
+    if log_g2 == 0:
         return limit
-    return math.ceil(estimate) if math.isfinite(estimate) else limit
+    estimate = log_room / (0.5 * log_g2)
+    return math.ceil(estimate) if math.isfinite(estimate) and estimate < limit else limit
 
 
 def dwell_samples(gamma_squared: Fraction, beta: Fraction, limit: int = 10**9) -> int | None:

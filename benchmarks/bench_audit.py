@@ -50,6 +50,17 @@ def main() -> None:
         run_audit(config)
         warm.append(time.perf_counter() - t0)
     audit_warm = statistics.median(warm)
+    # the checklist without the deployed-loop items (no [plant] domain): what the audit ran before them
+    import dataclasses
+
+    bare = dataclasses.replace(config, plant=None)
+    run_audit(bare)
+    bare_warm = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        run_audit(bare)
+        bare_warm.append(time.perf_counter() - t0)
+    audit_bare = statistics.median(bare_warm)
 
     from certify.engine import interval
 
@@ -66,6 +77,7 @@ def main() -> None:
         ("plain cvxpy + Clarabel endpoint LMI (baseline)", baseline, ""),
         ("paper audit, first in process (after import)", audit_cold, f"verdict {first.verdict.value}"),
         ("paper audit, warm (median of 3)", audit_warm, ""),
+        ("the same audit without [plant] (no deployed-loop items), warm", audit_bare, ""),
         ("max-interval search, paper gains, rho_L = 0.1", search_time,
          f"rho_U* = {float(search.rho_hi):.6g}, {search.iterations} iterations"),
         ("max-interval search, unseen system k2 = 150", search_other_time,

@@ -39,7 +39,7 @@ def add_arguments(parser) -> None:
     group.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask distributed scheduler, e.g. tcp://host:8786")
     parser.add_argument("--no-figures", action="store_true", help="write the CSV only")
     parser.add_argument("--max-points", type=positive_int, default=MAX_POINTS, metavar="N",
-                        help=f"refuse grids with more points (default {MAX_POINTS}; about 0.04 s per point per core)")
+                        help=f"refuse grids with more points (default {MAX_POINTS}; about 0.04 s per point with 2 workers)")
     parser.add_argument("--restart", action="store_true", help="replace a sweep folder of another grid instead of refusing it")
 
 

@@ -121,10 +121,11 @@ def test_exact_jury_agrees_with_eigenvalues_near_the_frozen_limit(k1, k2, Tc, of
 def test_the_batched_float_radii_rank_nothing_on_an_overflowed_product():
     import numpy as np
 
-    from certify.engine.switching import _radii, _runs
+    from certify.engine.switching import _radii
+    from certify.engine.witness.block_search import run_length
 
     stack = np.stack([np.diag([2.0, 0.5, 0.1]), np.full((3, 3), np.inf), np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 0.3]])])
     radii = _radii(stack)
     assert radii[0] == 2.0 and np.isnan(radii[1]) and abs(radii[2] - 1.0) < 1e-15  # a rotation: |lambda| = 1
     assert len(_radii(np.zeros((0, 3, 3)))) == 0
-    assert _runs(["a", "a", "b", "a"]) == [("a", 2), ("b", 1), ("a", 1)]
+    assert list(run_length(["a", "a", "b", "a"])) == [("a", 2), ("b", 1), ("a", 1)]

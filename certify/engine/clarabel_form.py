@@ -60,14 +60,16 @@ def endpoint_block(K: np.ndarray, contraction: float) -> np.ndarray:
     return np.column_stack(columns)
 
 
+#: the rows that do not depend on the system: trace P~ = 1 and P~ >= 0; and b, q of the problem
+_FIXED_ROWS = np.vstack([[1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0], np.column_stack([-svec(E) for E in BASIS] + [np.zeros(6)])])
+_B = np.concatenate([[1.0], np.zeros(18)])
+_Q = np.concatenate([np.zeros(6), [-1.0]])
+
+
 def conic_data(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float):
-    """(P, q, A, b, cone sizes) of the problem above for the endpoint maps K_lo, K_hi."""
-    trace_row = np.array([[1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0]])
-    p_psd = np.column_stack([-svec(E) for E in BASIS] + [np.zeros(6)])
-    A = np.vstack([trace_row, p_psd, endpoint_block(K_lo, contraction), endpoint_block(K_hi, contraction)])
-    b = np.concatenate([[1.0], np.zeros(18)])
-    q = np.concatenate([np.zeros(6), [-1.0]])
-    return sparse.csc_matrix((7, 7)), q, sparse.csc_matrix(A), b
+    """(P, q, A, b) of the problem above for the endpoint maps K_lo, K_hi (P = 0: a linear objective)."""
+    A = np.vstack([_FIXED_ROWS, endpoint_block(K_lo, contraction), endpoint_block(K_hi, contraction)])
+    return sparse.csc_matrix((7, 7)), _Q, sparse.csc_matrix(A), _B
 
 
 def solve(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float, eps: float, max_iter: int = 200):

@@ -22,6 +22,7 @@ from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_interval, has_root_outside, spectral_radius
 from certify.engine.linalg import ExactMatrix, matmul
 from certify.engine.system import SampledSystem
+from certify.engine.witness.block_search import run_length
 from certify.numbers import PARAMETER_MAX, format_exact, interval, positive
 
 
@@ -112,17 +113,6 @@ def _radii(stack: np.ndarray) -> np.ndarray:
     return out
 
 
-def _runs(word: list) -> list:
-    """A word as its blocks [(letter, run length), ...]."""
-    blocks: list = []
-    for x in word:
-        if blocks and blocks[-1][0] == x:
-            blocks[-1] = (x, blocks[-1][1] + 1)
-        else:
-            blocks.append((x, 1))
-    return blocks
-
-
 def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length: int = 10, max_block: int | None = None,
                      budget: Budget | None = None) -> SwitchingWitness | None:
     """Search endpoint switching sequences for a product with spectral radius > 1; prove it exactly.
@@ -148,7 +138,7 @@ def refute_switching(system: SampledSystem, rho_lo: Any, rho_hi: Any, max_length
         words = [seq + [r] for seq in words for r in (lo, hi)]
         stack = np.stack([A[lo] @ stack, A[hi] @ stack], axis=1).reshape(-1, 3, 3)
         mixed = [i for i, seq in enumerate(words) if lo in seq and hi in seq]
-        consider([_runs(words[i]) for i in mixed], stack[mixed])
+        consider([list(run_length(words[i])) for i in mixed], stack[mixed])
     # two-block words: powers by repeated multiplication over a geometric grid
     if max_block is None:
         # the slowest endpoint mode sets how long a block may need to be (e.g. rho_L = 0.01:

@@ -531,8 +531,8 @@ case("sweep-grid-missing-base", "sweep", "grid.toml", setup=write("grid.toml", '
 case("sweep-grid-title-an-int", "sweep", "grid.toml", setup=write("grid.toml", "title = 5\n" + GOOD_GRID), needles="title")
 case("sweep-grid-num-1e12-json", "sweep", "grid.toml", "--json", setup=grid('k2 = { start = "1", stop = "2", num = 1000000000000 }\n'),
      needles="--json")  # sweep has no --json flag: the argparse error, still one JSON document
-for flag, value in (("--workers", "0"), ("--workers", "abc"), ("--max-points", "0"),
-                    ("--max-points", "1e3")):
+for flag, value in (("--workers", "0"), ("--workers", "abc"), ("--workers", "100000"), ("--workers", "２"),
+                    ("--workers", "1_0"), ("--max-points", "0"), ("--max-points", "1e3"), ("--max-points", "１０")):
     case(f"sweep{flag}-{value}", "sweep", "grid.toml", f"{flag}={value}", setup=write("grid.toml", GOOD_GRID),
          needles=(flag, value))
 case("sweep--workers-and--scheduler", "sweep", "grid.toml", "--workers", "1", "--scheduler", "tcp://127.0.0.1:1",

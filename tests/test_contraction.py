@@ -74,6 +74,19 @@ def test_iss_constant_formula(paper):
     assert abs(iss_constant(s, RHO, cert.P) - expected) <= 1e-9 * expected
 
 
+def test_iss_constant_estimate_where_one_minus_gamma_cancels_in_floats():
+    # Tc = 1e-8: gamma = 1 - O(1e-9), so the float (1 - gamma)^2 of (iss), written gamma^2 - 2 gamma + 1, is 0.
+    # The estimate once divided by it; it is evaluated on the floats' exact values and stays below the proved constant
+    from certify.engine.contraction import proved_iss_constant
+    from certify.engine.decide import certify_interval
+    from certify.engine.exact import verify
+
+    s = SampledSystem("10", "100", "1e-8")
+    cert = certify_interval(s, "0.1", "2").certificate
+    estimate, proved = iss_constant(s, cert.rho, cert.P), proved_iss_constant(verify(cert), cert.P)
+    assert math.isfinite(estimate) and 0.999 * proved <= estimate <= proved
+
+
 def test_best_iss_beats_the_paper_P_and_is_a_proved_upper_bound(paper, iss):
     s, cert = paper
     assert iss is not None and iss.verification.valid

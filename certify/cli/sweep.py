@@ -13,7 +13,7 @@ import os
 from pathlib import Path
 
 from certify.atomic import check_output_dir
-from certify.cli.arguments import positive_int
+from certify.cli.arguments import MAX_WORKERS, positive_int, worker_count
 from certify.console import log
 from certify.errors import ExitCode
 from certify.sweep.config import MAX_POINTS, load_sweep_config
@@ -35,7 +35,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("grid", help="sweep TOML (see audits/sweep-example.toml)")
     parser.add_argument("--out", default="build/sweep", metavar="DIR", help="output folder (default: build/sweep)")
     group = parser.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=positive_int, metavar="N", help="local worker processes (default: number of CPUs)")
+    group.add_argument("--workers", type=worker_count, metavar="N",
+                       help=f"local worker processes, 1 to {MAX_WORKERS} (default: number of CPUs)")
     group.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask distributed scheduler, e.g. tcp://host:8786")
     parser.add_argument("--no-figures", action="store_true", help="write the CSV only")
     parser.add_argument("--max-points", type=positive_int, default=MAX_POINTS, metavar="N",

@@ -142,7 +142,10 @@ def iss_constant(system: SampledSystem, rho_interval: Any, P: Any) -> float | No
     lam = min_eig_estimate(cert.P)
     if gamma is None or not gamma < 1 or not lam > 0:
         return None
-    return math.sqrt(derived.iss_gain_squared(*(float(x) for x in _upper(cert.P)), lam, gamma))
+    # evaluated on the floats' exact values: in float arithmetic the (1 - gamma)^2 of (iss) cancels to 0 for
+    # gamma within ~1e-8 of 1 (Tc = 1e-8), a division by zero
+    K2 = derived.iss_gain_squared(*_upper(cert.P), Fraction(lam), Fraction(gamma))
+    return math.sqrt(float(K2))
 
 
 def proved_iss_constant(verification, P) -> float | None:

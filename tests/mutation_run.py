@@ -5,7 +5,8 @@
 1. checks that pyproject.toml's ``[tool.mutmut]`` names every module and test file of
    tests/trust_critical.py (the one list);
 2. runs ``mutmut run`` on the mutants of exactly the trust-critical functions (name globs built
-   from the list; named mutants are always re-run, so every run is a full, fresh measurement), with
+   from the list; named mutants are always re-run and the test-to-function map is collected afresh,
+   so every run is a full, fresh measurement), with
    ``CI=1`` so hypothesis draws the same examples every time (tests/conftest.py);
 3. prints the score over those mutants and lists every one that was not killed, with its diff;
 4. exits 1 if any survivor is not judged equivalent in docs/testing.md (section "Surviving mutants
@@ -49,6 +50,11 @@ def config_problems() -> list[str]:
     return problems
 
 
+def cfg_mutants_dir() -> str:
+    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+    return cfg.get("mutants_dir", "mutants")
+
+
 def globs(kinds: list[str] | None = None) -> list[str]:
     """Mutant-name globs of the critical functions (of the named kinds only, if given)."""
     chosen = None if not kinds else [k for k in trust_critical.KINDS if k.name in kinds]
@@ -77,6 +83,23 @@ def results(mutants_dir: Path, patterns: list[str]) -> dict[str, int | None]:
     return out
 
 
+KILLED = ("killed", "timeout", "caught by type check")
+
+
+def print_kinds(status: dict[str, str], kinds: list[str] | None) -> None:
+    """One line per entry of the list: its mutants, how they ended, its score."""
+    print(f"\n{'kind':22s} {'mutants':>7s} {'killed':>7s} {'timeout':>7s} {'survived':>8s} {'other':>6s} {'score':>8s}")
+    for kind in trust_critical.KINDS:
+        if kinds and kind.name not in kinds:
+            continue
+        patterns = globs([kind.name])
+        mine = Counter(s for key, s in status.items() if any(fnmatch(key, p) for p in patterns))
+        total = sum(mine.values())
+        other = total - mine["killed"] - mine["timeout"] - mine["survived"]
+        score = f"{100 * sum(mine[k] for k in KILLED) / total:.2f}%" if total else "-"
+        print(f"{kind.name:22s} {total:7d} {mine['killed']:7d} {mine['timeout']:7d} {mine['survived']:8d} {other:6d} {score:>8s}")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     parser.add_argument("--max-children", type=int, default=2)
@@ -98,27 +121,30 @@ def main() -> int:
     mutmut = Path(sys.executable).with_name("mutmut")
     start = time.perf_counter()
     if not args.report_only:
+        # mutmut re-collects its test-to-function map only for changed test files: a function added to the
+        # source and reached by unchanged tests would stay "no tests".  A fresh map every run.
+        (ROOT / cfg_mutants_dir() / "mutmut-stats.json").unlink(missing_ok=True)
         env = dict(os.environ, CI="1")
         run = subprocess.run([str(mutmut), "run", "--max-children", str(args.max_children), *patterns], env=env, check=False)
         if run.returncode not in (0,):
             print(f"mutmut run exited {run.returncode}", file=sys.stderr)
             return run.returncode or 1
     seconds = time.perf_counter() - start
-    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
     from mutmut.stats import status_by_exit_code  # the installed mutmut's own table of exit codes
 
-    found = results(ROOT / cfg.get("mutants_dir", "mutants"), patterns)
+    found = results(ROOT / cfg_mutants_dir(), patterns)
     status = {key: status_by_exit_code[code] for key, code in found.items()}
     counts = Counter(status.values())
-    killed = counts["killed"] + counts["timeout"] + counts["caught by type check"]
+    killed = sum(counts[k] for k in KILLED)
     total = len(status)
     print()
     print(f"trust-critical list: {total} mutants, {killed} killed ({dict(counts)})")
     print(f"mutation score (critical list): {100 * killed / total:.2f}%" if total else "no mutants")
     if not args.report_only:
         print(f"mutmut run took {seconds / 60:.1f} min")
+    print_kinds(status, args.kind)
     equivalent = documented_equivalent()
-    not_killed = sorted(k for k, s in status.items() if s not in ("killed", "timeout", "caught by type check"))
+    not_killed = sorted(k for k, s in status.items() if s not in KILLED)
     undocumented = [k for k in not_killed if not (status[k] == "survived" and k in equivalent)]
     if not_killed:
         from mutmut.mutation.diff_apply import find_mutant, get_diff_for_mutant

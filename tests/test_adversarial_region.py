@@ -767,3 +767,134 @@ def test_dwell_samples_from_above_reaches_an_answer_of_one(monkeypatch, seed):
     monkeypatch.setattr(dwell, "_float_seed", lambda *_: seed)
     assert dwell.dwell_holds(F(1, 25), 1, F(4, 5))
     assert dwell.dwell_samples(F(1, 25), F(4, 5)) == 1
+
+
+# ------------------------------------------------------------------------------ region survivors (second pass)
+ITEM_NAMES = (
+    "sha256 field matches the content", "sha256 is the expected one", "level is 1",
+    "rho box is [a_min alpha_L, a_max alpha_U]", "directions are those of (reststep), (jumpdir)", "P symmetric and > 0",
+    "P - A^T P A > 0 at rho_L", "P - A^T P A > 0 at rho_U", "contraction g2 < 1, g2 P - A^T P A > 0 at both ends",
+    "|u| <= u_max on E at the four (s, alphahat) corners", "reference step: b^2 P_11 <= 1", "regime jump: J^2 h^T P h <= 1",
+    "d-step: Dd^2 h^T P h <= 1", "a-step at the worst rest x2", "x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2",
+    "error bound on E: e_E^2 >= e_1^T P^-1 e_1",
+    "action bound: u_bar <= u_max, u_bar^2 >= k2^2 v^T P^-1 v at the corners",
+    "dwell: beta/(1 - gamma^N) <= 1", "claims are the canonical ones of this P and domain",
+)
+
+
+def test_the_checker_items_are_exactly_these_in_this_order():
+    """The item names are what `certify` prints for each condition ("fails: <name>") and what check.to_json() stores:
+    a loaded file with a dwell claim, checked against its trusted hash, has every item, each named once, in the
+    order of the module docstring (a misspelt or re-cased name is a different printed claim)."""
+    cert = certificate()
+    loaded = region.from_json(json.loads(json.dumps(cert.to_json())))
+    check = region.check(loaded, expected_sha256=cert.sha256())
+    assert tuple(check.items) == ITEM_NAMES
+    assert check.valid is True and all(check.items.values())
+    # and the reasons of a failing item repeat its exact name
+    bad = region.check(certificate(action_bound=cert.claims.action_bound - F(1, 100)))
+    assert "fails: action bound: u_bar <= u_max, u_bar^2 >= k2^2 v^T P^-1 v at the corners" in bad.reasons
+
+
+def test_zero_jump_and_a_step_claims_hold_and_are_refused_only_as_not_canonical():
+    """J = 0 and Da = 0 are true (trivial) bounds, like b = 0 and Dd = 0: J >= 0 and 0 * h^T P h <= 1 hold (and
+    (0 * x2_rest)^2 h^T P h <= 1 with x2_rest = 1), so the only failing item is the canonical comparison; a strict
+    J > 0 or Da > 0 would make the regime-jump or a-step item fail too, misreporting which step failed."""
+    for name in ("regime_jump", "a_step"):
+        check = region.check(certificate(**{name: F(0)}))
+        assert check.valid is False
+        assert [k for k, ok in check.items.items() if not ok] == ["claims are the canonical ones of this P and domain"], name
+
+
+def test_an_error_bound_exactly_on_the_truth_is_valid():
+    """(error bound) e_E^2 >= e_1^T P^-1 e_1 is non-strict.  P = c Pnum with c = (Pnum^-1)_11 / (57/10)^2 makes
+    max_E |e| = sqrt((P^-1)_11) = 57/10 exactly, so the canonical claim 5.7 (6 digits round nothing away) sits on
+    its bound; c > c* keeps all four corners inside u_max, so the whole certificate is valid.  A strict '>' would
+    refuse this true certificate."""
+    e0 = inverse3(PAPER_P)[0][0]
+    c = e0 / F(57, 10) ** 2
+    assert c > C_STAR
+    cert = certificate(c)
+    assert inverse3(cert.P)[0][0] == F(57, 10) ** 2 and cert.claims.error_bound == F(57, 10)
+    check = region.check(cert)
+    assert check.items["error bound on E: e_E^2 >= e_1^T P^-1 e_1"] is True
+    assert check.valid is True, check.reasons
+
+
+def test_an_action_bound_below_one_is_valid():
+    """(action bound) 0 <= u_bar <= u_max: u_bar may be below 1.  P = 1e10 c* Pnum shrinks E so that the worst
+    corner gives max_E |u| = 12000 / 1e5 = 0.12 exactly; the canonical u_bar = 3/25 holds (u_bar^2 = k2^2 v^T P^-1 v
+    at that corner) and the certificate is valid.  A floor of 1, or u_bar^3 for u_bar^2 (0.12^3 < 0.12^2), refuses it."""
+    cert = certificate(C_STAR * 10**10, budget=None)
+    assert cert.claims.action_bound == F(3, 25)
+    assert max(v for _, v in corner_values(cert.P)) * 100**2 == F(3, 25) ** 2
+    check = region.check(cert)
+    assert check.items["action bound: u_bar <= u_max, u_bar^2 >= k2^2 v^T P^-1 v at the corners"] is True
+    assert check.valid is True, check.reasons
+
+
+def test_an_action_bound_below_the_truth_or_above_u_max_fails_its_own_item():
+    """At c* the true max_E |u| is u_max = 12000 exactly.  u_bar = 12000 - 1/100 is in [0, u_max] but below the
+    truth (u_bar^2 < k2^2 v^T P^-1 v at the worst corner, while u_bar^3 and 2 k2 v^T P^-1 v would pass it);
+    u_bar = 12000 + 1/100 is above the truth but beyond u_max.  Each must fail the action item itself, not only
+    the canonical comparison: both conjuncts are needed ('or' for 'and' would accept either)."""
+    cert = certificate()
+    q = max(v for _, v in corner_values(cert.P))
+    assert 100**2 * q == 12000**2
+    item = "action bound: u_bar <= u_max, u_bar^2 >= k2^2 v^T P^-1 v at the corners"
+    for value in (F(12000) - F(1, 100), F(12000) + F(1, 100)):
+        check = region.check(certificate(action_bound=value))
+        assert check.items[item] is False, value
+        assert check.valid is False
+
+
+def test_a_dwell_claim_of_one_sample_reads_back_and_is_valid():
+    """N = 1 is a legitimate dwell claim (samples in [1, 1e12]): with the budget jump_mass = 1/1000, gain_mass = 0,
+    beta = sqrt(h^T P h) / 1000 ~ 1.7e-5 and g2 = 0.9997 <= (1 - beta)^2 already at N = 1.  The written file must
+    read back (a reader refusing samples = 1 could not read a certificate certify wrote) and check valid."""
+    cert = certificate(budget=(F(1, 1000), F(0)))
+    assert cert.claims.dwell == region.DwellClaim(1, F(1, 1000), F(0))
+    back = region.from_json(json.loads(json.dumps(cert.to_json())))
+    assert back.claims.dwell.samples == 1 and back.sha256() == cert.sha256()
+    assert region.check(back).valid is True
+
+
+NAMED_EXACTLY = [
+    # a missing part is a format error naming the field, never a crash (a None label would be a TypeError)
+    (_drop(["directions"]), r"^missing field 'directions'$"),
+    (_drop(["gamma_squared"]), r"^missing field 'gamma_squared'$"),
+    (_drop(["claims"]), r"^missing field 'claims'$"),
+    # the message starts with the field's exact path
+    (_set(["gamma_squared"], "x"), r"^gamma_squared must be"),
+    (_set(["level"], [1]), r"^level must be"),
+    (_set(["domain", "u_max"], "x"), r"^domain\.u_max must be"),
+    (_set(["claims", "dwell", "jump_mass"], "x"), r"^claims\.dwell\.jump_mass must be"),
+    (_set(["claims", "dwell", "gain_mass"], "x"), r"^claims\.dwell\.gain_mass must be"),
+    (_set(["domain", "a_range"], ["0", "1"]), r"^domain: a_range: a_min must be > 0"),
+    (_set(["domain", "a_range"], ["2", "1"]), r"^domain: a_range: a_min must be <= a_max"),
+    (_set(["domain", "d_range"], ["1", "-1"]), r"^domain: d_range: d_min must be <= d_max"),
+    # an upper-case letter beyond hex is no digest
+    (_set(["sha256"], "X" * 64), "64 lower-case hex"),
+]
+
+
+@pytest.mark.parametrize("change, message", NAMED_EXACTLY)
+def test_malformed_files_name_the_field_exactly(change, message):
+    obj = _file()
+    change(obj)
+    with pytest.raises(CertificateFormatError, match=message):
+        region.from_json(obj)
+
+
+def test_a_known_gain_is_a_domain_and_pairs_are_two_element_sequences():
+    """a_min = a_max is a known gain (the module docstring): Domain.of accepts [1, 1], and so does the file reader.
+    A pair is a sequence of exactly two values: a two-character string "12", a three-element list and a number
+    are refused with ParameterError (never read as [1, 2], truncated to its first two values, or a TypeError)."""
+    known = Domain.of(("1", "1"), ("-1", "1"), ("1/10", "2"), "12000")
+    assert known.a_range == (1, 1) and known.rho_box == (F(1, 10), F(2))
+    obj = _file()
+    obj["domain"]["a_range"] = ["1", "1"]
+    assert region.from_json(obj).domain.a_range == (1, 1)
+    for bad in ("12", ("1", "2", "3"), 5):
+        with pytest.raises(ParameterError, match="must be a pair"):
+            Domain.of(bad, ("-1", "1"), ("1/10", "2"), "12000")

@@ -30,6 +30,7 @@ import pytest
 import sympy as sp
 from _adversarial import ETA, Q_UP, mm, rotated, tr, true_min_eig
 
+import certify.engine.sos.certificate as sos_certificate_module
 from certify.engine.sos.certificate import (
     MATRICES_COVERAGE,
     MAX_DEGREE,
@@ -507,16 +508,20 @@ def test_the_largest_sizes_are_allowed():
     assert wide.dimension == n and check_polynomial_certificate(wide).valid is True
 
 
-def test_the_gram_size_cap_is_inclusive():
+def test_the_gram_size_cap_is_inclusive(monkeypatch):
     # the caps bound the work of the checker, and a file at the cap is read (the checker then judges it): a basis of
-    # MAX_GRAM_SIZE exponent tuples is data, one more is a malformed file (exit 2, not an invalid verdict)
-    eye = [[int(i == j) for j in range(MAX_GRAM_SIZE)] for i in range(MAX_GRAM_SIZE)]
+    # MAX_GRAM_SIZE exponent tuples is data, one more is a malformed file (exit 2, not an invalid verdict).  The
+    # comparison is tested at a cap of 6 (the module global is read at each check): at the shipped cap of 400 the
+    # 400 x 400 Gram matrices alone take seconds to read, and mutation testing runs this test for every mutant
+    assert MAX_GRAM_SIZE == 400
+    monkeypatch.setattr(sos_certificate_module, "MAX_GRAM_SIZE", 6)
+    eye = [[int(i == j) for j in range(6)] for i in range(6)]
     one = ((F(1),),)
-    at_cap = PolynomialCertificate(degree=2, basis=((1,),) * MAX_GRAM_SIZE, Q=eye, S=(eye,), scaling=one, balancing=one,
+    at_cap = PolynomialCertificate(degree=2, basis=((1,),) * 6, Q=eye, S=(eye,), scaling=one, balancing=one,
                                    matrices=(((F(1, 2),),),))
-    assert len(at_cap.basis) == MAX_GRAM_SIZE
-    with pytest.raises(CertificateFormatError, match="basis must be a list of 1 to 400 exponent tuples"):
-        PolynomialCertificate(degree=2, basis=((1,),) * (MAX_GRAM_SIZE + 1), Q=eye, S=(eye,), scaling=one,
+    assert len(at_cap.basis) == 6
+    with pytest.raises(CertificateFormatError, match="basis must be a list of 1 to 6 exponent tuples"):
+        PolynomialCertificate(degree=2, basis=((1,),) * 7, Q=eye, S=(eye,), scaling=one,
                               balancing=one, matrices=(((F(1, 2),),),))
 
 

@@ -18,6 +18,7 @@ import mpmath
 import numpy as np
 import pytest
 
+from certify.engine.budget import Budget
 from certify.engine.frozen import has_root_outside, spectral_radius
 from certify.engine.switching import (
     SwitchingWitness,
@@ -173,3 +174,31 @@ def test_threshold_searches_are_tight_and_refuse_empty_brackets():
     assert wide.witness is not None and wide.witness.rho == (F(1, 10), F(3, 2)) and wide.rho_lo == F(1, 10)
     default = refutation_threshold_lower(s, "1.5", "0.11", "0.1")
     assert default.bracket[0] / default.bracket[1] <= 1 + F(1, 10**3) * (1 + F(1, 10**6))
+
+
+def test_a_spent_budget_stops_the_threshold_search_before_its_first_witness_search():
+    # Budget(0) is spent from the start.  At stop = 100.8 a witness exists (the threshold is ~100.46), so
+    # only the budget can make the first witness search give up: refutation_threshold then claims nothing
+    # (None) and the budget names the witness search as where it ran out.  A first search that ignored
+    # the budget would find the stop's witness and report a threshold (the bisection, which checks the
+    # budget itself, then stops at once).
+    budget = Budget(0)
+    assert refutation_threshold(PAPER, "0.1", "100", stop="100.8", budget=budget) is None
+    assert budget.spent_in == "the switching-witness search"
+    # the same search with time to spare reports the threshold the spent budget withheld
+    unlimited = Budget.unlimited()
+    t = refutation_threshold(PAPER, "0.1", "100", stop="100.8", rel_width=1e-2, budget=unlimited)
+    assert t is not None and t.witness.rho == (F(1, 10), t.rho_hi) and unlimited.spent_in == ""
+
+
+def test_a_spent_budget_stops_the_lower_threshold_search_before_its_first_witness_search():
+    # the twin of the test above for refutation_threshold_lower: at stop = 0.1 a witness of [0.1, 1.5] exists for
+    # this system (see test_threshold_searches_are_tight_and_refuse_empty_brackets), so only the spent budget can
+    # make the first witness search give up; a search that ignored it would report the stop's witness
+    s = SampledSystem("10", "100", "1e-2")
+    budget = Budget(0)
+    assert refutation_threshold_lower(s, "1.5", "1.0", "0.1", budget=budget) is None
+    assert budget.spent_in == "the switching-witness search"
+    unlimited = Budget.unlimited()
+    t = refutation_threshold_lower(s, "1.5", "1.0", "0.1", rel_width=100, budget=unlimited)
+    assert t is not None and t.witness.rho == (F(1, 10), F(3, 2)) and unlimited.spent_in == ""

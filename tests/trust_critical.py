@@ -55,6 +55,10 @@ CORE = Kind(
         }),
         Module("certify/engine/frozen.py", except_={
             "spectral_radius": "float diagnostic; documented never to decide (the exact Jury test does)",
+            "frozen_upper_float": "float estimate of the frozen end: caps the interval searches (every end they report is "
+                                  "verified exactly) and fills the sweep's float frozen_limit column; the printed frozen "
+                                  "interval is frozen_interval's closed form, which is on the list",
+            "_jury_polynomials": "the Jury polynomials frozen_upper_float takes float roots of (as frozen_upper_float)",
         }),
         Module("certify/engine/switching.py", only=("SwitchingWitness.to_json", "_exact_power", "exact_product",
                                                     "confirm_witness", "RefutationThreshold.to_json",

@@ -27,7 +27,7 @@ COLUMN_MEANING = {
               "can be certified) | inconclusive (no certified rho_U above rho_L) | failed (an error; see reason)",
     "rho_U": "the largest exactly verified rho_U of the common quadratic class (exact); empty if none",
     "rho_U_float": "rho_U as the largest float <= rho_U (a certified end, rounded in the safe direction)",
-    "frozen_limit": "end of the frozen-rho Schur interval (0, limit) of A_d (float; beyond it no certificate exists)",
+    "frozen_limit": "end of the frozen-rho Schur interval (0, limit) of A_d, a float estimate (beyond the exact end no certificate exists; the audit prints it in closed form)",
     "gap": "frozen_limit - rho_U: how far the quadratic class stays from the necessary limit (float)",
     "ratio": "rho_U / frozen_limit (1: no conservatism gap) (float)",
     "iterations": "LMI probes of the bisection",

@@ -37,8 +37,13 @@ DOC = ROOT / "docs" / "testing.md"
 EQUIVALENT_SECTION = "## Surviving mutants judged equivalent"
 
 
+def mutmut_config() -> dict:
+    """pyproject.toml's ``[tool.mutmut]``."""
+    return tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+
+
 def config_problems() -> list[str]:
-    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+    cfg = mutmut_config()
     problems = []
     listed = {m.path for m in trust_critical.modules()}
     if set(cfg.get("only_mutate", [])) != listed:
@@ -48,11 +53,6 @@ def config_problems() -> list[str]:
         problems.append(f"pyproject [tool.mutmut] pytest_add_cli_args_test_selection must be exactly "
                         f"{trust_critical.test_files()}")
     return problems
-
-
-def cfg_mutants_dir() -> str:
-    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
-    return cfg.get("mutants_dir", "mutants")
 
 
 def globs(kinds: list[str] | None = None) -> list[str]:
@@ -120,10 +120,11 @@ def main() -> int:
     patterns = globs(args.kind)
     mutmut = Path(sys.executable).with_name("mutmut")
     start = time.perf_counter()
+    mutants_dir = ROOT / mutmut_config().get("mutants_dir", "mutants")
     if not args.report_only:
         # mutmut re-collects its test-to-function map only for changed test files: a function added to the
         # source and reached by unchanged tests would stay "no tests".  A fresh map every run.
-        (ROOT / cfg_mutants_dir() / "mutmut-stats.json").unlink(missing_ok=True)
+        (mutants_dir / "mutmut-stats.json").unlink(missing_ok=True)
         env = dict(os.environ, CI="1")
         run = subprocess.run([str(mutmut), "run", "--max-children", str(args.max_children), *patterns], env=env, check=False)
         if run.returncode not in (0,):
@@ -132,7 +133,7 @@ def main() -> int:
     seconds = time.perf_counter() - start
     from mutmut.stats import status_by_exit_code  # the installed mutmut's own table of exit codes
 
-    found = results(ROOT / cfg_mutants_dir(), patterns)
+    found = results(mutants_dir, patterns)
     status = {key: status_by_exit_code[code] for key, code in found.items()}
     counts = Counter(status.values())
     killed = sum(counts[k] for k in KILLED)

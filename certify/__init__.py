@@ -39,7 +39,8 @@ def __getattr__(name: str) -> object:  # no typing import here: it is on the pat
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *_LAZY])
+    """The public names only (no imports, helpers or module attributes): what ``import certify`` offers."""
+    return sorted(__all__)
 
 
 __all__ = [

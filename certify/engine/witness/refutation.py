@@ -31,13 +31,13 @@ from typing import Any
 
 from certify.engine.bisection import bisect
 from certify.engine.budget import active, active_remaining
+from certify.engine.family import frozen_upper_cap, is_family, rho_interval, rho_point
 from certify.engine.frozen import frozen_interval
 from certify.engine.switching import RefutationThreshold
-from certify.engine.system import SampledSystem
 from certify.engine.witness.block_search import Pattern, SearchBudget, search_patterns
 from certify.engine.witness.radius_proof import prove_best_radius
 from certify.engine.witness.structured import StructuredWitness
-from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, interval, positive
+from certify.numbers import PARAMETER_MAX, PARAMETER_MIN
 
 DEFAULT_BUDGET = SearchBudget(seconds=5.0, evaluations=200_000)
 #: where a spent command budget is recorded when it stops a witness search
@@ -47,13 +47,16 @@ FLOAT_SLACK = 1e-9
 
 
 def refute_structured(
-    system: SampledSystem,
+    system: Any,
     rho_lo: Any,
     rho_hi: Any,
     budget: SearchBudget = DEFAULT_BUDGET,
     seeds: Sequence[Pattern] = (),
 ) -> StructuredWitness | None:
     """A proved switching witness on [rho_lo, rho_hi] of (Ad), or None (which refutes nothing).
+
+    ``system``: the paper's loop or any affine family (:class:`certify.engine.affine.AffineSystem`): the letters
+    are the vertex matrices A(rho_lo), A(rho_hi), whatever n.
 
     ``seeds``: patterns over letters 0 = rho_lo, 1 = rho_hi to climb first (e.g. the witness
     of a neighbouring interval).  The search and the proofs together stay within about
@@ -62,7 +65,7 @@ def refute_structured(
     returns None at once and records "the switching-witness search" as where it ran out.
     """
     start = time.perf_counter()
-    lo, hi = interval(rho_lo, rho_hi, "rho")
+    lo, hi = rho_interval(system, rho_lo, rho_hi)
     if _command_spent():
         return None
     letters = (lo, hi)
@@ -105,16 +108,26 @@ def _witness(system, letters, pattern: Pattern, proof, seconds: float) -> Struct
     )
 
 
-def _frozen_stop(system: SampledSystem) -> Fraction | None:
+def _frozen_stop(system: Any, lo: Fraction) -> Fraction | None:
     """Just past the frozen limit (where A_d(stop) alone is a witness), but never past the supported range of rho:
-    a frozen limit beyond PARAMETER_MAX caps the search there (:func:`search_cap_note` says so)."""
+    a frozen limit beyond PARAMETER_MAX caps the search there (:func:`search_cap_note` says so).  A family's limit
+    is the end of its stable range above ``lo``; without one the search starts 10^6 max(|lo|, 1) above lo."""
+    if is_family(system):
+        cap = frozen_upper_cap(system, lo)
+        if not math.isfinite(cap):
+            return min(lo + 10**6 * max(abs(lo), Fraction(1)), PARAMETER_MAX)
+        return min(Fraction(f"{cap + 1e-3 * max(abs(cap), 1.0):.6e}"), PARAMETER_MAX)
     upper = frozen_interval(system).upper_float
     return None if upper is None else min(Fraction(f"{upper * (1 + 1e-3):.6e}"), PARAMETER_MAX)
 
 
-def search_cap_note(system: SampledSystem) -> str:
+def search_cap_note(system: Any, lo: Fraction | None = None) -> str:
     """Why the upward witness search stops short of the frozen limit ("" when it does not)."""
-    upper = frozen_interval(system).upper_float
+    if is_family(system):
+        cap = frozen_upper_cap(system, lo if lo is not None else Fraction(0))
+        upper = cap if math.isfinite(cap) else None
+    else:
+        upper = frozen_interval(system).upper_float
     if upper is None or upper * (1 + 1e-3) <= float(PARAMETER_MAX):
         return ""
     return (
@@ -124,7 +137,7 @@ def search_cap_note(system: SampledSystem) -> str:
 
 
 def refutation_frontier(
-    system: SampledSystem,
+    system: Any,
     rho_lo: Any,
     start: Any | None = None,
     stop: Any | None = None,
@@ -140,9 +153,9 @@ def refutation_frontier(
     :class:`RefutationThreshold` of :mod:`certify.engine.switching` with a :class:`StructuredWitness`,
     or None if nothing is proved at ``stop``.  Below ``bracket[0]`` nothing is claimed.
     """
-    lo = positive(rho_lo, "rho_lo")
-    good = lo if start is None else positive(start, "start")
-    bad = _frozen_stop(system) if stop is None else positive(stop, "stop")
+    lo = rho_point(system, rho_lo, "rho_lo")
+    good = lo if start is None else rho_point(system, start, "start")
+    bad = _frozen_stop(system, lo) if stop is None else rho_point(system, stop, "stop")
     if bad is None or not bad > good or not bad > lo:
         return None
     witness = refute_structured(system, lo, bad, budget)
@@ -164,7 +177,7 @@ def refutation_frontier(
 
 
 def refutation_frontier_lower(
-    system: SampledSystem,
+    system: Any,
     rho_hi: Any,
     start: Any,
     stop: Any,
@@ -179,9 +192,10 @@ def refutation_frontier_lower(
     the witness's own lower end, ``bracket`` = (no witness found, witness found); None if nothing is proved at
     ``stop``.  Every [rho_L', rho_hi] with rho_L' <= rho_lo is refuted by the same witness (A_d is affine in rho).
     """
-    hi = positive(rho_hi, "rho_hi")
-    good = positive(start, "start")
-    bad = max(positive(stop, "stop"), PARAMETER_MIN)  # never below the supported range of rho
+    hi = rho_point(system, rho_hi, "rho_hi")
+    good = rho_point(system, start, "start")
+    floor = -PARAMETER_MAX if is_family(system) else PARAMETER_MIN
+    bad = max(rho_point(system, stop, "stop"), floor)  # never below the supported range of rho
     if not bad < good < hi:
         return None
     witness = refute_structured(system, bad, hi, budget)
@@ -195,8 +209,9 @@ def refutation_frontier_lower(
             last[0] = found
         return found
 
+    midpoint = "arithmetic" if is_family(system) else "geometric"
     bad, good, found, steps = bisect(
-        bad, good, probe, rel_width=rel_width, digits=7, midpoint="geometric", max_steps=max_steps, budget=active()
+        bad, good, probe, rel_width=rel_width, digits=7, midpoint=midpoint, max_steps=max_steps, budget=active()
     )
     witness = found if found is not None else witness
     return RefutationThreshold(rho_lo=bad, rho_hi=hi, witness=witness, bracket=(good, bad), iterations=steps)

@@ -10,7 +10,8 @@ with every comparison certain), whose cost does not grow with the digits of rho 
 
 JSON: the keys of :class:`certify.engine.switching.SwitchingWitness` (``rho``, ``blocks``,
 ``length``, ``spectral_radius``, ``growth_per_step``, ``proved_radius_at_least``) plus ``schema``,
-``kind``, ``system``, ``proof`` {``method``, ``precision_bits``} and ``search`` (informative).
+``kind``, ``system`` (the paper's k1, k2, Tc) or ``family`` (A0, A1 of any affine family: the blocks are then
+powers of its vertex matrices A(rho_i)), ``proof`` {``method``, ``precision_bits``} and ``search`` (informative).
 """
 
 from __future__ import annotations
@@ -20,12 +21,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from certify.engine.affine import AffineSystem
+from certify.engine.certificate import family_json, read_family
 from certify.engine.exact_fields import exact_field, integer_field, require
+from certify.engine.family import rho_interval
 from certify.engine.switching import SwitchingWitness
 from certify.engine.system import SampledSystem
 from certify.engine.witness.radius_proof import METHOD, prove_radius_at_least
 from certify.errors import CertifyError
-from certify.numbers import interval
 
 SCHEMA = "certify.switching-witness/2"
 
@@ -42,7 +45,7 @@ class StructuredWitness(SwitchingWitness):
     ``spectral_radius``/``growth_per_step`` are estimates (floats, may be inf for huge products).
     """
 
-    system: SampledSystem
+    system: SampledSystem | AffineSystem
     precision_bits: int
     method: str = METHOD
     search: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
@@ -61,7 +64,7 @@ class StructuredWitness(SwitchingWitness):
             {
                 "schema": SCHEMA,
                 "kind": "structured",
-                "system": self.system.as_dict(),
+                **_system_json(self.system),
                 "proof": {"method": self.method, "precision_bits": self.precision_bits},
                 "search": dict(self.search),
             }
@@ -72,17 +75,12 @@ class StructuredWitness(SwitchingWitness):
     def from_json(cls, obj: Any) -> StructuredWitness:
         """Parse a witness object strictly (exact numbers); defects raise WitnessFormatError naming the field."""
         E = WitnessFormatError
-        system_obj = require(obj, "system", "", E)
-        gains = [exact_field(require(system_obj, k, "system", E), f"system.{k}", E) for k in ("k1", "k2", "Tc")]
-        try:
-            system = SampledSystem(*gains)
-        except CertifyError as exc:
-            raise E(f"system: {exc}") from None
+        system = _read_system(obj)
         rho = require(obj, "rho", "", E)
         if not isinstance(rho, list) or len(rho) != 2:
             raise E(f"rho must be a list [rho_L, rho_U], got {rho!r}")
         try:
-            lo, hi = interval(exact_field(rho[0], "rho[0]", E), exact_field(rho[1], "rho[1]", E), "rho")
+            lo, hi = rho_interval(system, exact_field(rho[0], "rho[0]", E), exact_field(rho[1], "rho[1]", E), "rho")
         except CertifyError as exc:
             raise E(str(exc)) from None
         blocks_obj = require(obj, "blocks", "", E)
@@ -110,6 +108,30 @@ class StructuredWitness(SwitchingWitness):
             system=system,
             precision_bits=min(bits, 1 << 16),
         )
+
+
+def _system_json(system: SampledSystem | AffineSystem) -> dict:
+    """The system a witness is about: {"system": {k1, k2, Tc}} for the paper's loop, {"family": {A0, A1}} else."""
+    if isinstance(system, AffineSystem):
+        return {"family": family_json(system)}
+    return {"system": system.as_dict()}
+
+
+def _read_system(obj: Any) -> SampledSystem | AffineSystem:
+    E = WitnessFormatError
+    if isinstance(obj, dict) and "family" in obj:
+        if "system" in obj:
+            raise E("a witness is about either 'system' (the paper's loop) or 'family', not both")
+        try:
+            return read_family(obj["family"])
+        except CertifyError as exc:
+            raise E(str(exc)) from None
+    system_obj = require(obj, "system", "", E)
+    gains = [exact_field(require(system_obj, k, "system", E), f"system.{k}", E) for k in ("k1", "k2", "Tc")]
+    try:
+        return SampledSystem(*gains)
+    except CertifyError as exc:
+        raise E(f"system: {exc}") from None
 
 
 def witness_problems(witness: SwitchingWitness) -> list[str]:

@@ -53,6 +53,11 @@ def paper_scaling() -> ExactMatrix:
     return exact_matrix(SCALING)
 
 
+def system_scaling(system: Any) -> ExactMatrix:
+    """S of the system's solver coordinates: the paper's (lmi) S, or a family's own (identity when none given)."""
+    return paper_scaling() if isinstance(system, SampledSystem) else system.solver_coordinates[0]
+
+
 def balancing_for(scaled: Sequence[ExactMatrix], gamma: Fraction, scale: Fraction) -> ExactMatrix:
     """Dyadic R from the degree-2 candidate on the matrices ``scaled`` (= S A_i S^{-1}); I if the solver fails."""
     quadratic = solve_sos(scaled, 2, gamma=gamma, scale=scale)
@@ -102,7 +107,7 @@ def sos_attempt(
     scaling: ExactMatrix,
     gamma: Any = 1,
     scale: Any = 1,
-    system: SampledSystem | None = None,
+    system: Any = None,
     rho: tuple[Fraction, Fraction] | None = None,
     balancing: ExactMatrix | None = None,
 ) -> SosAttempt:
@@ -143,21 +148,22 @@ def sos_attempt(
 
 def lifted_certificate(quadratic: Certificate, degree: int) -> PolynomialCertificate:
     """V = (eta^T P~ eta)^(degree/2) from an (lmi) certificate P (in xi), in eta = S xi, exact (see sos_lift)."""
-    S = paper_scaling()
+    system = quadratic.system
+    S = system_scaling(system)
     S_inverse = inverse(S)
     P_eta = congruence(S_inverse, quadratic.P)  # S^{-T} P S^{-1}
-    vertices = [transform(S, S_inverse, quadratic.system.A_exact(r)) for r in quadratic.rho]
-    Q, grams = lifted_grams(P_eta, vertices, degree, Fraction(1), quadratic.system.Tc)
+    vertices = [transform(S, S_inverse, system.A_exact(r)) for r in quadratic.rho]
+    Q, grams = lifted_grams(P_eta, vertices, degree, Fraction(1), system.scale)
     return PolynomialCertificate(
         degree=degree,
-        basis=monomial_basis(3, degree // 2),
+        basis=monomial_basis(system.n, degree // 2),
         Q=Q,
         S=grams,
         scaling=S,
-        balancing=identity(3),
-        system=quadratic.system,
+        balancing=identity(system.n),
+        system=system,
         rho=quadratic.rho,
-        scale=quadratic.system.Tc,
+        scale=system.scale,
         meta={
             "generator": "certify.sos",
             "source": "quadratic lift: V = (x^T P x)^d of an exactly verified (lmi) P",
@@ -166,4 +172,12 @@ def lifted_certificate(quadratic: Certificate, degree: int) -> PolynomialCertifi
     )
 
 
-__all__ = ["SosAttempt", "paper_scaling", "balancing_for", "round_candidate", "sos_attempt", "lifted_certificate"]
+__all__ = [
+    "SosAttempt",
+    "paper_scaling",
+    "system_scaling",
+    "balancing_for",
+    "round_candidate",
+    "sos_attempt",
+    "lifted_certificate",
+]

@@ -4,8 +4,9 @@ A :class:`PolynomialCertificate` is *data*, not a verdict (only
 :func:`certify.engine.sos.check.check_polynomial_certificate` decides).  It holds
 
 * the vertex matrices: either the paper's system (k1, k2, Tc) and an interval
-  [rho_L, rho_U] -- the vertices are A_d(rho_L), A_d(rho_U) of (Ad) -- or a list of
-  rational n x n ``matrices``;
+  [rho_L, rho_U] -- the vertices are A_d(rho_L), A_d(rho_U) of (Ad) --, or an affine
+  ``family`` {A0, A1} (A(rho) = A0 + rho A1, any n up to :data:`MAX_DIMENSION`) and an
+  interval -- the vertices are A(rho_L), A(rho_U) --, or a list of rational n x n ``matrices``;
 * the coordinates y = R S x (``coordinates.scaling`` S: the integer matrix of
   (lmi)'s Tc-scaled coordinates, or I; ``coordinates.balancing`` R: dyadic);
 * the form degree 2d, the monomial basis z (every exponent tuple of degree d),
@@ -26,6 +27,7 @@ Schema ``certify.polynomial/1`` (JSON)::
 
     {"schema": "certify.polynomial/1",
      "system": {"k1": "10", "k2": "100", "Tc": "1/10000"}, "rho": ["1/10", "90"],   # or "matrices": [...]
+                                                  # or "family": {"A0": [...], "A1": [...]}, "rho": [...]
      "coordinates": {"scaling": [[1,0,0],[0,1,0],[0,1,-1]], "balancing": [[...]]},
      "degree": 6, "basis": [[3,0,0], [2,1,0], ...],
      "gamma": "1", "scale": "1/10000",
@@ -51,21 +53,25 @@ from fractions import Fraction
 from typing import Any
 
 from certify.atomic import atomic_write_text
+from certify.engine.affine import AffineSystem
 from certify.engine.certificate import (
     _exact_field,
     _jsonable,
     _plain_numbers,
     decode,
+    family_json,
     read_certificate_text,
+    read_family,
     reject_unknown_fields,
 )
+from certify.engine.family import rho_interval
 from certify.engine.linalg import ExactMatrix, matmul
 from certify.engine.sos.coordinates import inverse as exact_inverse
 from certify.engine.sos.coordinates import transform
 from certify.engine.sos.polynomial import Exponent
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, CertifyError
-from certify.numbers import format_exact, interval
+from certify.numbers import format_exact
 
 SCHEMA = "certify.polynomial/1"
 #: size caps: a file may not make the checker build huge exact objects
@@ -76,6 +82,7 @@ MAX_MATRICES = 32
 FIELDS = {
     "schema",
     "system",
+    "family",
     "rho",
     "matrices",
     "coordinates",
@@ -98,6 +105,15 @@ SYSTEM_COVERAGE = (
     "interval is covered by this vertex-JSR argument, not by convexity of V (V itself is only proved to decrease "
     "at the two vertices)."
 )
+FAMILY_COVERAGE = (
+    "every sequence rho_k in [rho_L, rho_U]: A(rho) = A0 + rho A1 is affine in rho, so every A(rho_k) is a convex "
+    "combination of the vertex matrices A(rho_L) and A(rho_U); the joint spectral radius of the convex hull of "
+    "a finite set equals that of the set, and V proves JSR{A(rho_L), A(rho_U)} < gamma <= 1, so every such "
+    "sequence is uniformly exponentially stable. V is a polynomial, not a convex function: the interior of the "
+    "interval is covered by this vertex-JSR argument, not by convexity of V (V itself is only proved to decrease "
+    "at the two vertices)."
+)
+
 MATRICES_COVERAGE = (
     "every product of the listed matrices and of matrices in their convex hull: V proves JSR{A_1, ..., A_m} < gamma, "
     "and the joint spectral radius of the convex hull of a finite set equals that of the set. V is a polynomial, not "
@@ -165,7 +181,7 @@ class PolynomialCertificate:
     S: tuple[ExactMatrix, ...]
     scaling: ExactMatrix
     balancing: ExactMatrix
-    system: SampledSystem | None = None
+    system: SampledSystem | AffineSystem | None = None
     rho: tuple[Fraction, Fraction] | None = None
     matrices: tuple[ExactMatrix, ...] | None = None
     gamma: Fraction = Fraction(1)
@@ -196,15 +212,19 @@ class PolynomialCertificate:
         if (self.system is None) == (self.matrices is None):
             raise CertificateFormatError("a polynomial certificate holds either 'system' with 'rho' or 'matrices'")
         if self.system is not None:
-            if not isinstance(self.system, SampledSystem):
-                raise CertificateFormatError(f"system must be a SampledSystem, got {type(self.system).__name__}")
+            if not isinstance(self.system, (SampledSystem, AffineSystem)):
+                raise CertificateFormatError(
+                    f"system must be a SampledSystem or an AffineSystem, got {type(self.system).__name__}"
+                )
+            if self.system.n > MAX_DIMENSION:
+                raise CertificateFormatError(f"family has {self.system.n} states; at most {MAX_DIMENSION} here")
             if not isinstance(self.rho, (tuple, list)) or len(self.rho) != 2:
                 raise CertificateFormatError(f"rho must be a pair [rho_L, rho_U], got {self.rho!r}")
             try:
-                object.__setattr__(self, "rho", interval(self.rho[0], self.rho[1], "rho"))
+                object.__setattr__(self, "rho", rho_interval(self.system, self.rho[0], self.rho[1], "rho"))
             except CertifyError as exc:
                 raise CertificateFormatError(str(exc)) from None
-            return 3
+            return self.system.n
         if self.rho is not None:
             raise CertificateFormatError("rho belongs to a system certificate, not to one over 'matrices'")
         if not isinstance(self.matrices, (list, tuple)) or not 1 <= len(self.matrices) <= MAX_MATRICES:
@@ -229,6 +249,8 @@ class PolynomialCertificate:
 
     @property
     def coverage(self) -> str:
+        if isinstance(self.system, AffineSystem):
+            return FAMILY_COVERAGE
         return SYSTEM_COVERAGE if self.system is not None else MATRICES_COVERAGE
 
     def vertex_matrices(self) -> tuple[ExactMatrix, ...]:
@@ -253,7 +275,10 @@ class PolynomialCertificate:
     def core(self) -> dict:
         """The mathematical content: what the hash covers and the checker reads (plus the fixed coverage)."""
         out: dict[str, Any] = {"schema": SCHEMA}
-        if self.system is not None:
+        if isinstance(self.system, AffineSystem):
+            out["family"] = family_json(self.system)
+            out["rho"] = [format_exact(r) for r in self.rho]
+        elif self.system is not None:
             out["system"] = self.system.as_dict()
             out["rho"] = [format_exact(r) for r in self.rho]
         else:
@@ -303,6 +328,9 @@ class PolynomialCertificate:
         meta = obj.get("meta", {})
         if not isinstance(meta, dict):
             raise CertificateFormatError("meta must be an object")
+        if "system" in obj and "family" in obj:
+            raise CertificateFormatError("a polynomial certificate holds either 'system' or 'family', not both")
+        system = _system(obj["system"]) if "system" in obj else read_family(obj["family"]) if "family" in obj else None
         cert = cls(
             degree=obj["degree"],
             basis=obj["basis"],
@@ -310,8 +338,8 @@ class PolynomialCertificate:
             S=obj["S"],
             scaling=coordinates["scaling"],
             balancing=coordinates["balancing"],
-            system=_system(obj["system"]) if "system" in obj else None,
-            rho=_rho(obj.get("rho")) if "system" in obj else obj.get("rho"),
+            system=system,
+            rho=_rho(obj.get("rho")) if system is not None else obj.get("rho"),
             matrices=obj.get("matrices"),
             gamma=obj.get("gamma", Fraction(1)),
             scale=obj["scale"],
@@ -372,6 +400,7 @@ def dump(cert: PolynomialCertificate, path: str | os.PathLike, force: bool = Fal
 __all__ = [
     "SCHEMA",
     "SYSTEM_COVERAGE",
+    "FAMILY_COVERAGE",
     "MATRICES_COVERAGE",
     "MAX_DIMENSION",
     "MAX_DEGREE",

@@ -38,16 +38,24 @@ from certify.engine import interval as quadratic_interval
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.decide import certify_interval
+from certify.engine.family import (
+    System,
+    frozen_test_name,
+    frozen_upper_cap,
+    is_family,
+    matrix_name,
+    rho_interval,
+    rho_point,
+)
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
-from certify.engine.interval import IntervalSearch
-from certify.engine.sos.candidate import SosAttempt, lifted_certificate, paper_scaling, sos_attempt
+from certify.engine.interval import IntervalSearch, _magnitude
+from certify.engine.sos.candidate import SosAttempt, lifted_certificate, sos_attempt, system_scaling
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.check import PolynomialVerification, check_polynomial_certificate
 from certify.engine.sos.coordinates import dyadic_balancing, identity, transform
 from certify.engine.sos.solve import SosCandidate, solve_sos
-from certify.engine.system import SampledSystem
 from certify.engine.witness.refutation import refute_structured
-from certify.numbers import PARAMETER_MAX, format_exact, interval, positive
+from certify.numbers import PARAMETER_MAX, format_exact
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 from certify.verdict import Verdict
 
@@ -93,7 +101,7 @@ BALANCING_SHRINK = Fraction(4, 5)
 @functools.lru_cache(
     maxsize=64
 )  # deterministic (no warm start); sos4, sos6 and sos8 of one ladder balance the same box
-def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12):
+def interval_balancing(system: System, lo: Fraction, hi: Fraction, tries: int = 12):
     """Dyadic R from the max-margin quadratic (degree-2) candidate on the largest interval [lo, h], h = lo +
     0.8^k (hi - lo), where that candidate has a positive margin.
 
@@ -102,34 +110,35 @@ def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries:
     and 8; with the quadratic of a certifiable sub-interval the margin is 0.05 and Tc = 1e-6 reaches 8927
     (degree 6) and 9898 (degree 8) (measured).
     """
-    S = paper_scaling()
+    S = system_scaling(system)
+    S_inverse = system.solver_coordinates[1]
     h, last = hi, None
     for _ in range(tries):
-        candidate = solve_sos([transform(S, S, system.A_exact(r)) for r in (lo, h)], 2, scale=system.Tc)
+        candidate = solve_sos([transform(S, S_inverse, system.A_exact(r)) for r in (lo, h)], 2, scale=system.scale)
         last = candidate if candidate.Q is not None else last
         if candidate.ok:
             break
         h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
         if not h > lo:
             break
-    return identity(3) if last is None else dyadic_balancing(last.Q)
+    return identity(system.n) if last is None else dyadic_balancing(last.Q)
 
 
-def system_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> SosAttempt:
-    """One SOS attempt on the vertices A_d(lo), A_d(hi), Tc-scaled (scale = Tc), in y = R S xi."""
+def system_attempt(system: System, lo: Fraction, hi: Fraction, degree: int) -> SosAttempt:
+    """One SOS attempt on the vertices A(lo), A(hi), scaled by the system's h (Tc for the paper), in y = R S xi."""
     rho = (lo, hi)
     return sos_attempt(
         [system.A_exact(r) for r in rho],
         degree,
-        scaling=paper_scaling(),
-        scale=system.Tc,
+        scaling=system_scaling(system),
+        scale=system.scale,
         system=system,
         rho=rho,
         balancing=interval_balancing(system, lo, hi),
     )
 
 
-def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int):
+def exact_attempt(system: System, lo: Fraction, hi: Fraction, degree: int):
     """(certificate, verification) if the SOS attempt on [lo, hi] passes the exact check, else None."""
     cert = system_attempt(system, lo, hi, degree).certificate
     if cert is None:
@@ -138,7 +147,7 @@ def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int
     return (cert, check) if check.valid else None
 
 
-def lifted_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int):
+def lifted_attempt(system: System, lo: Fraction, hi: Fraction, degree: int):
     """(certificate, verification) of V = (x^T P x)^d if (lmi) certifies [lo, hi] exactly, else None."""
     quadratic = certify_interval(system, lo, hi, refute=False)
     if quadratic.certificate is None:
@@ -148,7 +157,7 @@ def lifted_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: in
     return (cert, check) if check.valid else None
 
 
-def _frozen_refutation(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> SosResult | None:
+def _frozen_refutation(system: System, lo: Fraction, hi: Fraction, degree: int) -> SosResult | None:
     for r in (lo, hi):
         if not frozen_schur_exact(system, r):
             return SosResult(
@@ -158,21 +167,22 @@ def _frozen_refutation(system: SampledSystem, lo: Fraction, hi: Fraction, degree
                 None,
                 None,
                 None,
-                reason=f"A_d(rho) is not Schur stable at the endpoint rho = {format_exact(r)} (exact Jury test)",
+                reason=f"{matrix_name(system)}(rho) is not Schur stable at the endpoint rho = {format_exact(r)} "
+                f"({frozen_test_name(system)})",
                 refutation={"kind": "frozen", "rho": format_exact(r)},
             )
     return None
 
 
 def certify_switching_sos(
-    system: SampledSystem, rho_lo: Any, rho_hi: Any, degree: int = 6, *, refute: bool = True, lift: bool = True
+    system: System, rho_lo: Any, rho_hi: Any, degree: int = 6, *, refute: bool = True, lift: bool = True
 ) -> SosResult:
     """Decide [rho_lo, rho_hi] for arbitrary switching with a degree-``degree`` polynomial certificate.
 
     ``refute``: test the endpoints (exact Jury) and search switching witnesses when nothing is certified;
     ``lift``: fall back to the exact lift of an (lmi) certificate.
     """
-    lo, hi = interval(rho_lo, rho_hi, "rho")
+    lo, hi = rho_interval(system, rho_lo, rho_hi)
     if refute and (frozen := _frozen_refutation(system, lo, hi, degree)) is not None:
         return frozen
     attempt = system_attempt(system, lo, hi, degree)
@@ -202,12 +212,12 @@ def certify_switching_sos(
     return SosResult(Verdict.INCONCLUSIVE, (lo, hi), degree, None, None, attempt.candidate, reason=reason)
 
 
-def _steer(system: SampledSystem, lo: Fraction, degree: int) -> Callable[[Fraction], Any]:
+def _steer(system: System, lo: Fraction, degree: int) -> Callable[[Fraction], Any]:
     """Bisection probe: the (unchecked) candidate certificate on [lo, hi] if the solver margin is positive."""
     return lambda hi: system_attempt(system, lo, hi, degree).certificate
 
 
-def _start(system: SampledSystem, lo: Fraction, degree: int, cap: float, budget: Budget | None = None):
+def _start(system: System, lo: Fraction, degree: int, cap: float, budget: Budget | None = None):
     """(good, best, bad, iterations): the quadratic engine's verified end lifted to degree 2d, else an outward
     bracket of exact SOS attempts from lo (the certifiable range may be very short)."""
     quadratic = quadratic_interval.max_upper(system, lo, rho_hi_max=cap, budget=budget)
@@ -216,15 +226,14 @@ def _start(system: SampledSystem, lo: Fraction, degree: int, cap: float, budget:
         check = check_polynomial_certificate(cert)
         if check.valid:
             return quadratic.rho_hi, (cert, check), Fraction(cap), quadratic.iterations
-    steps = sorted(
-        [float(lo) * f for f in (1e-6, 1e-4, 1e-2, 0.3)] + [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
-    )
+    m = _magnitude(lo)
+    steps = sorted([m * f for f in (1e-6, 1e-4, 1e-2, 0.3)] + [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)])
     candidates = [h for h in (round_digits(float(lo) + s, RHO_DIGITS + 4) for s in steps) if lo < h < cap]
     return bracket_outwards(candidates, lambda hi: exact_attempt(system, lo, hi, degree), Fraction(cap))
 
 
 def max_upper_sos(
-    system: SampledSystem,
+    system: System,
     rho_lo: Any,
     degree: int = 6,
     rho_hi_max: Any | None = None,
@@ -237,12 +246,11 @@ def max_upper_sos(
     certificate is exactly verified; ``bracket`` = (certified, failed) where the bisection stopped.
     """
     start = time.perf_counter()
-    lo = positive(rho_lo, "rho_lo")
+    lo = rho_point(system, rho_lo, "rho_lo")
     width = BISECTION_REL_WIDTH if rel_width is None else rel_width
-    upper = frozen_interval(system).upper_float
-    limit = math.inf if upper is None else upper
-    cap = limit if rho_hi_max is None else min(limit, float(positive(rho_hi_max, "rho_hi_max")))
-    cap = cap if math.isfinite(cap) else 1e6 * float(lo)
+    limit = frozen_upper_cap(system, lo) if is_family(system) else _paper_limit(system)
+    cap = limit if rho_hi_max is None else min(limit, float(rho_point(system, rho_hi_max, "rho_hi_max")))
+    cap = cap if math.isfinite(cap) else float(lo) + 1e6 * _magnitude(lo)
     cap = min(cap, float(PARAMETER_MAX))  # past the supported range of rho nothing is searched
     if cap <= float(lo):
         return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
@@ -296,6 +304,12 @@ def _bisect_sos(system, lo, degree, state, width, limit, start, budget) -> Inter
     return IntervalSearch(
         "upper", lo, good, best[0], best[1], (good, b), steps, limit, time.perf_counter() - start, _stopped(budget)
     )
+
+
+def _paper_limit(system: Any) -> float:
+    """The paper's frozen end as the exact frozen interval rounds it (the cap its searches have always used)."""
+    upper = frozen_interval(system).upper_float
+    return math.inf if upper is None else upper
 
 
 def _stopped(budget: Budget | None) -> str:

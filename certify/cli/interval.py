@@ -5,6 +5,8 @@ frozen-rho Schur interval (Jury, closed form) and the smallest rho_U at which an
 explicit switching witness (spectral radius > 1, proved) was found, i.e. the
 certified / unknown / refuted ranges side by side.  With ``--rho LO HI`` it decides
 the single interval [rho_L, rho_U]; with ``--lower`` it searches the smallest rho_L.
+``--system FILE`` runs the same on a user's affine family A(rho) = A0 + rho A1 (a system file, JSON or TOML;
+:mod:`certify.cli.interval_system` says what differs).
 
 Every search is bounded by ``--budget`` seconds (then: inconclusive, with the reason)
 and reports progress on stderr when it takes longer than 2 s.  People read decimals
@@ -21,10 +23,12 @@ from fractions import Fraction
 from pathlib import Path
 
 from certify.atomic import check_output_file
+from certify.cli import interval_system
 from certify.cli.arguments import add_force, seconds
 from certify.console import log
 from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
 from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
+from certify.engine.family import System, is_family
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
 from certify.engine.interval import min_lower
 from certify.engine.rate import decide as rate_decide
@@ -56,14 +60,15 @@ DEFAULT_RHO_L = "0.1"
 
 def add_arguments(parser) -> None:
     parser.add_argument(
-        "--k1", metavar="X", default=PAPER_GAINS["k1"], help=f"outer gain k1 [1/s] (default {PAPER_GAINS['k1']})"
+        "--system",
+        default=None,
+        metavar="FILE",
+        help="a system file (JSON or .toml) of your own loop A(rho) = A0 + rho A1 instead of the paper's; its "
+        "optional rho = [lo, hi] is decided (or searched from, when lo = hi) unless --rho is given",
     )
-    parser.add_argument(
-        "--k2", metavar="X", default=PAPER_GAINS["k2"], help=f"inner gain k2 [1/s] (default {PAPER_GAINS['k2']})"
-    )
-    parser.add_argument(
-        "--Tc", metavar="X", default=PAPER_GAINS["Tc"], help=f"sample period Tc [s] (default {PAPER_GAINS['Tc']})"
-    )
+    parser.add_argument("--k1", metavar="X", default=None, help=f"outer gain k1 [1/s] (default {PAPER_GAINS['k1']})")
+    parser.add_argument("--k2", metavar="X", default=None, help=f"inner gain k2 [1/s] (default {PAPER_GAINS['k2']})")
+    parser.add_argument("--Tc", metavar="X", default=None, help=f"sample period Tc [s] (default {PAPER_GAINS['Tc']})")
     parser.add_argument(
         "--rho",
         nargs=2,
@@ -130,7 +135,7 @@ def _f(x: Fraction | None) -> str | None:
     return None if x is None else format_exact(x)
 
 
-def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
+def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
     """Each class in order until one certifies [lo, hi]; else a proved witness refutes it."""
     result, tried, last = None, [], None
     for cls in select(args.classes, args.delta):
@@ -161,7 +166,7 @@ def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Bud
         "class": tried[-1]["class"] if tried else None,
     }
     if last is not None and last.name == RATE:
-        out["assumes"] = _rate_assumption(last.delta)
+        out["assumes"] = _rate_assumption(last.delta, system)
         if isinstance(out["refutation"], SwitchingWitness):
             out["refutation"] = {**out["refutation"].to_json(), "kind": "switching"}
     elif result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
@@ -204,7 +209,7 @@ def _search_budget(budget: Budget) -> SearchBudget:
     return SearchBudget(seconds=max(0.01, min(20.0, budget.remaining())))
 
 
-def _search_upper(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterval, args, budget: Budget):
+def _search_upper(system: System, rho_lo: Fraction, frozen: FrozenInterval, args, budget: Budget):
     if not frozen_schur_exact(system, rho_lo):
         return {
             "mode": "search",
@@ -257,33 +262,38 @@ def _search_upper(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterva
         },
     }
     if rate is not None:
-        out["classes"].append(_rate_row(rate, frozen, rho_lo))
-    if refutation is None and (note := search_cap_note(system)):
+        out["classes"].append(_rate_row(rate, frozen, rho_lo, system))
+    if refutation is None and (note := search_cap_note(system, rho_lo)):
         out["domain_note"] = note  # a derived end past the supported range: searched up to its end, and said so
     return out, search
 
 
-def _rate_assumption(delta: Fraction) -> dict:
+def _rate_assumption(delta: Fraction, system: System) -> dict:
+    loop = (
+        "for xi_(k+1) = A(rho_k) xi_k"
+        if is_family(system)
+        else "for xi_(k+1) = A_d(rho_k) xi_k of (Ad) (a constant plant gain a; a changing a adds the (jumpdir) term)"
+    )
     return {
         "rate_bound": format_exact(delta),
         "rate_bound_float": float(delta),
         "statement": f"every rho sequence in the interval with |rho_(k+1) - rho_k| <= {decimal_text(delta)} per sample, "
-        "for xi_(k+1) = A_d(rho_k) xi_k of (Ad) (a constant plant gain a; a changing a adds the (jumpdir) term)",
+        + loop,
     }
 
 
-def _rate_row(rate, frozen: FrozenInterval, rho_lo: Fraction) -> dict:
+def _rate_row(rate, frozen: FrozenInterval, rho_lo: Fraction, system: System) -> dict:
     """The rate class's row: refuted from the frozen limit (the constant sequence is admissible at every rate)."""
     cls, search = rate
     limit = Fraction(frozen.upper) if frozen.upper is not None and _is_rational(frozen.upper) else None
     row = _class_row(RATE, search, limit, rho_lo)
-    row["assumes"] = _rate_assumption(cls.delta)
+    row["assumes"] = _rate_assumption(cls.delta, system)
     return row
 
 
-def _rate_only(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterval, rate, budget: Budget):
+def _rate_only(system: System, rho_lo: Fraction, frozen: FrozenInterval, rate, budget: Budget):
     cls, search = rate
-    row = _rate_row(rate, frozen, rho_lo)
+    row = _rate_row(rate, frozen, rho_lo, system)
     out = {
         "mode": "search",
         "class": RATE,
@@ -333,7 +343,7 @@ def _class_row(name: str, search, refuted_from, rho_lo: Fraction) -> dict:
     }
 
 
-def _search_lower(system: SampledSystem, rho_hi: Fraction, args, budget: Budget):
+def _search_lower(system: System, rho_hi: Fraction, args, budget: Budget):
     """Smallest certified rho_L for fixed rho_U, and the largest rho_L with a proved switching witness."""
     if not frozen_schur_exact(system, rho_hi):
         # A_d(rho_U) itself is not Schur (exact Jury test): no rho_L can be certified, and every interval is refuted
@@ -351,8 +361,8 @@ def _search_lower(system: SampledSystem, rho_hi: Fraction, args, budget: Budget)
     refutation, note = None, ""
     if not args.no_refute and search.rho_lo is not None and not budget.expired():
         log("certify interval: searching switching witnesses below rho_L* (long blocks: this can take a minute)")
-        stop = search.rho_lo / 100
-        if stop < PARAMETER_MIN:  # a derived end past the supported range: search up to its end, and say so
+        stop = interval_system.lower_stop(system, search.rho_lo, rho_hi) if is_family(system) else search.rho_lo / 100
+        if not is_family(system) and stop < PARAMETER_MIN:  # a derived end past the supported range: say so
             stop = PARAMETER_MIN
             note = "the switching search below rho_L* stops at rho = 1e-9, the end of the supported range [1e-9, 1e9]"
         refutation = refutation_frontier_lower(
@@ -386,11 +396,22 @@ def _delta(text: str | None) -> Fraction | None:
     return Fraction(0) if nonnegative(text, "--delta") == 0 else parameter(text, "--delta")
 
 
+def _system(args) -> tuple[System, tuple[Fraction, Fraction | None]]:
+    """The system and (rho_L, rho_U or None): the paper's loop of --k1 --k2 --Tc, or the family of --system."""
+    if args.system is not None:
+        found = interval_system.load(args)
+        return found.system, interval_system.ends(found.system, found.rho, args)
+    gains = {flag: getattr(args, flag) or PAPER_GAINS[flag] for flag in ("k1", "k2", "Tc")}
+    system = SampledSystem(*(parameter(gains[flag], f"--{flag}") for flag in ("k1", "k2", "Tc")))
+    return system, _ends(args)
+
+
 def run(args) -> int:
-    system = SampledSystem(parameter(args.k1, "--k1"), parameter(args.k2, "--k2"), parameter(args.Tc, "--Tc"))
     args.delta = _delta(args.delta)
     select(args.classes, args.delta)  # a bad --class is refused before any work
-    rho_lo, rho_hi = _ends(args)
+    system, (rho_lo, rho_hi) = _system(args)
+    if args.delta is not None and not rate_decide.accepts(system):
+        raise ParameterError(f"--delta: the rate class takes at most {rate_decide.MAX_STATES} states, got {system.n}")
     if args.lower and rho_hi is None:
         raise ParameterError("--lower needs an upper end (--rho LO HI or --rho-hi HI)")
     if args.lower and (args.classes is not None or args.delta is not None):
@@ -398,8 +419,9 @@ def run(args) -> int:
     if args.out:
         check_output_file(Path(args.out), "--out", args.force)  # before any search: a bad --out costs nothing
     budget = Budget(args.budget, label="certify interval", report=True)
-    frozen = frozen_interval(system)
-    out: dict = {"system": system.as_dict(), "rho_L": format_exact(rho_lo), "frozen_interval": frozen.to_json()}
+    frozen = interval_system.frozen(system, rho_lo) if is_family(system) else frozen_interval(system)
+    described = interval_system.system_json(system) if is_family(system) else system.as_dict()
+    out: dict = {"system": described, "rho_L": format_exact(rho_lo), "frozen_interval": frozen.to_json()}
     with budget.bounding():  # one budget for the whole command: every search, solve and witness proof reads it
         if args.lower:
             part, found = _search_lower(system, rho_hi, args, budget)
@@ -456,8 +478,11 @@ def _is_rational(text: str) -> bool:
 
 def _print_text(out: dict, exact: bool) -> None:
     fi, s = out["frozen_interval"], out["system"]
-    shown = {k: (s[k] if exact else decimal_text(Fraction(s[k]))) for k in ("k1", "k2", "Tc")}
-    print(f"system           k1={shown['k1']} k2={shown['k2']} Tc={shown['Tc']}")
+    if "A0" in s:
+        print(interval_system.system_line(s))
+    else:
+        shown = {k: (s[k] if exact else decimal_text(Fraction(s[k]))) for k in ("k1", "k2", "Tc")}
+        print(f"system           k1={shown['k1']} k2={shown['k2']} Tc={shown['Tc']}")
     lower_mode = out.get("mode") == "lower"
     print(f"rho_L            {_num(out['rho_L'], exact, not lower_mode) if out.get('rho_L') else 'none certified'}")
     print(f"rho_U            {_num(out.get('rho_U'), exact, True) if out.get('rho_U') else 'none certified'}")
@@ -495,8 +520,11 @@ def _print_text(out: dict, exact: bool) -> None:
     else:
         print("certificate      none")
     pieces = " U ".join(f"({_piece_end(a, exact)}, {_piece_end(b, exact)})" for a, b in fi["pieces"]) or "empty"
+    if "A0" in s and not exact:  # a family's ends are algebraic roots: people read them as decimals (exact: --exact)
+        pieces = interval_system.pieces_line(fi) or pieces
     approx = f"; ~{fi['upper_float']:.10g}" if fi["upper_float"] is not None else ""
-    print(f"frozen_interval  {pieces}  (A_d(rho) Schur, Jury conditions{approx})")
+    test = f"A(rho) Schur, {fi['method']}" if "A0" in s else "A_d(rho) Schur, Jury conditions"
+    print(f"frozen_interval  {pieces}  ({test}{approx})")
     _print_refutation(out, exact)
     _print_ranges(out, exact)
 
@@ -506,7 +534,8 @@ def _print_refutation(out: dict, exact: bool) -> None:
     if ref is None:
         print("refutation       none found")
     elif ref.get("kind") == "frozen":
-        print(f"refutation       A_d({_num(ref['rho'], exact, False)}) is not Schur stable (frozen)")
+        matrix = "A" if "A0" in out["system"] else "A_d"
+        print(f"refutation       {matrix}({_num(ref['rho'], exact, False)}) is not Schur stable (frozen)")
     else:
         w = ref if "blocks" in ref else ref["witness"]
         seq = " ".join(f"A({_num(r, exact, False)})^{n}" for r, n in reversed(w["blocks"]))

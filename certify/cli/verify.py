@@ -16,7 +16,8 @@ from fractions import Fraction
 
 from certify.console import log
 from certify.engine import kinds
-from certify.engine.certificate import Certificate
+from certify.engine.affine import AffineSystem
+from certify.engine.certificate import Certificate, family_json
 from certify.errors import ExitCode
 from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound
 
@@ -52,11 +53,16 @@ def _bound(x: Fraction, lower: bool, exact: bool, digits: int = 8) -> str:
     return format_lower_bound(x, digits) if lower else format_upper_bound(x, digits)
 
 
+def _system_line(system) -> str:
+    if isinstance(system, AffineSystem):
+        return f"system        A(rho) = A0 + rho A1, n = {system.n} (an affine family)"
+    return f"system        k1={decimal_text(system.k1)} k2={decimal_text(system.k2)} Tc={decimal_text(system.Tc)}"
+
+
 def _quadratic_lines(cert: Certificate, result, exact: bool) -> list[str]:
     lo, hi = (decimal_text(r) for r in cert.rho)
-    s = cert.system
     lines = [
-        f"system        k1={decimal_text(s.k1)} k2={decimal_text(s.k2)} Tc={decimal_text(s.Tc)}",
+        _system_line(cert.system),
         f"interval      rho in [{lo}, {hi}]",
         f"lambda_min(P) {result.lambda_min_P:.8g}  (proved > {_bound(result.lambda_min_P_lower, True, exact)})",
     ]
@@ -94,7 +100,9 @@ def run(args) -> int:
             "sha256_matches": matches,
             **result.to_json(),
         }
-        if isinstance(cert, Certificate):
+        if isinstance(cert, Certificate) and isinstance(cert.system, AffineSystem):
+            out.update(family=family_json(cert.system), rho=[format_exact(r) for r in cert.rho])
+        elif isinstance(cert, Certificate):
             out.update(system=cert.system.as_dict(), rho=[format_exact(r) for r in cert.rho])
         print(json.dumps(out, indent=2))
     else:

@@ -83,7 +83,7 @@ def _guardians(A: ExactMatrix) -> tuple[Fraction, Fraction, Fraction]:
     return plus, minus, pair
 
 
-def _interpolate(xs: list[Fraction], ys: list[Fraction]) -> tuple[Fraction, ...]:
+def interpolate(xs: list[Fraction], ys: list[Fraction]) -> tuple[Fraction, ...]:
     """Coefficients (c_0, ..., c_d) of the polynomial through (xs, ys), exactly (Newton's divided differences)."""
     d = len(xs)
     table = list(ys)
@@ -104,7 +104,7 @@ def guardian_polynomials(system: AffineSystem) -> tuple[tuple[Fraction, ...], ..
     degrees = (n, n, n * (n - 1))
     points = [Fraction(k) for k in range(max(degrees) + 1)]
     values = [_guardians(system.A_exact(x)) for x in points]
-    return tuple(_interpolate(points[: d + 1], [v[which] for v in values[: d + 1]]) for which, d in enumerate(degrees))
+    return tuple(interpolate(points[: d + 1], [v[which] for v in values[: d + 1]]) for which, d in enumerate(degrees))
 
 
 @dataclass(frozen=True)
@@ -250,5 +250,6 @@ __all__ = [
     "determinant",
     "frozen_set",
     "guardian_polynomials",
+    "interpolate",
     "second_compound",
 ]

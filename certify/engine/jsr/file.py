@@ -5,6 +5,10 @@ Two forms (JSON object; an optional ``meta`` object is informative and ignored):
     {"matrices": [M1, M2, ...]}
     {"A0": M, "A1": M, "rho": [lo, hi]}        # the family {A0 + rho A1 : rho in [lo, hi]}
 
+The second is a system file (:mod:`certify.engine.system_file`, JSON or ``.toml``, with its optional
+``states``, ``name`` and ``scale``) whose ``rho`` is required here: the same file ``certify interval --system``
+reads.
+
 Each M is a non-empty square list of rows; every entry is a decimal or rational string ("0.5",
 "1/3", "1e-4") or a JSON number, read exactly from its text by the strict decoder of certificate
 files (:func:`certify.engine.certificate.decode`: no duplicate keys, no NaN/Infinity, the size caps
@@ -21,6 +25,8 @@ from certify.engine.certificate import decode
 from certify.engine.exact_fields import exact_field
 from certify.engine.jsr.matrix_set import MAX_DIMENSION, MAX_MATRICES, MatrixSet
 from certify.engine.linalg import ExactMatrix
+from certify.engine.system_file import KEYS as SYSTEM_KEYS
+from certify.engine.system_file import SystemFile, SystemFileError, load_system, parse_system
 from certify.errors import CertificateFormatError, CertifyError
 from certify.input_files import read_text
 
@@ -64,31 +70,31 @@ def _matrices(obj: dict) -> MatrixSet:
 
 
 def _affine(obj: dict) -> MatrixSet:
-    for key in ("A0", "A1", "rho"):
-        if key not in obj:
-            raise JsrInputError(f"missing field {key!r} (an affine family needs A0, A1 and rho)")
-    A0, A1 = parse_matrix(obj["A0"], "A0"), parse_matrix(obj["A1"], "A1")
-    if len(A0) != len(A1):
-        raise JsrInputError(f"A1 is {len(A1)}x{len(A1)} but A0 is {len(A0)}x{len(A0)}")
-    rho = obj["rho"]
-    if not isinstance(rho, list) or len(rho) != 2:
-        raise JsrInputError(f"rho must be a list [lo, hi], got {_shape(rho)}")
-    lo, hi = exact_field(rho[0], "rho[0]", JsrInputError), exact_field(rho[1], "rho[1]", JsrInputError)
-    if hi < lo:
-        raise JsrInputError(f"rho must satisfy lo <= hi, got [{rho[0]}, {rho[1]}]")
-    return MatrixSet.affine(A0, A1, lo, hi)
+    try:
+        return _vertices(parse_system(obj, "system"))
+    except SystemFileError as exc:
+        raise JsrInputError(str(exc)) from None
+
+
+def _vertices(system_file: SystemFile) -> MatrixSet:
+    """The vertex set {A(lo), A(hi)} of a system file, which must give rho here."""
+    if system_file.rho is None:
+        raise JsrInputError("missing field 'rho' (an affine family needs A0, A1 and rho)")
+    system = system_file.system
+    return MatrixSet.affine(system.A0, system.A1, *system_file.rho)
 
 
 def parse_matrix_set(obj: Any) -> MatrixSet:
     """The matrix set of a decoded input object (either form)."""
     if not isinstance(obj, dict):
         raise JsrInputError(f"the input must be a JSON object, got {type(obj).__name__}")
-    known = {"matrices", "A0", "A1", "rho", "meta"}
+    known = {"matrices", "meta", *SYSTEM_KEYS}
     for key in obj:
         if key not in known:
             raise JsrInputError(f"unknown field {key!r} (expected 'matrices', or 'A0', 'A1' and 'rho')")
-    if "matrices" in obj and any(k in obj for k in ("A0", "A1", "rho")):
-        raise JsrInputError("give either 'matrices' or 'A0', 'A1' and 'rho', not both")
+    family_keys = [k for k in SYSTEM_KEYS if k != "meta" and k in obj]
+    if "matrices" in obj and family_keys:
+        raise JsrInputError(f"give either 'matrices' or a system (A0, A1, rho), not both: {family_keys[0]!r} is given")
     if "matrices" in obj:
         return _matrices(obj)
     if any(k in obj for k in ("A0", "A1", "rho")):
@@ -105,7 +111,12 @@ def loads_matrix_set(text: str, source: str = "input") -> MatrixSet:
 
 
 def load_matrix_set(path: str | os.PathLike) -> MatrixSet:
-    """Read and parse an input file; unreadable or malformed files raise JsrInputError."""
+    """Read and parse an input file (``.toml``: a system file); unreadable or malformed files raise JsrInputError."""
+    if str(path).lower().endswith(".toml"):
+        try:
+            return _vertices(load_system(path))
+        except SystemFileError as exc:
+            raise JsrInputError(str(exc)) from None
     return loads_matrix_set(read_text(path, "matrix file", JsrInputError), str(path))
 
 

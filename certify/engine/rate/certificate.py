@@ -1,6 +1,8 @@
 """The rate-bounded certificate file ``certify.rate/1``: data, not a verdict.
 
-A :class:`RateCertificate` holds the system (k1, k2, Tc), the interval [rho_L, rho_U], the
+A :class:`RateCertificate` holds the system (the paper's k1, k2, Tc, or ``family`` {A0, A1} of an affine family
+A(rho) = A0 + rho A1, its P then n x n in the family's state and ``coordinates`` :data:`FAMILY_COORDINATES`), the
+interval [rho_L, rho_U], the
 declared rate bound delta (|rho_{k+1} - rho_k| <= delta per sample) and P(rho), all exact.
 Whether it proves stability is decided only by :func:`certify.engine.rate.check.check_rate_certificate`.
 
@@ -37,30 +39,35 @@ from itertools import pairwise
 from typing import Any
 
 from certify.atomic import atomic_write_text
+from certify.engine.affine import AffineSystem
 from certify.engine.certificate import (
     _exact_field,
     _jsonable,
     _plain_numbers,
     _validate_matrix,
     decode,
+    family_json,
     read_certificate_text,
+    read_family,
     reject_unknown_fields,
 )
+from certify.engine.family import rho_interval
 from certify.engine.linalg import ExactMatrix
 from certify.engine.rate.parametrisation import AFFINE, KINDS, PIECEWISE_AFFINE, Parametrisation, from_affine
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, CertifyError
-from certify.numbers import decimal_text, format_exact, interval
+from certify.numbers import decimal_text, format_exact
 
 SCHEMA = "certify.rate/1"
 COORDINATES = "xi = [e_k, w_k, w_{k-1}]"
+FAMILY_COORDINATES = "xi, the state of the family A(rho) = A0 + rho A1"
 SHA256_COVERS = (
     "canonical JSON (sorted keys, no whitespace) of {schema, system, rho, delta, parametrisation, P, coordinates}"
 )
 #: the exact check costs about (cells + 1)^2 univariate pieces at large delta: bound the work a file can ask for
 MAX_CELLS = 64
 REQUIRED_FIELDS = ("schema", "system", "rho", "delta", "parametrisation", "P", "coordinates")
-FIELDS = REQUIRED_FIELDS + ("meta", "sha256", "sha256_covers", "audit", "provenance")
+FIELDS = REQUIRED_FIELDS + ("family", "meta", "sha256", "sha256_covers", "audit", "provenance")
 
 
 def _fail(exc: CertifyError) -> CertificateFormatError:
@@ -75,7 +82,7 @@ class RateCertificate:
     ``kind = "piecewise-affine"`` (``grid`` is None for the affine kind).
     """
 
-    system: SampledSystem
+    system: SampledSystem | AffineSystem
     rho: tuple[Fraction, Fraction]
     delta: Fraction
     kind: str
@@ -85,12 +92,14 @@ class RateCertificate:
     stored_sha256: str | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.system, SampledSystem):
-            raise CertificateFormatError(f"system must be a SampledSystem, got {type(self.system).__name__}")
+        if not isinstance(self.system, (SampledSystem, AffineSystem)):
+            raise CertificateFormatError(
+                f"system must be a SampledSystem or an AffineSystem, got {type(self.system).__name__}"
+            )
         if not isinstance(self.rho, (tuple, list)) or len(self.rho) != 2:
             raise CertificateFormatError(f"rho must be a pair [rho_L, rho_U], got {self.rho!r}")
         try:
-            object.__setattr__(self, "rho", interval(self.rho[0], self.rho[1], "rho"))
+            object.__setattr__(self, "rho", rho_interval(self.system, self.rho[0], self.rho[1], "rho"))
         except CertifyError as exc:
             raise _fail(exc) from None
         delta = _exact_field(self.delta, "delta")
@@ -101,13 +110,16 @@ class RateCertificate:
             raise CertificateFormatError(f"parametrisation.kind must be one of {', '.join(KINDS)}, got {self.kind!r}")
         object.__setattr__(self, "grid", self._validated_grid())
         if not isinstance(self.matrices, (list, tuple)):
-            raise CertificateFormatError("P must be a list of 3x3 matrices")
+            raise CertificateFormatError(f"P must be a list of {self.system.n}x{self.system.n} matrices")
         expected = 2 if self.kind == AFFINE else len(self.grid)
         if len(self.matrices) != expected:
             raise CertificateFormatError(
                 f"P must hold {expected} matrices for kind {self.kind!r}, got {len(self.matrices)}"
             )
-        object.__setattr__(self, "matrices", tuple(_validate_matrix(M, f"P[{i}]") for i, M in enumerate(self.matrices)))
+        n = self.system.n
+        object.__setattr__(
+            self, "matrices", tuple(_validate_matrix(M, f"P[{i}]", n) for i, M in enumerate(self.matrices))
+        )
         object.__setattr__(self, "meta", dict(self.meta))
 
     def _validated_grid(self) -> tuple[Fraction, ...] | None:
@@ -136,14 +148,15 @@ class RateCertificate:
         """The mathematical content: what the hash covers and the checker reads."""
         f = format_exact
         shape = {"kind": self.kind} if self.kind == AFFINE else {"kind": self.kind, "grid": [f(g) for g in self.grid]}
+        family = isinstance(self.system, AffineSystem)
         return {
             "schema": SCHEMA,
-            "system": self.system.as_dict(),
+            **({"family": family_json(self.system)} if family else {"system": self.system.as_dict()}),
             "rho": [f(self.rho[0]), f(self.rho[1])],
             "delta": f(self.delta),
             "parametrisation": shape,
             "P": [[[f(x) for x in row] for row in M] for M in self.matrices],
-            "coordinates": COORDINATES,
+            "coordinates": FAMILY_COORDINATES if family else COORDINATES,
         }
 
     def to_json(self) -> dict:
@@ -209,14 +222,18 @@ def from_json(obj: Any) -> RateCertificate:
     if not isinstance(obj, dict):
         raise CertificateFormatError(f"a certificate must be a JSON object, got {type(obj).__name__}")
     reject_unknown_fields(obj, FIELDS, SCHEMA)
+    family = "family" in obj
+    if family and "system" in obj:
+        raise CertificateFormatError("a rate certificate holds either 'system' (the paper's loop) or 'family'")
     for key in REQUIRED_FIELDS:
-        if key not in obj:
+        if key not in obj and not (family and key == "system"):
             raise CertificateFormatError(f"missing field {key!r}")
     if obj["schema"] != SCHEMA:
         raise CertificateFormatError(f"schema must be {SCHEMA!r}, got {obj['schema']!r}")
-    if obj["coordinates"] != COORDINATES:
+    coordinates, whose = (FAMILY_COORDINATES, "the family's") if family else (COORDINATES, "the paper's")
+    if obj["coordinates"] != coordinates:
         raise CertificateFormatError(
-            f"coordinates must be {COORDINATES!r} (P is for the paper's state), got {obj['coordinates']!r}"
+            f"coordinates must be {coordinates!r} (P is for {whose} state), got {obj['coordinates']!r}"
         )
     rho = obj["rho"]
     if not isinstance(rho, list) or len(rho) != 2:
@@ -230,7 +247,7 @@ def from_json(obj: Any) -> RateCertificate:
     if stored is not None and not isinstance(stored, str):
         raise CertificateFormatError(f"sha256 must be a hex string, got {stored!r}")
     return RateCertificate(
-        system=_system(obj["system"]),
+        system=read_family(obj["family"]) if family else _system(obj["system"]),
         rho=rho_exact,
         delta=obj["delta"],
         kind=kind,
@@ -260,6 +277,7 @@ def load(path: str | os.PathLike) -> RateCertificate:
 
 __all__ = [
     "COORDINATES",
+    "FAMILY_COORDINATES",
     "FIELDS",
     "MAX_CELLS",
     "SCHEMA",

@@ -1,6 +1,6 @@
 """The exact checker of a rate-bounded certificate: the only source of "valid" for ``certify.rate/1``.
 
-For the system (k1, k2, Tc), I = [rho_L, rho_U], the rate bound delta and P(rho) (affine or
+For the system (the paper's k1, k2, Tc or an affine family A0 + rho A1), I = [rho_L, rho_U], the rate bound delta and P(rho) (affine or
 piecewise affine, :mod:`certify.engine.rate.parametrisation`) it proves, in ``Fraction`` and
 integer arithmetic only:
 
@@ -22,13 +22,13 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.linalg import is_positive_definite, min_eig_lower_bound
 from certify.engine.rate.decrease import affine_dynamics, decrease_matrix
 from certify.engine.rate.definite import proved_margin
 from certify.engine.rate.parametrisation import Parametrisation
 from certify.engine.rate.pieces import decrease_pieces
-from certify.engine.system import SampledSystem
 from certify.numbers import format_exact, format_lower_bound
 
 
@@ -98,7 +98,7 @@ def _vertex_bounds(param: Parametrisation, reasons: list[str]) -> tuple[Fraction
 
 
 def check_parametrisation(
-    system: SampledSystem,
+    system: Any,
     rho: tuple[Fraction, Fraction],
     delta: Fraction,
     param: Parametrisation,
@@ -123,7 +123,7 @@ def check_parametrisation(
             break  # one failed piece decides; the rest would only cost time
         margin = t if margin is None else min(margin, t)
     valid = not reasons
-    scaled = margin / system.Tc if valid and margin is not None else None
+    scaled = margin / system.scale if valid and margin is not None else None
     gamma2 = 1 - margin / high if valid and margin is not None and high is not None else None
     return RateVerification(
         valid,

@@ -19,14 +19,23 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from certify.engine.family import frozen_test_name, matrix_name, rho_interval
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.check import RateVerification, check_rate_certificate
 from certify.engine.rate.solve import DEFAULT_CELLS, RateSolution, candidate_certificate, solve_rate_lmi
-from certify.engine.system import SampledSystem
 from certify.engine.witness.refutation import refute_structured
-from certify.numbers import decimal_text, format_exact, interval, nonnegative
+from certify.errors import ParameterError
+from certify.numbers import decimal_text, format_exact, nonnegative
 from certify.verdict import Verdict
+
+#: the rate class on an affine family: its LMI has (cells + 1) n(n+1)/2 unknowns and 2n x 2n slacks per piece
+MAX_STATES = 8
+
+
+def accepts(system: Any) -> bool:
+    """Can the rate class run on ``system`` (the paper's loop, or a family of at most MAX_STATES states)?"""
+    return system.n <= MAX_STATES
 
 
 @dataclass(frozen=True)
@@ -53,7 +62,7 @@ class RateResult:
         return head + (f": {self.reason}>" if self.reason else ">")
 
 
-def _frozen_refutation(system: SampledSystem, rho, delta) -> RateResult | None:
+def _frozen_refutation(system: Any, rho, delta) -> RateResult | None:
     for r in rho:
         if not frozen_schur_exact(system, r):
             return RateResult(
@@ -63,14 +72,14 @@ def _frozen_refutation(system: SampledSystem, rho, delta) -> RateResult | None:
                 None,
                 None,
                 None,
-                reason=f"A_d(rho) is not Schur stable at rho = {format_exact(r)} (exact Jury test); "
-                "the constant sequence is admissible at every rate",
+                reason=f"{matrix_name(system)}(rho) is not Schur stable at rho = {format_exact(r)} "
+                f"({frozen_test_name(system)}); the constant sequence is admissible at every rate",
                 refutation={"kind": "frozen", "rho": format_exact(r)},
             )
     return None
 
 
-def attempt(system: SampledSystem, rho: tuple[Fraction, Fraction], delta: Fraction, cells: int = DEFAULT_CELLS):
+def attempt(system: Any, rho: tuple[Fraction, Fraction], delta: Fraction, cells: int = DEFAULT_CELLS):
     """(solution, certificate or None, verification or None): one solve, rounded and checked exactly."""
     solution = solve_rate_lmi(system, rho[0], rho[1], delta, cells)
     if not solution.ok:
@@ -80,10 +89,13 @@ def attempt(system: SampledSystem, rho: tuple[Fraction, Fraction], delta: Fracti
 
 
 def certify_rate(
-    system: SampledSystem, rho_lo: Any, rho_hi: Any, delta: Any, cells: int = DEFAULT_CELLS, refute: bool = True
+    system: Any, rho_lo: Any, rho_hi: Any, delta: Any, cells: int = DEFAULT_CELLS, refute: bool = True
 ) -> RateResult:
-    """Decide stability on [rho_lo, rho_hi] for every rho sequence with |rho_{k+1} - rho_k| <= delta."""
-    rho = interval(rho_lo, rho_hi, "rho")
+    """Decide stability on [rho_lo, rho_hi] for every rho sequence with |rho_{k+1} - rho_k| <= delta (the paper's
+    loop or an affine family of at most :data:`MAX_STATES` states)."""
+    rho = rho_interval(system, rho_lo, rho_hi)
+    if not accepts(system):
+        raise ParameterError(f"the rate class takes at most {MAX_STATES} states, got {system.n}")
     rate = nonnegative(delta, "delta")
     if refute and (refuted := _frozen_refutation(system, rho, rate)) is not None:
         return refuted
@@ -111,4 +123,4 @@ def certify_rate(
     return RateResult(Verdict.INCONCLUSIVE, rho, rate, None, check, solution, reason=reason)
 
 
-__all__ = ["RateResult", "attempt", "certify_rate"]
+__all__ = ["MAX_STATES", "RateResult", "accepts", "attempt", "certify_rate"]

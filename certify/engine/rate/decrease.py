@@ -13,16 +13,16 @@ the Tc-scaled condition of (ratedecrease): M/Tc in eta = S xi is the congruence 
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.linalg import ExactMatrix, subtract
 from certify.engine.linalg import congruence as exact_congruence
 from certify.engine.rate.parametrisation import Parametrisation
 from certify.engine.rate.pieces import DecreasePiece
 from certify.engine.rate.polynomial import PolyMatrix, affine_matrix, congruence, matrix_subtract
-from certify.engine.system import SampledSystem
 
 
-def affine_dynamics(system: SampledSystem) -> tuple[ExactMatrix, ExactMatrix]:
+def affine_dynamics(system: Any) -> tuple[ExactMatrix, ExactMatrix]:
     """(A0, A1) with A_d(rho) = A0 + rho A1 exactly ((Ad) is affine in rho; evaluated at rho = 1, 2 > 0)."""
     A_one, A_two = system.A_exact(1), system.A_exact(2)
     A1 = subtract(A_two, A_one)
@@ -30,7 +30,7 @@ def affine_dynamics(system: SampledSystem) -> tuple[ExactMatrix, ExactMatrix]:
 
 
 def decrease_matrix(
-    system: SampledSystem,
+    system: Any,
     param: Parametrisation,
     piece: DecreasePiece,
     dynamics: tuple[ExactMatrix, ExactMatrix] | None = None,
@@ -41,12 +41,13 @@ def decrease_matrix(
     C0, C1 = param.on_cell(param.cell_of(middle))
     D0, D1 = param.on_cell(param.cell_of(piece.successor(middle)))
     # P(rho') = D0 + (slope rho + offset) D1 = (D0 + offset D1) + rho (slope D1)
-    X0 = tuple(tuple(D0[i][j] + piece.offset * D1[i][j] for j in range(3)) for i in range(3))
-    X1 = tuple(tuple(piece.slope * D1[i][j] for j in range(3)) for i in range(3))
+    n = len(D0)
+    X0 = tuple(tuple(D0[i][j] + piece.offset * D1[i][j] for j in range(n)) for i in range(n))
+    X1 = tuple(tuple(piece.slope * D1[i][j] for j in range(n)) for i in range(n))
     return matrix_subtract(affine_matrix(C0, C1), congruence(affine_matrix(A0, A1), affine_matrix(X0, X1)))
 
 
-def decrease_at(system: SampledSystem, param: Parametrisation, rho: Fraction, rho_next: Fraction) -> ExactMatrix:
+def decrease_at(system: Any, param: Parametrisation, rho: Fraction, rho_next: Fraction) -> ExactMatrix:
     """M(rho, rho') = P(rho) - A_d(rho)^T P(rho') A_d(rho) at one exact pair (for tests and samples)."""
     return subtract(param.at(rho), exact_congruence(system.A_exact(rho), param.at(rho_next)))
 

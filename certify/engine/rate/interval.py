@@ -16,13 +16,13 @@ from typing import Any
 
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
+from certify.engine.family import frozen_upper_cap, is_family, rho_point
 from certify.engine.frozen import frozen_schur_exact
-from certify.engine.interval import IntervalSearch
+from certify.engine.interval import IntervalSearch, _magnitude
 from certify.engine.rate.decide import attempt
 from certify.engine.rate.search import frozen_limit
 from certify.engine.rate.solve import DEFAULT_CELLS
-from certify.engine.system import SampledSystem
-from certify.numbers import PARAMETER_MAX, nonnegative, positive
+from certify.numbers import PARAMETER_MAX, nonnegative
 from certify.tolerances import RHO_DIGITS
 
 #: relative width of the final rho_U bracket (each probe is a rate solve and an exact check)
@@ -32,7 +32,7 @@ START_FRACTIONS = (Fraction(1, 10**4), Fraction(1, 10**2), Fraction(1, 10), Frac
 
 
 def max_upper_rate(
-    system: SampledSystem,
+    system: Any,
     rho_lo: Any,
     delta: Any,
     cells: int = DEFAULT_CELLS,
@@ -41,8 +41,8 @@ def max_upper_rate(
 ) -> IntervalSearch:
     """The largest rho_U with an exactly verified rate-bounded certificate on [rho_lo, rho_U] at ``delta``."""
     start = time.perf_counter()
-    lo, rate = positive(rho_lo, "rho_lo"), nonnegative(delta, "delta")
-    limit = frozen_limit(system)
+    lo, rate = rho_point(system, rho_lo, "rho_lo"), nonnegative(delta, "delta")
+    limit = _family_limit(system, lo) if is_family(system) else frozen_limit(system)
 
     def result(good, best, bracket, probes):
         cert, check = best if best is not None else (None, None)
@@ -67,6 +67,15 @@ def max_upper_rate(
         good, bad, probe, rel_width=rel_width, digits=RHO_DIGITS, midpoint="arithmetic", steps=probes, budget=budget
     )
     return result(good, found if found is not None else best, (good, bad), probes)
+
+
+def _family_limit(system: Any, lo: Fraction) -> Fraction:
+    """A family's frozen cap above lo as a rational (a float estimate: the exact check decides every probe), or a
+    wide finite range without one."""
+    cap = frozen_upper_cap(system, lo)
+    if cap == float("inf"):
+        return lo + Fraction(10**6) * Fraction(_magnitude(lo))
+    return Fraction(f"{cap:.12g}")
 
 
 __all__ = ["RHO_REL_WIDTH", "max_upper_rate"]

@@ -19,7 +19,8 @@ from itertools import pairwise
 from typing import Any
 
 from certify.engine.linalg import ExactMatrix, Matrix
-from certify.numbers import interval
+from certify.errors import ParameterError
+from certify.numbers import format_exact, parse_exact
 
 AFFINE = "affine"
 PIECEWISE_AFFINE = "piecewise-affine"
@@ -110,8 +111,11 @@ def from_affine(P0: Matrix, P1: Matrix, rho: tuple[Fraction, Fraction]) -> Param
 
 
 def uniform_grid(rho_lo: Any, rho_hi: Any, cells: int) -> tuple[Fraction, ...]:
-    """rho_L + i (rho_U - rho_L)/cells, i = 0..cells, exactly."""
-    lo, hi = interval(rho_lo, rho_hi, "rho")
+    """rho_L + i (rho_U - rho_L)/cells, i = 0..cells, exactly (the domain of rho is the caller's: a family's rho
+    may be <= 0, see :func:`certify.engine.family.rho_interval`)."""
+    lo, hi = parse_exact(rho_lo, "rho lower end"), parse_exact(rho_hi, "rho upper end")
+    if not lo < hi:
+        raise ParameterError(f"rho interval must satisfy lower < upper, got [{format_exact(lo)}, {format_exact(hi)}]")
     if not isinstance(cells, int) or isinstance(cells, bool) or cells < 1:
         raise ValueError(f"cells must be a positive integer, got {cells!r}")
     return tuple(lo + (hi - lo) * Fraction(i, cells) for i in range(cells + 1))

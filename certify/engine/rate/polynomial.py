@@ -109,19 +109,30 @@ def evaluate_matrix(M: PolyMatrix, x: Fraction) -> ExactMatrix:
 
 
 def determinant(M: PolyMatrix) -> Poly:
-    """det M(rho) of a 1x1, 2x2 or 3x3 polynomial matrix (cofactor expansion, exact)."""
+    """det M(rho) of an n x n polynomial matrix, exactly: cofactor expansion up to 3x3, past that the exact
+    determinants (Bareiss) at deg + 1 rational points interpolated (deg <= the sum of each row's largest degree)."""
     n = len(M)
     if n == 1:
         return M[0][0]
     if n == 2:
         return subtract(multiply(M[0][0], M[1][1]), multiply(M[0][1], M[1][0]))
     if n != 3:
-        raise ValueError(f"determinant of a {n}x{n} polynomial matrix is not implemented (3x3 at most)")
+        return _interpolated_determinant(M)
     total: Poly = ()
     for j, sign in ((0, 1), (1, -1), (2, 1)):
         minor = tuple(tuple(M[i][k] for k in range(3) if k != j) for i in (1, 2))
         total = add(total, scale(multiply(M[0][j], determinant(minor)), sign))
     return total
+
+
+def _interpolated_determinant(M: PolyMatrix) -> Poly:
+    from certify.engine.frozen_affine import determinant as exact_determinant
+    from certify.engine.frozen_affine import interpolate
+
+    bound = sum(max((degree(p) for p in row), default=0) for row in M)
+    points = [Fraction(k) for k in range(max(bound, 0) + 1)]
+    values = [exact_determinant([list(row) for row in evaluate_matrix(M, x)]) for x in points]
+    return poly(interpolate(points, values))
 
 
 __all__ = [

@@ -43,12 +43,12 @@ import numpy as np
 
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import rationalize_symmetric
-from certify.engine.lmi import SHIFT_LIMIT, scaled_generator, to_original
+from certify.engine.family import is_family, rho_interval
+from certify.engine.lmi import scaled_generator, to_original
 from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.parametrisation import AFFINE, PIECEWISE_AFFINE, uniform_grid, vertex_weights
 from certify.engine.rate.pieces import DecreasePiece, decrease_pieces
-from certify.engine.system import SampledSystem
-from certify.numbers import interval, nonnegative
+from certify.numbers import nonnegative
 from certify.tolerances import LMI_SOLVER_EPS, ROUND_DIGITS
 
 #: cells of the default piecewise-affine grid (measured on the paper's system, rho_L = 0.1: 2 and 4 cells give
@@ -78,17 +78,20 @@ class RateSolution:
         return self.vertices_scaled is not None
 
 
-def vertex_maps(system: SampledSystem) -> tuple[np.ndarray, ...]:
-    """Five 9x9 maps (column-major vec) whose weighted sum is the Tc-scaled decrease (see the module doc).
+def vertex_maps(system: Any) -> tuple[np.ndarray, ...]:
+    """Five n^2 x n^2 maps (column-major vec) whose weighted sum is the Tc-scaled decrease (see the module doc).
+
+    Any system of :mod:`certify.engine.family`: its solver coordinates (S, J) and scale h (Tc for the paper).
 
     L0: (Q - J Q J)/Tc,  L1: J Q J,  L2: -(G0^T Q J + J Q G0) - Tc G0^T Q G0,
     L3: -(G1^T Q J + J Q G1) - Tc (G0^T Q G1 + G1^T Q G0),  L4: -Tc G1^T Q G1   (G = G0 + rho G1).
     """
-    Tc = float(system.Tc)
+    Tc = float(system.scale)
     G_one, G_two = scaled_generator(system, 1), scaled_generator(system, 2)
     G1 = np.array([[float(b - a) for a, b in zip(r1, r2)] for r1, r2 in zip(G_one, G_two)])
     G0 = np.array(G_one, dtype=float) - G1
-    J = np.array(SHIFT_LIMIT, dtype=float)
+    J = np.array(system.solver_coordinates[2], dtype=float)
+    n, n2 = system.n, system.n**2
     maps = (
         lambda Q: (Q - J @ Q @ J) / Tc,
         lambda Q: J @ Q @ J,
@@ -96,17 +99,17 @@ def vertex_maps(system: SampledSystem) -> tuple[np.ndarray, ...]:
         lambda Q: -(G1.T @ Q @ J + J @ Q @ G1) - Tc * (G0.T @ Q @ G1 + G1.T @ Q @ G0),
         lambda Q: -Tc * (G1.T @ Q @ G1),
     )
-    basis = [np.eye(9)[j].reshape(3, 3, order="F") for j in range(9)]
-    return tuple(np.column_stack([f(E).reshape(9, order="F") for E in basis]) for f in maps)
+    basis = [np.eye(n2)[j].reshape(n, n, order="F") for j in range(n2)]
+    return tuple(np.column_stack([f(E).reshape(n2, order="F") for E in basis]) for f in maps)
 
 
-def piece_maps(system: SampledSystem, grid, piece: DecreasePiece, maps) -> list[dict[int, np.ndarray]]:
-    """For s^0..s^3 (rho = a + (b - a) s): {vertex j: 9x9 map K} with vec(C_m) = sum_j K_mj vec(Q_j).
+def piece_maps(system: Any, grid, piece: DecreasePiece, maps) -> list[dict[int, np.ndarray]]:
+    """For s^0..s^3 (rho = a + (b - a) s): {vertex j: n^2 x n^2 map K} with vec(C_m) = sum_j K_mj vec(Q_j).
 
     The weights are exact on the piece: w_j(rho) = alpha_j + beta_j s, w_j(rho') = gamma_j + eps_j s,
     and (w_j(rho) - w_j(rho'))/Tc is formed exactly before it is rounded.
     """
-    a, length, Tc = piece.lo, piece.hi - piece.lo, system.Tc
+    a, length, Tc = piece.lo, piece.hi - piece.lo, system.scale
     w_a, w_b = vertex_weights(grid, piece.lo), vertex_weights(grid, piece.hi)
     n_a, n_b = vertex_weights(grid, piece.successor(piece.lo)), vertex_weights(grid, piece.successor(piece.hi))
     L0, L1, L2, L3, L4 = maps
@@ -124,22 +127,25 @@ def piece_maps(system: SampledSystem, grid, piece: DecreasePiece, maps) -> list[
     return out
 
 
-_UPPER = [(i, j) for i in range(3) for j in range(i, 3)]  # the 6 equations of a symmetric 3x3 identity
+def _upper(n: int) -> list[tuple[int, int]]:
+    """The n(n+1)/2 equations of a symmetric n x n identity."""
+    return [(i, j) for i in range(n) for j in range(i, n)]
 
 
 class _Equations:
     """The linear equations E x = e of the problem, as triplets over one stacked variable vector x.
 
-    x = [vec Q_0, ..., vec Q_N, t, then per piece vec F, vec G (6x6) or, for a point piece, vec H (3x3)]
+    x = [vec Q_0, ..., vec Q_N, t, then per piece vec F, vec G (2n x 2n) or, for a point piece, vec H (n x n)]
     (column-major vecs).  One sparse equality constraint keeps cvxpy's canonicalisation short.
     """
 
-    def __init__(self, vertices: int):
+    def __init__(self, vertices: int, n: int = 3):
+        self.n = n
         self.rows: list[int] = []
         self.cols: list[int] = []
         self.vals: list[float] = []
         self.rhs: list[float] = []
-        self.t = 9 * vertices
+        self.t = n * n * vertices
         self.size = self.t + 1
         self.blocks: list[tuple[int, int]] = []  # (offset, order) of every PSD slack block
 
@@ -159,13 +165,14 @@ class _Equations:
         self.rhs.append(rhs)
 
 
-def _coefficient_terms(maps_of_power: dict, i: int, j: int) -> dict[int, float]:
+def _coefficient_terms(maps_of_power: dict, i: int, j: int, n: int) -> dict[int, float]:
     """Entry (i, j) of the symmetrised coefficient matrix sum_v K_v vec(Q_v), as {column: value}."""
     terms: dict[int, float] = {}
+    n2 = n * n
     for v, K in maps_of_power.items():
-        row = (K[i + 3 * j] + K[j + 3 * i]) / 2
-        for c in range(9):
-            terms[9 * v + c] = terms.get(9 * v + c, 0.0) + float(row[c])
+        row = (K[i + n * j] + K[j + n * i]) / 2
+        for c in range(n2):
+            terms[n2 * v + c] = terms.get(n2 * v + c, 0.0) + float(row[c])
     return terms
 
 
@@ -178,43 +185,45 @@ def _minus(terms: dict[int, float], *entries: tuple[int, float]) -> dict[int, fl
 
 def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> None:
     """C(s) - t I = s Z^T F Z + (1 - s) Z^T G Z (Markov-Lukacs), or C0 - t I = H for a point piece."""
+    n = eq.n
     if point:
-        H = eq.block(3)
-        for i, j in _UPPER:
-            eq.add(_minus(_coefficient_terms(coefficients[0], i, j), (eq.t, float(i == j)), (H + i + 3 * j, 1.0)))
+        H = eq.block(n)
+        for i, j in _upper(n):
+            eq.add(_minus(_coefficient_terms(coefficients[0], i, j, n), (eq.t, float(i == j)), (H + i + n * j, 1.0)))
         return
-    F, G = eq.block(6), eq.block(6)
-    f = lambda r, c: F + r + 6 * c
-    g = lambda r, c: G + r + 6 * c
-    for i, j in _UPPER:
-        c0, c1, c2, c3 = (_coefficient_terms(coefficients[m], i, j) for m in range(4))
+    F, G = eq.block(2 * n), eq.block(2 * n)
+    f = lambda r, c: F + r + 2 * n * c
+    g = lambda r, c: G + r + 2 * n * c
+    for i, j in _upper(n):
+        c0, c1, c2, c3 = (_coefficient_terms(coefficients[m], i, j, n) for m in range(4))
         eq.add(_minus(c0, (eq.t, float(i == j)), (g(i, j), 1.0)))
-        eq.add(_minus(c1, (f(i, j), 1.0), (g(i, j), -1.0), (g(i, 3 + j), 1.0), (g(j, 3 + i), 1.0)))
+        eq.add(_minus(c1, (f(i, j), 1.0), (g(i, j), -1.0), (g(i, n + j), 1.0), (g(j, n + i), 1.0)))
         eq.add(
             _minus(
                 c2,
-                (f(i, 3 + j), 1.0),
-                (f(j, 3 + i), 1.0),
-                (g(i, 3 + j), -1.0),
-                (g(j, 3 + i), -1.0),
-                (g(3 + i, 3 + j), 1.0),
+                (f(i, n + j), 1.0),
+                (f(j, n + i), 1.0),
+                (g(i, n + j), -1.0),
+                (g(j, n + i), -1.0),
+                (g(n + i, n + j), 1.0),
             )
         )
-        eq.add(_minus(c3, (f(3 + i, 3 + j), 1.0), (g(3 + i, 3 + j), -1.0)))
+        eq.add(_minus(c3, (f(n + i, n + j), 1.0), (g(n + i, n + j), -1.0)))
 
 
-def _build(system: SampledSystem, grid, pieces) -> tuple[Any, list, Any]:
+def _build(system: Any, grid, pieces) -> tuple[Any, list, Any]:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
     from scipy import sparse
 
     maps = vertex_maps(system)
-    eq = _Equations(len(grid))
+    n = system.n
+    eq = _Equations(len(grid), n)
     eq.add(
-        {9 * v + 4 * d: 1.0 for v in range(len(grid)) for d in range(3)}, float(len(grid))
+        {n * n * v + (n + 1) * d: 1.0 for v in range(len(grid)) for d in range(n)}, float(len(grid))
     )  # sum_j trace Q_j = N + 1
     for piece in pieces:
         _piece_equations(eq, piece_maps(system, grid, piece, maps), piece.hi == piece.lo)
-    Q = [cp.Variable((3, 3), PSD=True, name=f"Q{v}") for v in range(len(grid))]
+    Q = [cp.Variable((n, n), PSD=True, name=f"Q{v}") for v in range(len(grid))]
     t = cp.Variable(name="margin")
     slacks = [cp.Variable((order, order), PSD=True) for _, order in eq.blocks]
     x = cp.hstack(
@@ -224,13 +233,11 @@ def _build(system: SampledSystem, grid, pieces) -> tuple[Any, list, Any]:
     return cp.Problem(cp.Maximize(t), [E @ x == np.array(eq.rhs)]), Q, t
 
 
-def solve_rate_lmi(
-    system: SampledSystem, rho_lo: Any, rho_hi: Any, delta: Any, cells: int = DEFAULT_CELLS
-) -> RateSolution:
+def solve_rate_lmi(system: Any, rho_lo: Any, rho_hi: Any, delta: Any, cells: int = DEFAULT_CELLS) -> RateSolution:
     """Maximise the Tc-scaled margin of (ratedecrease) for P piecewise affine on ``cells`` uniform cells (1: affine)."""
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
-    rho = interval(rho_lo, rho_hi, "rho")
+    rho = rho_interval(system, rho_lo, rho_hi)
     rate = nonnegative(delta, "delta")
     grid = uniform_grid(*rho, cells)
     kind = AFFINE if cells == 1 else PIECEWISE_AFFINE
@@ -272,7 +279,7 @@ class _BudgetSpent(Exception):
     """The command's budget was spent before the solve could start."""
 
 
-def candidate_certificate(system: SampledSystem, solution: RateSolution, meta: dict | None = None) -> RateCertificate:
+def candidate_certificate(system: Any, solution: RateSolution, meta: dict | None = None) -> RateCertificate:
     """Round the solver's vertex values to decimals, map to xi exactly (P = S^T P~ S): an unverified certificate."""
     lo, hi = solution.rho
     if solution.kind == AFFINE:
@@ -281,7 +288,7 @@ def candidate_certificate(system: SampledSystem, solution: RateSolution, meta: d
         scaled = (V0 - float(lo) * slope, slope)
     else:
         scaled = solution.vertices_scaled
-    matrices = tuple(to_original(rationalize_symmetric(M, ROUND_DIGITS)) for M in scaled)
+    matrices = tuple(to_original(rationalize_symmetric(M, ROUND_DIGITS), system) for M in scaled)
     info = {
         "generator": "certify.engine.rate.solve",
         "solver": "CLARABEL",
@@ -289,7 +296,9 @@ def candidate_certificate(system: SampledSystem, solution: RateSolution, meta: d
         "normalised_margin": solution.margin,
         "pieces": solution.pieces,
         "seconds": solution.seconds,
-        "solved_in": "eta = [e_k, w_k, w_k - w_{k-1}], Tc-scaled",
+        "solved_in": "the family's solver coordinates, scaled by h"
+        if is_family(system)
+        else "eta = [e_k, w_k, w_k - w_{k-1}], Tc-scaled",
         **(meta or {}),
     }
     grid = None if solution.kind == AFFINE else solution.grid

@@ -355,6 +355,80 @@ case("interval--rho-hi-nan", "interval", "--rho-hi", "nan", needles=("--rho-hi",
 case("interval--rho-hi-below-lo", "interval", "--rho-lo", "0.1", "--rho-hi", "0.05", needles=("--rho-hi", "0.05"))
 case("interval--rho-and-alias", "interval", "--rho", "0.1", "4", "--rho-lo", "0.1", needles=("--rho", "not both"))
 case("interval--lower-without-upper", "interval", "--lower", needles="--lower")
+# --system FILE (issue 19): a user's affine family; every defect is one line naming the file, the key and the value
+ONE = {"A0": [["1/2"]], "A1": [["1/8"]]}
+for id_, content, needles in [
+    ("empty", "", ("s.json", "not valid JSON")),
+    ("a-list", [1], ("s.json", "A0 and A1", "list")),
+    ("non-square", {"A0": [["1", "0"], ["0"]], "A1": [["0", "0"], ["0", "0"]]}, ("A0", "square", "row 1")),
+    ("mismatched-sizes", {"A0": [["1"]], "A1": [["0", "0"], ["0", "0"]]}, ("A1 is 2x2", "A0 is 1x1")),
+    ("17-states", {"A0": [["0"] * 17] * 17, "A1": [["0"] * 17] * 17}, ("A0", "17 rows", "16")),
+    ("empty-A0", {"A0": [], "A1": []}, ("A0", "non-empty", "[]")),
+    ("nan-string", {"A0": [["nan"]], "A1": [["0"]]}, ("A0[0][0]", "'nan'")),
+    ("NaN-literal", '{"A0": [[NaN]], "A1": [["0"]]}', ("NaN",)),
+    ("entry-a-bool", {"A0": [[True]], "A1": [["0"]]}, ("A0[0][0]", "True")),
+    ("missing-A1", {"A0": [["1/2"]]}, ("'A1'",)),
+    ("unknown-key", {**ONE, "rhoo": 1}, ("'rhoo'",)),
+    ("rho-reversed", {**ONE, "rho": ["1", "0"]}, ("rho", "lo <= hi", "[1, 0]")),
+    ("states-count", {**ONE, "states": ["a", "b"]}, ("states", "1 states", "2 names")),
+    ("scale-zero", {**ONE, "scale": "0"}, ("scale", "> 0")),
+]:
+    case(
+        f"interval--system-{id_}",
+        "interval",
+        "--system",
+        "s.json",
+        setup=write("s.json", content if isinstance(content, str) else json.dumps(content)),
+        needles=needles,
+    )
+case(
+    "interval--system-toml-nan",
+    "interval",
+    "--system",
+    "s.toml",
+    setup=write("s.toml", 'A0 = [[nan]]\nA1 = [["0"]]\n'),
+    needles=("s.toml", "A0[0][0]", "'nan'"),
+)
+case(
+    "interval--system-toml-garbage",
+    "interval",
+    "--system",
+    "s.toml",
+    setup=write("s.toml", "A0 = [[\n"),
+    needles=("s.toml", "TOML"),
+)
+case("interval--system-missing-file", "interval", "--system", "nope.json", needles="nope.json")
+case("interval--system-a-folder", "interval", "--system", "cfg", setup=user_folder("cfg"), needles="cfg")
+case(
+    "interval--system-and-k1",
+    "interval",
+    "--system",
+    "s.json",
+    "--k1",
+    "3",
+    setup=write("s.json", json.dumps(ONE)),
+    needles=("--system", "--k1"),
+)
+case(
+    "interval--system-rho-2e9",
+    "interval",
+    "--system",
+    "s.json",
+    "--rho-lo=-2e9",
+    setup=write("s.json", json.dumps(ONE)),
+    needles=("--rho-lo", "-2000000000", "1e9"),
+)
+case(
+    "interval--system-rho-reversed",
+    "interval",
+    "--system",
+    "s.json",
+    "--rho",
+    "-1",
+    "-2",
+    setup=write("s.json", json.dumps(ONE)),
+    needles=("--rho HI", "[-1, -2]"),
+)
 for value in ("0", "nan", "86401"):
     case(f"interval--budget-{value}", "interval", f"--budget={value}", needles=("--budget", value))
 case("interval--budget-0-json", "interval", "--budget", "0", "--json", needles="--budget")
@@ -590,6 +664,12 @@ for id_, content, needles in [
     ("affine-missing-A1", {"A0": [["0.5"]], "rho": ["0.1", "4"]}, "'A1'"),
     ("affine-rho-reversed", {"A0": [["0.5"]], "A1": [["0.1"]], "rho": ["4", "0.1"]}, ("rho", "lo <= hi")),
     ("affine-rho-a-string", {"A0": [["0.5"]], "A1": [["0.1"]], "rho": "x"}, ("rho", "list")),
+    ("affine-no-rho", {"A0": [["0.5"]], "A1": [["0.1"]]}, ("'rho'",)),
+    ("affine-non-square", {"A0": [["1", "0"], ["0"]], "A1": [["0", "0"], ["0", "0"]], "rho": [0, 1]}, ("A0", "square")),
+    ("affine-nan", {"A0": [["nan"]], "A1": [["0.1"]], "rho": [0, 1]}, ("m.json", "A0[0][0]", "'nan'")),
+    ("affine-empty", {"A0": [], "A1": [], "rho": [0, 1]}, ("m.json", "A0", "non-empty")),
+    ("affine-17-states", {"A0": [["0"] * 17] * 17, "A1": [["0"] * 17] * 17, "rho": [0, 1]}, ("A0", "17 rows")),
+    ("matrices-and-states", {"matrices": [M2], "states": ["a", "b"]}, ("'states'", "not both")),
 ]:
     case(f"jsr-{id_}", "jsr", "m.json", setup=matrices(content), needles=needles)
 # budget overruns (issue 22): a degree whose certificate cannot hold the matrices is refused before any work (it ran
@@ -604,6 +684,13 @@ case(
     "5",
     setup=matrices({"matrices": [[["1" if i == j else "0" for j in range(16)] for i in range(16)]]}),
     needles=("--degree 4 on 16x16", "12x12"),
+)
+case(
+    "jsr-toml-nan",
+    "jsr",
+    "m.toml",
+    setup=write("m.toml", 'A0 = [[nan]]\nA1 = [["0"]]\nrho = ["0", "1"]\n'),
+    needles=("m.toml", "A0[0][0]", "'nan'"),
 )
 case("jsr-NaN-json", "jsr", "m.json", "--json", setup=matrices('{"matrices": [[[NaN]]]}'), needles="NaN")
 case(

@@ -83,7 +83,15 @@ def _interval(value: Any) -> tuple[Fraction, Fraction]:
 
 
 def parse_system(obj: Any, source: str = "system file") -> SystemFile:
-    """The system of a decoded JSON object or TOML document."""
+    """The system of a decoded JSON object or TOML document (every error names ``source``, the key and the value)."""
+    try:
+        return _parse(obj, source)
+    except SystemFileError as exc:
+        text = str(exc)
+        raise SystemFileError(text if text.startswith(f"{source}: ") else f"{source}: {text}") from None
+
+
+def _parse(obj: Any, source: str) -> SystemFile:
     if not isinstance(obj, dict):
         raise SystemFileError(f"{source}: the system must be an object with A0 and A1, got {type(obj).__name__}")
     for key in obj:

@@ -69,9 +69,9 @@ def _matrices(obj: dict) -> MatrixSet:
     return MatrixSet(tuple(parsed))
 
 
-def _affine(obj: dict) -> MatrixSet:
+def _affine(obj: dict, source: str) -> MatrixSet:
     try:
-        return _vertices(parse_system(obj, "system"))
+        return _vertices(parse_system(obj, source))
     except SystemFileError as exc:
         raise JsrInputError(str(exc)) from None
 
@@ -84,7 +84,7 @@ def _vertices(system_file: SystemFile) -> MatrixSet:
     return MatrixSet.affine(system.A0, system.A1, *system_file.rho)
 
 
-def parse_matrix_set(obj: Any) -> MatrixSet:
+def parse_matrix_set(obj: Any, source: str = "input") -> MatrixSet:
     """The matrix set of a decoded input object (either form)."""
     if not isinstance(obj, dict):
         raise JsrInputError(f"the input must be a JSON object, got {type(obj).__name__}")
@@ -98,7 +98,7 @@ def parse_matrix_set(obj: Any) -> MatrixSet:
     if "matrices" in obj:
         return _matrices(obj)
     if any(k in obj for k in ("A0", "A1", "rho")):
-        return _affine(obj)
+        return _affine(obj, source)
     raise JsrInputError("missing field 'matrices' (or 'A0', 'A1' and 'rho' for an affine family)")
 
 
@@ -107,7 +107,7 @@ def loads_matrix_set(text: str, source: str = "input") -> MatrixSet:
         obj = decode(text, source)
     except CertificateFormatError as exc:
         raise JsrInputError(str(exc)) from None
-    return parse_matrix_set(obj)
+    return parse_matrix_set(obj, source)
 
 
 def load_matrix_set(path: str | os.PathLike) -> MatrixSet:

@@ -27,6 +27,7 @@ from general_systems import ALPHA, FOUR, FOUR_FROZEN, FOUR_JSR_01, PHI, SIX
 from certify.cli.app import main
 from certify.engine import interval
 from certify.engine.affine import AffineSystem
+from certify.engine.frozen import frozen_schur_exact
 from certify.engine.system import SampledSystem
 from certify.engine.system_file import load_system
 from certify.engine.witness.structured import confirm_witness_json
@@ -170,6 +171,7 @@ def test_the_frozen_interval_is_the_golden_blocks(tmp_path, capsys):
     (lo, hi), = fi["pieces_float"]  # fmt: skip
     assert abs(lo - FOUR_FROZEN[0]) < 1e-9 and abs(hi - FOUR_FROZEN[1]) < 1e-9  # isolated to 1e-12
     assert fi["exact"] is True and F(fi["upper"]) >= F(FOUR_FROZEN[1]) - F(1, 10**9)
+    assert not frozen_schur_exact(FOUR, F(fi["upper"]))  # refuted from there: A(upper) itself is not Schur
 
 
 def test_lower_on_a_family_searches_negative_rho(tmp_path, capsys):

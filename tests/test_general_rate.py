@@ -121,11 +121,12 @@ def test_the_rate_class_refuses_a_family_past_its_cap():
 
 @pytest.mark.parametrize("n", [4, 5])
 def test_the_determinant_of_a_polynomial_matrix_is_sympys(n):
-    # entries of degree <= 3 with small integer coefficients (a fixed pattern): the interpolated determinant
-    # against sympy's symbolic one
+    # entries of degree <= 3 with small integer coefficients (a fixed pattern), cubic on the diagonal only, so det
+    # has the full degree 3n the interpolation must reach: against sympy's symbolic determinant
     x = sp.Symbol("x")
-    coeffs = [[[(3 * i + 5 * j + 7 * k) % 5 - 2 for k in range(4)] for j in range(n)] for i in range(n)]
+    coeffs = [[[(3 * i + 5 * j + 7 * k) % 5 - 2 for k in range(3)] + [int(i == j)] for j in range(n)] for i in range(n)]
     M = tuple(tuple(poly(c) for c in row) for row in coeffs)
     S = sp.Matrix(n, n, lambda i, j: sum(c * x**k for k, c in enumerate(coeffs[i][j])))
     expected = sp.Poly(S.det(), x).all_coeffs()[::-1]
+    assert len(expected) == 3 * n + 1
     assert determinant(M) == poly([F(int(c)) for c in expected])

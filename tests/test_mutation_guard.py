@@ -449,6 +449,14 @@ MUTANTS = (
         (A + "rate.py::test_the_papers_P_is_a_rate_certificate_and_every_proved_number_is_a_bound",),
     ),
     Mutant(
+        "rate-family-determinant-one-point-short",
+        "rate",
+        "certify/engine/rate/polynomial.py",  # past 3x3 (a family's P): det M by interpolation at deg + 1 points
+        "    points = [Fraction(k) for k in range(max(bound, 0) + 1)]",
+        "    points = [Fraction(k) for k in range(max(bound, 0))]",
+        ("tests/test_general_rate.py::test_the_determinant_of_a_polynomial_matrix_is_sympys",),
+    ),
+    Mutant(
         "region-fast-plant-corners-skipped",
         "region",
         "certify/engine/region/ellipsoid.py",
@@ -982,6 +990,7 @@ def _copy_package(dest: Path) -> None:
     for name in {t.split("::")[0].split("/")[-1] for m in MUTANTS for t in m.tests} | {
         "conftest.py",
         "_adversarial.py",
+        "general_systems.py",
     }:
         shutil.copy2(ROOT / "tests" / name, dest / "tests" / name)
     shutil.copy2(ROOT / "pyproject.toml", dest / "pyproject.toml")

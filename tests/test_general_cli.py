@@ -192,7 +192,7 @@ def test_jsr_reads_the_system_file_and_brackets_the_known_jsr(tmp_path, capsys):
 def test_jsr_of_a_toml_system_file(tmp_path, capsys):
     path = tmp_path / "s.toml"
     path.write_text('A0 = [["1/2", "0"], ["0", "1/4"]]\nA1 = [["1/10", "0"], ["0", "0"]]\nrho = ["0", "1"]\n')
-    code, out = _run(capsys, "jsr", str(path), "--seconds", "10")
+    code, out = _run(capsys, "jsr", str(path), "--seconds", "2")
     # commuting diagonal matrices: the JSR is the largest spectral radius, 0.6 at rho = 1
     assert code == 0 and F(out["lower"]) <= F(3, 5) <= F(out["upper"]) and F(out["upper"]) < F(61, 100)
 
@@ -217,12 +217,12 @@ def test_six_states_jsr_is_the_paper_blocks(tmp_path, capsys):
     assert F(six["lower"]) > F(17, 22)  # above the rotation block's 0.7727
 
 
-@pytest.mark.slow  # slow: the sos4 rung and a witness search on 6 states (3 to 12 s); the proof steps are FOUR's
-def test_six_states_are_refuted_by_the_paper_blocks_witness(tmp_path, capsys):
-    code, out = _run(capsys, "interval", "--system", _write(tmp_path, SIX, "s.json"), "--rho", "0.1", "100.5",
-                     "--class", "quadratic,sos4")  # fmt: skip
+def test_six_states_are_refuted_by_the_paper_blocks_witness_through_the_default_ladder(tmp_path, capsys):
+    code, out = _run(capsys, "interval", "--system", _write(tmp_path, SIX, "s.json"), "--rho", "0.1", "100.5")
     assert code == 1 and out["refutation"]["kind"] == "switching" and confirm_witness_json(out["refutation"])
     assert mp_radius(SIX, out["refutation"]["blocks"]) > 1
+    # the witness refutes every switching class: after the quadratic one the costlier SOS rungs are skipped
+    assert [row["class"] for row in out["classes"]] == ["quadratic"]
 
 
 def test_six_states_delta_certifies(tmp_path, capsys):

@@ -136,9 +136,15 @@ def _f(x: Fraction | None) -> str | None:
 
 
 def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
-    """Each class in order until one certifies [lo, hi]; else a proved witness refutes it."""
-    result, tried, last = None, [], None
+    """Each class in order until one certifies [lo, hi]; else a proved witness refutes it.
+
+    For a family the witness search runs right after the first switching class that does not certify (the SOS
+    classes cost far more at n states than the search), and a witness found skips the other switching classes:
+    it refutes every one of them (the rate class, a different statement, is still tried)."""
+    result, tried, last, witness, searched = None, [], None, None, False
     for cls in select(args.classes, args.delta):
+        if witness is not None and cls.name != RATE:
+            continue
         if budget.expired(f"the {cls.name} class"):
             break
         last = cls
@@ -154,6 +160,8 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         tried.append({"class": cls.name, "verdict": result.verdict.value, **_solver_record(result)})
         if result.verdict is not Verdict.INCONCLUSIVE:
             break
+        if is_family(system) and cls.name != RATE and not searched and not args.no_refute:
+            witness, searched = refute_structured(system, lo, hi, _search_budget(budget)), True
     if result is None:  # the budget was spent before the first class
         result = Stopped(budget.reason())
     out = {
@@ -170,7 +178,8 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         if isinstance(out["refutation"], SwitchingWitness):
             out["refutation"] = {**out["refutation"].to_json(), "kind": "switching"}
     elif result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
-        witness = refute_structured(system, lo, hi, _search_budget(budget))
+        if not searched:
+            witness = refute_structured(system, lo, hi, _search_budget(budget))
         if witness is not None:
             out.update(
                 {

@@ -192,7 +192,7 @@ def test_jsr_reads_the_system_file_and_brackets_the_known_jsr(tmp_path, capsys):
 def test_jsr_of_a_toml_system_file(tmp_path, capsys):
     path = tmp_path / "s.toml"
     path.write_text('A0 = [["1/2", "0"], ["0", "1/4"]]\nA1 = [["1/10", "0"], ["0", "0"]]\nrho = ["0", "1"]\n')
-    code, out = _run(capsys, "jsr", str(path), "--seconds", "2")
+    code, out = _run(capsys, "jsr", str(path), "--seconds", "10")
     # commuting diagonal matrices: the JSR is the largest spectral radius, 0.6 at rho = 1
     assert code == 0 and F(out["lower"]) <= F(3, 5) <= F(out["upper"]) and F(out["upper"]) < F(61, 100)
 

@@ -55,6 +55,19 @@ def test_substitute_hand_case():
     assert substitute({(2, 0): F(1), (0, 2): F(-1)}, [[F(1), F(1)], [F(0), F(1)]]) == {(2, 0): 1, (1, 1): 2}
 
 
+def test_arithmetic_over_common_denominators_hand_cases():
+    # the products run in integers over common denominators: rows and coefficients with different denominators
+    # p = x^2 + y^2/7 at (x/2 + y/3, y/5) = x^2/4 + x y/3 + (1/9 + 1/175) y^2
+    p = {(2, 0): F(1), (0, 2): F(1, 7)}
+    A = [[F(1, 2), F(1, 3)], [F(0), F(1, 5)]]
+    assert substitute(p, A) == {(2, 0): F(1, 4), (1, 1): F(1, 3), (0, 2): F(1, 9) + F(1, 175)}
+    # (x/6 - y/4)(2 x/3 + y/10) = x^2/9 + (1/60 - 1/6) x y - y^2/40
+    product = multiply({(1, 0): F(1, 6), (0, 1): F(-1, 4)}, {(1, 0): F(2, 3), (0, 1): F(1, 10)})
+    assert product == {(2, 0): F(1, 9), (1, 1): F(1, 60) - F(1, 6), (0, 2): F(-1, 40)}
+    assert multiply({(1, 0): F(1, 2)}, {(1, 0): F(2)}) == {(2, 0): 1}  # a cancelled denominator
+    assert substitute({(1, 1): F(1)}, [[F(0), F(0)], [F(0), F(1, 3)]]) == {}  # a zero row: the image is 0
+
+
 def test_decrease_form_hand_case():
     # V = x^2, A = 1/2, gamma = 1, scale = 1/4: (x^2 - x^2/4) / (1/4) = 3 x^2
     assert decrease_form({(2,): F(1)}, [[F(1, 2)]], F(1), F(1, 4)) == {(2,): 3}

@@ -17,6 +17,7 @@ nothing else (no solver, no certificate):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from functools import cache
@@ -69,14 +70,26 @@ def gram_form(G: Sequence[Sequence[Fraction]], basis: Sequence[Exponent]) -> For
     return out
 
 
+def _over_common_denominator(forms: Sequence[Mapping[Exponent, Fraction]]) -> tuple[list[dict[Exponent, int]], int]:
+    """The forms' coefficients as integers over one denominator d (the lcm of all of theirs): c = n / d exactly."""
+    d = math.lcm(*[Fraction(c).denominator for form in forms for c in form.values()])
+    return [{m: Fraction(c).numerator * (d // Fraction(c).denominator) for m, c in form.items()} for form in forms], d
+
+
+def _to_form(numerators: Mapping[Exponent, int], d: int) -> Form:
+    return {m: Fraction(n, d) for m, n in numerators.items() if n}
+
+
 def multiply(p: Mapping[Exponent, Fraction], q: Mapping[Exponent, Fraction]) -> Form:
-    """The product of two forms, exactly."""
-    out: Form = {}
-    for a, ca in p.items():
-        for b, cb in q.items():
+    """The product of two forms, exactly (integer numerators over the product of the common denominators)."""
+    (ip,), dp = _over_common_denominator([p])
+    (iq,), dq = _over_common_denominator([q])
+    out: dict[Exponent, int] = {}
+    for a, ca in ip.items():
+        for b, cb in iq.items():
             m = add_exponents(a, b)
-            out[m] = out.get(m, Fraction(0)) + ca * cb
-    return {m: c for m, c in out.items() if c}
+            out[m] = out.get(m, 0) + ca * cb
+    return _to_form(out, dp * dq)
 
 
 def _linear_forms(A: Sequence[Sequence[Fraction]]) -> tuple[Form, ...]:
@@ -90,18 +103,25 @@ def monomial_images(A: Sequence[Sequence[Fraction]], degree: int) -> dict[Expone
     """{m: (A x)^m} for every monomial m of ``degree``, exactly.
 
     Built degree by degree, (A x)^m = (A x)^(m - e_k) (A x)_k with k the first variable of m, so each
-    image costs one product with a linear form.
+    image costs one product with a linear form; in integers: A = N / d with d the lcm of A's denominators,
+    (A x)^m = (N x)^m / d^degree.
     """
     n = len(A)
-    rows = _linear_forms(A)
-    images: dict[Exponent, Form] = {tuple([0] * n): {tuple([0] * n): Fraction(1)}}
+    rows, d = _over_common_denominator(_linear_forms(A))  # every row over one denominator
+    images: dict[Exponent, dict[Exponent, int]] = {tuple([0] * n): {tuple([0] * n): 1}}
     for k in range(1, degree + 1):
         for m in monomial_basis(n, k):
             checkpoint()  # each image is a product of big forms (12 variables, degree 4: ~0.1 s each)
             first = next(i for i, e in enumerate(m) if e)
             lower = tuple(e - (i == first) for i, e in enumerate(m))
-            images[m] = multiply(images[lower], rows[first])
-    return {m: images[m] for m in monomial_basis(n, degree)}
+            product: dict[Exponent, int] = {}
+            for a, ca in images[lower].items():
+                for b, cb in rows[first].items():
+                    mono = add_exponents(a, b)
+                    product[mono] = product.get(mono, 0) + ca * cb
+            images[m] = {mono: c for mono, c in product.items() if c}
+    scale = d**degree
+    return {m: _to_form(images[m], scale) for m in monomial_basis(n, degree)}
 
 
 def substitute(p: Mapping[Exponent, Fraction], A: Sequence[Sequence[Fraction]]) -> Form:
@@ -110,11 +130,15 @@ def substitute(p: Mapping[Exponent, Fraction], A: Sequence[Sequence[Fraction]]) 
         return {}
     degree = sum(next(iter(p)))
     images = monomial_images(A, degree)
-    out: Form = {}
-    for m, c in p.items():
-        for mono, d in images[m].items():
-            out[mono] = out.get(mono, Fraction(0)) + c * d
-    return {m: c for m, c in out.items() if c}
+    (coefficients,), dp = _over_common_denominator([p])
+    terms = list(p)
+    integer_images, di = _over_common_denominator([images[m] for m in terms])
+    out: dict[Exponent, int] = {}
+    for m, image in zip(terms, integer_images):
+        c = coefficients[m]
+        for mono, d in image.items():
+            out[mono] = out.get(mono, 0) + c * d
+    return _to_form(out, dp * di)
 
 
 def substitution_matrix(A: Sequence[Sequence[Fraction]], degree: int) -> tuple[tuple[Fraction, ...], ...]:

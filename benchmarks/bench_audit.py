@@ -6,7 +6,8 @@ measured in the same run (the baseline: build the problem from scratch and solve
 Prints seconds and the ratio to the baseline for: one audit of the paper
 config (cold: first in the process, and warm), one maximal-interval search
 (rho_L = 0.1, paper gains), and a sweep of the 100 configurations of
-audits/sweep-example.toml.  Not a test: numbers depend on the machine and load.
+audits/sweep-example.toml, then each goal of GOALS (issue 20) with its measured value and whether
+it is met.  Not a test: numbers depend on the machine and load.
 """
 
 from __future__ import annotations
@@ -18,6 +19,14 @@ import time
 from importlib import resources
 
 from baseline import baseline_seconds
+
+#: the speed goals of issue 20 that this script measures: (row, limit, unit) with unit "x" (ratio to the baseline)
+#: or "s" (seconds)
+GOALS = (
+    ("paper audit, warm (median of 3)", 10.0, "x"),
+    ("max-interval search, paper gains, rho_L = 0.1", 2.0, "x"),
+    ("sweep of 1000 configurations, 2 workers (CSV only)", 20.0, "s"),
+)
 
 
 def main() -> None:
@@ -107,6 +116,19 @@ def main() -> None:
     print(f"{'what':58s} {'seconds':>9s} {'x baseline':>11s}  notes")
     for what, secs, note in rows:
         print(f"{what:58s} {secs:9.3f} {secs / baseline:11.1f}  {note}")
+    print_goals(rows, baseline)
+
+
+def print_goals(rows, baseline: float) -> None:
+    """Each goal of GOALS against the row measured in this run (a goal whose row was skipped is not printed)."""
+    measured = {what: secs for what, secs, _ in rows}
+    print("\ngoals (issue 20), against the baseline of this run:")
+    for what, limit, unit in GOALS:
+        if what not in measured:
+            continue
+        value = measured[what] / baseline if unit == "x" else measured[what]
+        verdict = "met" if value <= limit else "NOT met"
+        print(f"  {what}: {value:.1f}{unit} (goal <= {limit:g}{unit}): {verdict}")
 
 
 LARGE_GRID = """title = "1000 points of the sweep-example kind: k2 x Tc at k1 = 10, rho_L = 0.1"

@@ -49,8 +49,8 @@ def progress(items: Iterable[T], total: int | None = None, desc: str = "", enabl
         elif done % step == 0 or done == total or now - last >= 5.0:  # every tenth, and at least every 5 s
             last = now
             of = f"/{total}" if total else ""
-            eta = f", eta {elapsed / done * (total - done):.0f}s" if total and done < total else ""
-            log(f"{desc}: {done}{of} ({elapsed:.1f}s{eta})")
+            eta_text = f", eta {elapsed / done * (total - done):.0f}s" if total and done < total else ""
+            log(f"{desc}: {done}{of} ({elapsed:.1f}s{eta_text})")
     if tty:
         sys.stderr.write("\n")
         sys.stderr.flush()

@@ -30,7 +30,7 @@ from certify.engine.region import clip as clip_mod
 from certify.engine.region import dwell
 from certify.engine.region import lmi as region_lmi
 from certify.engine.region.domain import Domain
-from certify.engine.region.tradeoff import default_margins, tradeoff
+from certify.engine.region.tradeoff import TradeoffPoint, default_margins, tradeoff
 from certify.engine.system import SampledSystem
 from certify.numbers import format_exact, format_lower_bound, format_upper_bound, short_text
 from certify.sim import falsify as falsify_mod
@@ -245,14 +245,14 @@ def deployed_loop(
         )
     main = region_lmi.solve_region(system, dom, "balanced", c_max=c_max)
     budget = _dwell_budget(dom, dwell_jump, main)
-    if main.valid:
+    if main.valid and main.certificate is not None:
         main = region_lmi.with_dwell_budget(main.certificate, budget)
     extra = _regime_analysis(system, dom, main, budget, res, rate_limits) if main.valid else {}
-    if main.valid and scenarios:
+    if main.valid and main.certificate is not None and scenarios:
         extra["scenarios"] = tuple(scenario_coverage.scenario_coverage(main.certificate))
-    if main.valid and falsify:
+    if main.valid and main.certificate is not None and falsify:
         extra["falsification"] = falsify_mod.falsify(main.certificate, greedy=greedy)
-    points = ()
+    points: tuple[TradeoffPoint, ...] = ()
     if tradeoff_points and recommended.margin is not None and recommended.criterion == "balanced":
         points = tuple(tradeoff(system, domain, default_margins(recommended.margin, tradeoff_points)))
     optima = _own_optima(system, dom, c_max, budget) if own_optima else {}
@@ -303,7 +303,8 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
         f"every network and input (clip ({f(dom.clip[0])}, {f(dom.clip[1])}), a in [{f(dom.a_range[0])}, "
         f"{f(dom.a_range[1])}])."
     ]
-    not_proved, evidence = [], []
+    not_proved: list[str] = []
+    evidence: list[str] = []
     if box.certified:
         which = class_of(box.result)
         how = (
@@ -319,13 +320,13 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
         not_proved.append(
             f"Theorem 1 on the box of the given clip ({box.result.verdict}): assumption (1) is not covered by construction."
         )
-    if r.protected is not None and not r.protected.empty:
+    if r.protected is not None and r.protected.a_lo is not None and r.protected.a_hi is not None:
         proved.append(
             f"The given clip keeps [a alpha_L, a alpha_U] in a certified interval for every constant a in "
             f"[{format_upper_bound(r.protected.a_lo, 6)}, {format_lower_bound(r.protected.a_hi, 6)}] "
             f"({len(r.protected.links)} certified links)."
         )
-    if r.recommended.clip is not None:
+    if r.recommended.clip is not None and r.recommended.margin is not None:
         c = r.recommended.clip
         proved.append(
             f"The recommended clip ({f(c[0])}, {f(c[1])}) contains [1/a_max, 1/a_min] and its box is certified "

@@ -31,7 +31,7 @@ def all_derivations() -> list[Derivation]:
     import sys
 
     def order(label: str) -> float:
-        module = sys.modules[registry()[label].__wrapped__.__module__]
+        module = sys.modules[registry()[label].__module__]  # lru_cache copies the builder's __module__
         return getattr(module, "ORDER", 50)
 
     labels = sorted(registry(), key=order)  # sorted() is stable: registration order within a module

@@ -77,7 +77,7 @@ def characteristic_coefficients() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     poly = sp.Poly(characteristic_polynomial().result, z)
     if poly.degree() != 3 or poly.LC() != 1:
         raise AssertionError("det(zI - A_d) must be a monic cubic")
-    return tuple(sp.expand(poly.coeff_monomial(z**k)) for k in (2, 1, 0))  # type: ignore[return-value]
+    return tuple(sp.expand(poly.coeff_monomial(z**k)) for k in (2, 1, 0))
 
 
 @register("jury")

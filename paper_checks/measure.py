@@ -180,13 +180,16 @@ def canonical_group(ctx: Context) -> dict:
             f"tab_canonical.{case}.O.rmse_e1"
         )
     res = run.result
-    every = int(round((res.t[1] - res.t[0]) / res.config.Tc)) if len(res.t) > 1 else 1
+    t, records = res.t, res.records
+    if t is None or records is None:
+        raise AssertionError("run_scenario(record=True) returned no records")
+    every = int(round((t[1] - t[0]) / res.config.Tc)) if len(t) > 1 else 1
     student = [j for j, c in enumerate(res.controllers) if c.label == "student"][0]
     for c, case in enumerate(res.cases):
-        rec = res.records[res.item(c, student)]
-        n = len(res.t)
+        rec = records[res.item(c, student)]
+        n = len(t)
         a = res.a[c, ::every][:n]
-        window = (res.t >= case.window[0]) & (res.t < case.window[1])
+        window = (t >= case.window[0]) & (t < case.window[1])
         # rho_k = a_k alpha_hat_k, the certificate's uncertain gain, averaged over the metric window
         out[f"canonical_rho[{case.name}]"] = float(np.mean(a[window] * rec[window, REC_ALPHA]))
     ctx.mark_learned(k for k in out if ",student," in k or k.startswith(("canonical_reduction", "canonical_rho")))
@@ -325,8 +328,8 @@ def ablation_group(ctx: Context) -> dict:
 
 
 def coverage_group(ctx: Context) -> dict:
-    kw = {"n_trajectories": FAST_COVERAGE_TRAJECTORIES} if ctx.fast else {}
-    result = measure_coverage(ctx.student_dir(), rho=("0.1", "4"), show=ctx.progress, **kw)
+    n = FAST_COVERAGE_TRAJECTORIES if ctx.fast else FRESH_TRAJECTORIES
+    result = measure_coverage(ctx.student_dir(), rho=("0.1", "4"), show=ctx.progress, n_trajectories=n)
     out = {"coverage": float(result.coverage)}
     ctx.mark_learned(
         out, extra=f"coverage on {FAST_COVERAGE_TRAJECTORIES} fresh trajectories instead of {FRESH_TRAJECTORIES}"

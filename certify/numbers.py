@@ -290,12 +290,12 @@ def _decimal_string(x: Fraction, digits: int) -> str:
     return f"{decimal_text(x / Fraction(10) ** e)}e{e:+03d}"
 
 
-def format_lower_bound(x: Fraction, digits: int = 8) -> str:
+def format_lower_bound(x: Fraction | float, digits: int = 8) -> str:
     """A proved lower bound for people: rounded *down* to ``digits`` significant digits (352157.4083 -> "352157.4")."""
     return _decimal_string(_round_significant(Fraction(x), digits, upward=False), digits)
 
 
-def format_upper_bound(x: Fraction, digits: int = 8) -> str:
+def format_upper_bound(x: Fraction | float, digits: int = 8) -> str:
     """A proved upper bound for people: rounded *up* to ``digits`` significant digits (0.99998788 -> "0.99998789")."""
     return _decimal_string(_round_significant(Fraction(x), digits, upward=True), digits)
 

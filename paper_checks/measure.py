@@ -112,7 +112,7 @@ def certificate_group(ctx: Context) -> dict:
     # Evidence: a P that prints as (Pnum) (every entry within the +-50 rounding) and reproduces the printed numbers.
     cert = paper_certificate()
     example = (cert.meta or {}).get("P_consistent_example")
-    if example:
+    if example and isinstance(cert.system, SampledSystem):  # the paper's certificate: its (k1, k2, Tc) form
         P = [[Fraction(x) for x in row] for row in example["P"]]
         if all(abs(P[i][j] - cert.P[i][j]) < 50 for i in range(3) for j in range(3)):
             ex = audit_matrix(cert.system, cert.rho, P)

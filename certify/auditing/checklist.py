@@ -110,7 +110,7 @@ def exactly_verified(
     if verification.valid is not True:
         reasons = "; ".join(verification.reasons) or "exact check did not return valid"
         return False, f"exact verification failed: {reasons}"
-    if certificate.system.as_dict() != system.as_dict():
+    if not isinstance(certificate.system, SampledSystem) or certificate.system.as_dict() != system.as_dict():
         return False, "the verified certificate is for a different system"
     lo, hi = certificate.rho
     if not (lo <= rho[0] and rho[1] <= hi):

@@ -207,7 +207,7 @@ class AuditConfig:
         if self.residuals is not None:
             out["residuals"] = {k: format_exact(getattr(self.residuals, k)) for k in ("nu_bar", "eps_u_bar", "a_max")}
         labels = dict(self.student_labels)
-        student = {
+        student: dict[str, str | list[str]] = {
             k: labels.get(k, v)
             for k, v in (("model", self.student.model), ("dataset", self.student.dataset))
             if v is not None

@@ -111,7 +111,7 @@ class AuditContext:
     @engine_result
     def derivation_checks(self) -> tuple[tuple[str, bool], ...]:
         """(label, derived form equals the paper's) for every derivation of :data:`THEOREM_CHAIN`."""
-        from certify import derivations  # deferred on purpose: sympy (0.3 s) only for the item that re-derives
+        import certify.derivations as derivations  # deferred on purpose: sympy (0.3 s) only for the item that re-derives
 
         return tuple((label, derivations.get(label).holds()) for label in THEOREM_CHAIN)
 

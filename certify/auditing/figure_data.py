@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -151,7 +152,8 @@ def compute_figure_data(ctx: AuditContext) -> FigureData:
             ctx.system, ctx.rho[0], rate_search.default_rho_hi_values(ctx.system, RATE_CURVE_POINTS), budget=ctx.budget
         ),
     }
-    values, missing = {}, {}
+    values: dict[str, Any] = {}
+    missing: dict[str, str] = {}
     for name, compute in parts.items():
         try:
             values[name] = compute()

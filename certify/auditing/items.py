@@ -19,6 +19,7 @@ from certify.auditing.config import REPORTING_ITEMS
 from certify.auditing.context import THEOREM_CHAIN, AuditContext
 from certify.engine.classes import class_of
 from certify.engine.rate.deployed import CONSTANT_GAIN_CAVEAT
+from certify.engine.system import SampledSystem
 from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value, short_text
 from certify.sim import scenario_coverage
 from certify.tolerances import AUDIT_FROZEN_NEAR, AUDIT_MIN_COVERAGE
@@ -110,11 +111,13 @@ def supplied_p(ctx: AuditContext) -> Finding:
     if cert is None:
         return Finding(Status.SKIP, "no supplied P ([certificate] P)")
     name = ctx.config.supplied_P_label
-    if cert.system.as_dict() != ctx.system.as_dict():
+    if not isinstance(cert.system, SampledSystem) or cert.system.as_dict() != ctx.system.as_dict():
         return Finding(
             Status.FAIL, f"{name}: the supplied certificate is for {cert.system!r}, not the configured system"
         )
     audit = ctx.supplied_audit
+    if audit is None:  # never: a supplied certificate is audited
+        return Finding(Status.SKIP, "no supplied P ([certificate] P)")
     # validity from the exact check of this P on the configured interval (the file's own interval may differ)
     ver = audit.verification
     ok = ver.valid is True
@@ -141,7 +144,7 @@ def gamma(ctx: AuditContext) -> Finding:
         "at both endpoints, this P)"
     )
     upper = ver.gamma_upper
-    if upper is not None:
+    if upper is not None and ver.gamma_upper_exact is not None:  # both or neither
         detail += (
             f"; gamma <= {format_upper_bound(ver.gamma_upper_exact, 10)} proved exactly (A^T P A < g2 P in rationals)"
         )
@@ -405,6 +408,8 @@ def rate(ctx: AuditContext) -> Finding:
     if d is None:
         return Finding(Status.SKIP, _NOT_DECLARED)
     r = ctx.domain_rate
+    if r is None:  # declared deployed loop, so never: the rate item reads its rho box
+        return Finding(Status.SKIP, _NOT_DECLARED)
     b = r.bound
     slew = (
         f"alphahat slew <= {format_value(b.slew)} per sample ([student] slew)"

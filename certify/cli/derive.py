@@ -36,7 +36,7 @@ def known_labels() -> list[str]:
     read from the registry without running a derivation (building all of them takes seconds of sympy)."""
     import sys
 
-    from certify import derivations
+    import certify.derivations as derivations
 
     derivations._load()
     registry = derivations.registry()

@@ -26,7 +26,7 @@ from certify.console import log
 from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
 from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
-from certify.engine.interval import min_lower
+from certify.engine.interval import IntervalSearch, min_lower
 from certify.engine.rate import decide as rate_decide
 from certify.engine.switching import SwitchingWitness
 from certify.engine.system import PAPER_GAINS, SampledSystem
@@ -160,7 +160,7 @@ def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Bud
         "classes": tried,
         "class": tried[-1]["class"] if tried else None,
     }
-    if last is not None and last.name == RATE:
+    if last is not None and last.name == RATE and last.delta is not None:
         out["assumes"] = _rate_assumption(last.delta)
         if isinstance(out["refutation"], SwitchingWitness):
             out["refutation"] = {**out["refutation"].to_json(), "kind": "switching"}
@@ -215,11 +215,14 @@ def _search_upper(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterva
         }, None
     limit = f"{frozen.upper_float:.8g}" if frozen.upper_float is not None else "none"
     log(f"certify interval: bisection on rho_U for rho_L = {decimal_text(rho_lo)} (frozen limit {limit})")
-    searches, refutation, rate = [], None, None
+    searches: list[tuple[str, IntervalSearch]] = []
+    refutation, rate = None, None
     for cls in select(args.classes, args.delta):
         if budget.expired(f"the {cls.name} class"):
             break
-        if cls.name == RATE:  # a different statement (rate-bounded sequences only): its own row, after the others
+        if (
+            cls.name == RATE and cls.delta is not None
+        ):  # a different statement (rate-bounded sequences only): its own row, after the others
             log(f"certify interval: class rate (|rho_(k+1) - rho_k| <= {decimal_text(cls.delta)} per sample)")
             rate = (cls, cls.max_upper(system, rho_lo, budget))
             continue
@@ -306,13 +309,15 @@ def _rate_only(system: SampledSystem, rho_lo: Fraction, frozen: FrozenInterval, 
     return out, search
 
 
-def _best(searches: list) -> tuple[str, object]:
+def _best(searches: list[tuple[str, IntervalSearch]]) -> tuple[str, IntervalSearch]:
     """The class that certified the widest interval (the first tried on a tie)."""
     certified = [(n, s) for n, s in searches if s.certified]
-    return max(certified, key=lambda item: item[1].rho_hi) if certified else searches[0]
+    return (
+        max(certified, key=lambda item: item[1].rho_hi or Fraction(0)) if certified else searches[0]
+    )  # certified: rho_hi set
 
 
-def _tight(searches: list, refutation, rho_lo: Fraction) -> bool:
+def _tight(searches: list[tuple[str, IntervalSearch]], refutation, rho_lo: Fraction) -> bool:
     width = unknown_width(_best(searches)[1].rho_hi, refutation.rho_hi, rho_lo)
     return width is not None and width <= TIGHT_ENOUGH
 
@@ -401,7 +406,7 @@ def run(args) -> int:
     frozen = frozen_interval(system)
     out: dict = {"system": system.as_dict(), "rho_L": format_exact(rho_lo), "frozen_interval": frozen.to_json()}
     with budget.bounding():  # one budget for the whole command: every search, solve and witness proof reads it
-        if args.lower:
+        if args.lower and rho_hi is not None:  # rho_hi None was refused above
             part, found = _search_lower(system, rho_hi, args, budget)
         elif rho_hi is not None:
             part, found = _decide(system, rho_lo, rho_hi, args, budget)

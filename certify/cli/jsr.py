@@ -108,9 +108,9 @@ def _decimal(x, digits: int, lower: bool) -> str:
 
 def _exact_lines(result: JsrResult) -> list[str]:
     exact = result.exact
-    if not exact.proved:
-        return [f"exact         not proved: {exact.reason}"]
     v = exact.verification
+    if not exact.proved or v is None:
+        return [f"exact         not proved: {exact.reason}"]
     minimal = "its minimal polynomial" if v.irreducible else "not irreducible"
     lo, hi = v.interval
     return [
@@ -185,9 +185,10 @@ def _check_basis(matrices, degree: int | None) -> None:
 
 def _write(result: JsrResult, path: str, force: bool) -> str | None:
     """Write the exact certificate, else the best SOS one; the schema written (None: nothing to write)."""
-    if result.exact.proved:
-        result.exact.certificate.dump(path, force=force, flag="--out")
-        return result.exact.certificate.to_json()["schema"]
+    exact = result.exact.certificate
+    if result.exact.proved and exact is not None:
+        exact.dump(path, force=force, flag="--out")
+        return str(exact.to_json()["schema"])
     best = result.enclosure.upper
     if best is not None and best.strategy == "polynomial-sos":
         cert = PolynomialCertificate.from_json(dict(best.certificate))

@@ -75,7 +75,7 @@ def run(args) -> int:
     reports = diagnose(data, max_samples=4000 if args.fast else 20000)
     log(format_reports(reports))
     model = train_variant(data, args.variant, config)
-    metrics = dict(model.metrics)
+    metrics = dict(model.metrics or {})
     metrics["realizability"] = [r.as_dict() for r in reports]
     model = type(model)(**{**model.__dict__, "metrics": metrics})
     model.save(args.out, force=args.force)

@@ -8,6 +8,7 @@ The derivations name symbols in LaTeX (``x_{1\\,k-1}``, ``\\hat{d}_k``, ``\\lamb
 from __future__ import annotations
 
 import re
+from typing import Any
 
 import sympy as sp
 
@@ -79,7 +80,7 @@ def plain(expr) -> str:
     """``expr`` drawn by sympy's unicode pretty printer, every symbol renamed by :func:`display_name`."""
     if isinstance(expr, sp.logic.boolalg.BooleanAtom):
         return str(expr)
-    symbols = getattr(expr, "free_symbols", set())
+    symbols: set[Any] = getattr(expr, "free_symbols", set())
     renamed = {s: sp.Symbol(display_name(s.name), **s.assumptions0) for s in symbols}
     return sp.pretty(_renamed(expr, renamed) if renamed else expr, use_unicode=True, wrap_line=False)
 

@@ -16,7 +16,8 @@ from fractions import Fraction
 
 from certify.console import log
 from certify.engine import kinds
-from certify.engine.certificate import Certificate
+from certify.engine.certificate import Certificate, family_json
+from certify.engine.system import SampledSystem
 from certify.errors import ExitCode
 from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound
 
@@ -56,7 +57,9 @@ def _quadratic_lines(cert: Certificate, result, exact: bool) -> list[str]:
     lo, hi = (decimal_text(r) for r in cert.rho)
     s = cert.system
     lines = [
-        f"system        k1={decimal_text(s.k1)} k2={decimal_text(s.k2)} Tc={decimal_text(s.Tc)}",
+        f"system        k1={decimal_text(s.k1)} k2={decimal_text(s.k2)} Tc={decimal_text(s.Tc)}"
+        if isinstance(s, SampledSystem)
+        else f"system        {s}",
         f"interval      rho in [{lo}, {hi}]",
         f"lambda_min(P) {result.lambda_min_P:.8g}  (proved > {_bound(result.lambda_min_P_lower, True, exact)})",
     ]
@@ -95,7 +98,8 @@ def run(args) -> int:
             **result.to_json(),
         }
         if isinstance(cert, Certificate):
-            out.update(system=cert.system.as_dict(), rho=[format_exact(r) for r in cert.rho])
+            system = cert.system.as_dict() if isinstance(cert.system, SampledSystem) else family_json(cert.system)
+            out.update(system=system, rho=[format_exact(r) for r in cert.rho])
         print(json.dumps(out, indent=2))
     else:
         stored = {True: "matches the stored sha256", False: "DOES NOT match the stored sha256", None: "none stored"}[

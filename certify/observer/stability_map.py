@@ -25,6 +25,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -85,8 +86,8 @@ def jury(a, L, k1=PAPER_GAINS["k1"], k2=PAPER_GAINS["k2"], Tc=PAPER_GAINS["Tc"])
 
 
 def radius_grid(
-    a_values: Sequence[float],
-    L_values: Sequence[float],
+    a_values: Sequence[float] | np.ndarray,
+    L_values: Sequence[float] | np.ndarray,
     k1=PAPER_GAINS["k1"],
     k2=PAPER_GAINS["k2"],
     Tc=PAPER_GAINS["Tc"],
@@ -155,7 +156,14 @@ def check_paper_claim(a_values: Sequence = PAPER_OBSERVER_A) -> ClaimCheck:
     return ClaimCheck(tuple(a_values), s19, s20, m20, r20, holds, summary)
 
 
-def figure(path, a_range=(0.05, 2.5), L_range=(15000.0, 22000.0), n_a=60, n_L=80, tested=None) -> None:
+def figure(
+    path: Any,
+    a_range: tuple[float, float] = (0.05, 2.5),
+    L_range: tuple[float, float] = (15000.0, 22000.0),
+    n_a: int = 60,
+    n_L: int = 80,
+    tested: Any = None,
+) -> None:
     """Spectral radius of M(a, L) as a heat map near the boundary, with the closed-form boundary
     L*(a) and, optionally, the tested (a, L) points marked stable/unstable."""
     import matplotlib

@@ -117,7 +117,7 @@ def recheck_row(row: dict[str, str]) -> str | None:
         stable = frozen.frozen_schur_exact(system, rho_L)
         if stable == (status == Verdict.REFUTED.value):
             return "A_d(rho_L) is Schur stable (exact Jury test)" if stable else REFUTED_REASON
-        if certified:
+        if rho_U is not None:  # the certified rows
             if rho_U <= rho_L:
                 return f"rho_U = {row['rho_U']:.60} is not above rho_L"
             result = decide.certify_interval(system, rho_L, rho_U)

@@ -111,7 +111,7 @@ def test_the_ladder_certifies_a_short_interval_and_verify_rechecks_it(tmp_path, 
         A = FOUR.A(rho)
         assert np.linalg.eigvalsh(P).min() > 0 and np.linalg.eigvalsh(P - A.T @ P @ A).min() > 1e-9  # margin 0.018
     code, checked = _run(capsys, "verify", cert)
-    assert code == 0 and checked["valid"] is True and checked["family"]["A1"] == FOUR.to_json()["A1"]
+    assert code == 0 and checked["valid"] is True and checked["system"]["A1"] == FOUR.to_json()["A1"]
 
 
 def test_the_golden_pair_is_refuted_with_a_proved_witness(tmp_path, capsys):

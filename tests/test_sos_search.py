@@ -168,3 +168,39 @@ def test_a_finite_candidate_is_checked_exactly_whatever_the_solver_status(clarab
     assert result.certificate.meta["status"] == "optimal_inaccurate" == result.candidate.status
     assert result.certificate.meta["attempt"] == result.candidate.attempt >= 1
     assert check_polynomial_certificate(result.certificate).valid
+
+
+def _balancing_solving_every_end(system, lo, hi, tries=12):
+    """The balancing as defined, without the (lmi) screen: a degree-2 SOS solve at each end h_0 = hi,
+    h_(k+1) = lo + 0.8 (h_k - lo) (6 digits), the first positive margin's Q, else the last candidate's."""
+    from certify.engine.bisection import round_digits
+    from certify.engine.sos.candidate import paper_scaling
+    from certify.engine.sos.coordinates import dyadic_balancing, transform
+    from certify.engine.sos.solve import solve_sos
+
+    S, h, last = paper_scaling(), hi, None
+    for _ in range(tries):
+        candidate = solve_sos([transform(S, S, system.A_exact(r)) for r in (lo, h)], 2, scale=system.Tc)
+        if candidate.ok:
+            return dyadic_balancing(candidate.Q)
+        last = candidate if candidate.Q is not None else last
+        h = round_digits(float(lo + (h - lo) * F(4, 5)), 6)
+        if not h > lo:
+            break
+    return dyadic_balancing(last.Q)
+
+
+@pytest.mark.parametrize(
+    "lo,hi,solves",
+    [("0.05", "10.8", 1), ("0.1", "80", 2), ("0.1", "10.8", 1)],  # none, the second and the first end certifiable
+)
+def test_the_balancing_screen_skips_only_ends_no_quadratic_certifies(monkeypatch, lo, hi, solves):
+    """The (lmi) screen changes no balancing: the same R as solving every end, with only ``solves`` SOS solves
+    (the audit's clip box [0.05, 10.8]: 12 ends, none with a positive margin, one solve for the last candidate)."""
+    lo, hi = F(lo), F(hi)
+    expected = _balancing_solving_every_end(PAPER, lo, hi)
+    calls = []
+    real = sos_search.solve_sos
+    monkeypatch.setattr(sos_search, "solve_sos", lambda *a, **k: calls.append(a) or real(*a, **k))
+    assert sos_search.interval_balancing.__wrapped__(PAPER, lo, hi) == expected
+    assert len(calls) == solves

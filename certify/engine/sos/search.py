@@ -35,6 +35,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.engine import interval as quadratic_interval
+from certify.engine import lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.decide import certify_interval
@@ -47,6 +48,7 @@ from certify.engine.sos.coordinates import dyadic_balancing, identity, transform
 from certify.engine.sos.solve import SosCandidate, solve_sos
 from certify.engine.system import SampledSystem
 from certify.engine.witness.refutation import refute_structured
+from certify.errors import ParameterError
 from certify.numbers import PARAMETER_MAX, format_exact, interval, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 from certify.verdict import Verdict
@@ -88,6 +90,34 @@ class SosResult:
 
 #: the balancing's quadratic comes from [lo, lo + BALANCING_SHRINK^k (hi - lo)], the first k with a positive margin
 BALANCING_SHRINK = Fraction(4, 5)
+#: an (lmi) margin below -BALANCING_SCREEN (a thousand times the solver's tolerance LMI_SOLVER_EPS) shows that no
+#: degree-2 candidate has a positive margin on that interval, so its SOS solve is skipped
+BALANCING_SCREEN = 1e-6
+
+
+def _balancing_ends(lo: Fraction, hi: Fraction, tries: int) -> list[Fraction]:
+    """hi, then lo + 0.8 (h - lo) rounded, each while it stays above lo: the ends the balancing tries in turn."""
+    ends, h = [hi], hi
+    while len(ends) < tries:
+        h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
+        if not h > lo:
+            break
+        ends.append(h)
+    return ends
+
+
+def _quadratic_hopeless(system: SampledSystem, lo: Fraction, h: Fraction) -> bool:
+    """Has (lmi) on [lo, h] a margin clearly below 0 (one direct solve, ~1 ms)?
+
+    The degree-2 SOS problem of :func:`interval_balancing` is (lmi) in the same coordinates with Q >= t I added:
+    a positive SOS margin t makes Q > 0, so (Q, t) is feasible for (lmi) and its margin is >= t.  An (lmi)
+    optimum below -BALANCING_SCREEN therefore leaves the SOS solve nothing positive to find.
+    """
+    try:
+        solution = lmi.solve_endpoint_lmi(system, lo, h)
+    except ParameterError:  # an interval (lmi) does not pose (e.g. empty): no screening, the SOS solve runs
+        return False
+    return solution.status == "optimal" and solution.margin < -BALANCING_SCREEN
 
 
 @functools.lru_cache(
@@ -95,24 +125,30 @@ BALANCING_SHRINK = Fraction(4, 5)
 )  # deterministic (no warm start); sos4, sos6 and sos8 of one ladder balance the same box
 def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12):
     """Dyadic R from the max-margin quadratic (degree-2) candidate on the largest interval [lo, h], h = lo +
-    0.8^k (hi - lo), where that candidate has a positive margin.
+    0.8^k (hi - lo), where that candidate has a positive margin (else from the last candidate found).
 
     Past the quadratic class the max-margin quadratic of [lo, hi] itself is a poor balancing: with it the
     degree-6 margin on [0.1, 95] (Tc = 1e-4) was 1.5e-4 and Tc = 1e-6 stopped near rho_U = 7200 at degrees 6
     and 8; with the quadratic of a certifiable sub-interval the margin is 0.05 and Tc = 1e-6 reaches 8927
-    (degree 6) and 9898 (degree 8) (measured).
+    (degree 6) and 9898 (degree 8) (measured).  An end whose (lmi) margin is clearly negative
+    (:func:`_quadratic_hopeless`) gets no SOS solve (12 of them, 0.5 s, on the audit's clip box [0.05, 10.8]).
     """
     S = paper_scaling()
-    h, last = hi, None
-    for _ in range(tries):
-        candidate = solve_sos([transform(S, S, system.A_exact(r)) for r in (lo, h)], 2, scale=system.Tc)
-        last = candidate if candidate.Q is not None else last
-        if candidate.ok:
-            break
-        h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
-        if not h > lo:
-            break
-    return identity(3) if last is None else dyadic_balancing(last.Q)
+    solved: dict[Fraction, SosCandidate] = {}
+
+    def solve(h: Fraction) -> SosCandidate:
+        solved[h] = solve_sos([transform(S, S, system.A_exact(r)) for r in (lo, h)], 2, scale=system.Tc)
+        return solved[h]
+
+    ends = _balancing_ends(lo, hi, tries)
+    for h in ends:
+        if not _quadratic_hopeless(system, lo, h) and solve(h).ok:
+            return dyadic_balancing(solved[h].Q)
+    for h in reversed(ends):  # none has a positive margin: the last end with a candidate, as if each was solved
+        candidate = solved[h] if h in solved else solve(h)
+        if candidate.Q is not None:
+            return dyadic_balancing(candidate.Q)
+    return identity(3)
 
 
 def system_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> SosAttempt:

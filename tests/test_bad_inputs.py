@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from cli_runner import run_in_process, run_subprocess
+from random_student import write_random_student
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_P = REPO / "audits" / "paper_P.json"
@@ -1318,25 +1319,7 @@ GOOD_MODEL: list[Path] = []  #: the session's good model folder (set by the fixt
 @pytest.fixture(scope="session")
 def good_model(tmp_path_factory) -> Path:
     """A tiny structured student (27-64-32-1, random weights), written by TrainedModel.save as certify train does."""
-    from certify.learn.domain import DELAYS, Domain
-    from certify.learn.model import TrainedModel
-    from certify.learn.scaling import Scaler
-
-    rng = np.random.default_rng(0)
-    sizes = [(27, 64), (64, 32), (32, 1)]
-    arrays = {}
-    for i, (n_in, n_out) in enumerate(sizes, 1):
-        arrays[f"W{i}"] = rng.normal(0, 1 / np.sqrt(n_in), (n_in, n_out))
-        arrays[f"b{i}"] = np.zeros(n_out)
-    folder = tmp_path_factory.mktemp("good-model") / "student"
-    TrainedModel(
-        arrays=arrays,
-        scaler=Scaler.fit(rng.normal(size=(200, 27))),
-        delays=DELAYS,
-        config={"data": {"seed": 1}},
-        domain=Domain().as_dict(),
-        metrics={},
-    ).save(folder)
+    folder = write_random_student(tmp_path_factory.mktemp("good-model") / "student")
     GOOD_MODEL[:] = [folder]
     return folder
 

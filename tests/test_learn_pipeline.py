@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+from random_student import write_random_student
 
 from certify.cli.app import main
 from certify.errors import DataError
@@ -151,8 +152,8 @@ def test_coverage_on_a_dataset_file(fast_model, tiny, tmp_path):
         (["train", "--fast", "--epochs", "0"], "--epochs"),
     ],
 )
-def test_bad_input_is_one_line_exit_2(fast_model, capsys, argv, match):
-    out, _ = fast_model
+def test_bad_input_is_one_line_exit_2(tmp_path, capsys, argv, match):
+    out = write_random_student(tmp_path / "student")  # a valid model folder: each bad input is the only defect
     argv = [str(out) if a == "MODEL" else a for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -36,3 +36,19 @@ def clarabel_stops_early(monkeypatch):
     monkeypatch.setattr(
         CLARABEL, "solve_via_data", lambda self, *args, **kwargs: _StoppedEarly(real(self, *args, **kwargs))
     )
+
+
+#: node id -> marked slow, for every test this run collected, before -m, -k or --deselect drop any (filled by the
+#: hook below; test_mutation_guard.py reads it instead of collecting the suite again in a subprocess)
+COLLECTED_SLOW_MARKS: dict[str, bool] = {}
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items):
+    COLLECTED_SLOW_MARKS.update({item.nodeid: item.get_closest_marker("slow") is not None for item in items})
+
+
+@pytest.fixture
+def collected_slow_marks() -> dict[str, bool]:
+    """{node id: marked slow} of every test this run collected (see COLLECTED_SLOW_MARKS)."""
+    return COLLECTED_SLOW_MARKS

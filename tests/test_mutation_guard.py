@@ -1086,10 +1086,13 @@ def test_every_certificate_kind_certify_knows_is_on_the_list():
     )
 
 
-def test_every_test_that_kills_a_guard_mutant_is_in_the_fast_tier():
-    """Deleting a proof step must fail `make test`: no test the table relies on may be marked slow."""
-    killers = sorted({t for m in MUTANTS for t in m.tests})
-    files = sorted({t.split("::")[0] for t in killers})
+def _collected(killer: str, nodes) -> list[str]:
+    """The node ids of ``nodes`` that are the test ``killer`` (itself or one of its parametrised cases)."""
+    return [s for s in nodes if s == killer or s.startswith(killer + "[")]
+
+
+def _slow_tests(files: list[str]) -> set[str]:
+    """The node ids marked slow in ``files``, collected by pytest in a subprocess."""
     run = subprocess.run(
         [sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", "slow", "-p", "no:cacheprovider", *files],
         cwd=ROOT,
@@ -1099,5 +1102,19 @@ def test_every_test_that_kills_a_guard_mutant_is_in_the_fast_tier():
     )
     slow = {line.strip() for line in run.stdout.splitlines() if "::" in line}
     assert slow or "no tests collected" in run.stdout or run.returncode == 5, run.stdout[-2000:] + run.stderr[-2000:]
+    return slow
+
+
+def test_every_test_that_kills_a_guard_mutant_is_in_the_fast_tier(collected_slow_marks):
+    """Deleting a proof step must fail `make test`: no test the table relies on may be marked slow.
+
+    When this run collected every killer (``make test`` collects the whole suite before -m drops the slow tier),
+    their marks are read from that collection; otherwise the killers' files are collected again in a subprocess.
+    """
+    killers = sorted({t for m in MUTANTS for t in m.tests})
+    if all(_collected(t, collected_slow_marks) for t in killers):
+        slow = {node for node, marked in collected_slow_marks.items() if marked}
+    else:
+        slow = _slow_tests(sorted({t.split("::")[0] for t in killers}))
     in_slow = [t for t in killers if any(s == t or s.startswith(t + "[") for s in slow)]
     assert not in_slow, f"guard tests marked slow (they must stay in make test): {in_slow}"

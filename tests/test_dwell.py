@@ -146,6 +146,30 @@ def test_comparison_bound_hand_cases(cert):
     assert dwell.schedule_value(0.5 - 0.4) == F(1, 10)
 
 
+SCHEDULE = st.fractions(F(-9), F(9), max_denominator=10**12)  # held a, d values as decimals read back
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.fractions(F(0), F(3), max_denominator=10**16),  # S_(k-1): below and past 1 (only min(S, 1) enters X)
+    st.fractions(F(1, 2), F(1), max_denominator=10**16),  # gamma, up to 1
+    SCHEDULE.filter(lambda x: x != 0),
+    SCHEDULE,
+    SCHEDULE,
+    SCHEDULE,
+    st.sampled_from([1, 6, 16]),
+)
+def test_one_comparison_step_is_the_fraction_expression_rounded_up(S, gamma, akm, ak, dk, dkm, digits):
+    """The integer form of a comparison step is the value of its Fraction expression, rounded up once."""
+    norms = dwell.JumpNorms(F(3, 7) + F(1, 10**15), F(2, 3), F(5, 11), F(1, 3), F(7, 9))
+    action = F(12345, 10**9)
+    x2 = (norms.w_on_E * min(S, F(1)) + abs(dkm)) / akm
+    expected = rational.round_up(
+        S * gamma + abs(dk - dkm) * norms.jump + abs(ak - akm) * (x2 * norms.jump + action), digits
+    )
+    assert dwell._step_upper(S, gamma, (ak, akm), (dk, dkm), norms, action, digits) == expected
+
+
 def test_scenario_start_level_by_hand(cert):
     case = Case("unit step", Constant(0.1), Constant(0.0), 0.01, window=(0.0, 0.01), r=1.0)
     level, saturates = scenario_coverage.start_level(cert, case, 0.1, 0.0)

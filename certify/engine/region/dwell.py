@@ -325,6 +325,49 @@ def schedule_value(x: float) -> Fraction:
     return Fraction(f"{float(x):.{SCHEDULE_DIGITS}g}")
 
 
+def _step_upper(
+    previous: Fraction,
+    gamma: Fraction,
+    a: tuple[Fraction, Fraction],
+    d: tuple[Fraction, Fraction],
+    norms: JumpNorms,
+    action: Fraction,
+    digits: int,
+) -> Fraction:
+    """One step of :func:`comparison_bound`, rounded up: S_{k-1} gamma + |Delta d| ||h||_P + |Delta a| (X ||h||_P +
+    action) with X = (max_E |w| min(S_{k-1}, 1) + |d_{k-1}|) / a_{k-1} (``a``, ``d``: (value at k, at k-1)).
+
+    |w_{k-1}| <= max_E |w| * S_{k-1}; past S = 1 nothing is proved, so the bound is only needed up to 1.  The sum is
+    formed as one integer fraction, reduced and rounded once: the value of the Fraction expression, without a gcd
+    per operation (the recursion runs once per changing sample, tens of thousands per scenario run).
+    """
+    (ak, akm), (dk, dkm) = a, d
+    if akm == 0:
+        raise ZeroDivisionError("comparison_bound: a held value a_(k-1) = 0")
+    m = previous if previous <= 1 else Fraction(1)
+    w, jump = norms.w_on_E, norms.jump
+    # X = x_n / x_d = (w m + |d_(k-1)|) / a_(k-1)
+    x_n = (w.numerator * m.numerator * dkm.denominator + abs(dkm.numerator) * w.denominator * m.denominator) * (
+        akm.denominator
+    )
+    x_d = w.denominator * m.denominator * dkm.denominator * akm.numerator
+    # C = X ||h||_P + action
+    c_n = x_n * jump.numerator * action.denominator + action.numerator * x_d * jump.denominator
+    c_d = x_d * jump.denominator * action.denominator
+    # |Delta a|, |Delta d| (Fraction denominators are positive)
+    da_n = abs(ak.numerator * akm.denominator - akm.numerator * ak.denominator)
+    da_d = ak.denominator * akm.denominator
+    dd_n = abs(dk.numerator * dkm.denominator - dkm.numerator * dk.denominator)
+    dd_d = dk.denominator * dkm.denominator
+    terms = (
+        (previous.numerator * gamma.numerator, previous.denominator * gamma.denominator),
+        (dd_n * jump.numerator, dd_d * jump.denominator),
+        (da_n * c_n, da_d * c_d),
+    )
+    (n1, d1), (n2, d2), (n3, d3) = terms
+    return round_up(Fraction(n1 * d2 * d3 + n2 * d1 * d3 + n3 * d1 * d2, d1 * d2 * d3), digits)
+
+
 def comparison_bound(
     system: SampledSystem,
     domain: Domain,
@@ -365,11 +408,7 @@ def comparison_bound(
     for k in (int(x) for x in changes):
         ak, akm, dk, dkm = (read(float(x)) for x in (a_arr[k], a_arr[k - 1], d_arr[k], d_arr[k - 1]))
         previous = level if k - 1 == last else round_up(level * decay(k - 1 - last), digits)  # >= S_{k-1}
-        # |w_{k-1}| <= max_E |w| * S_{k-1}; past S = 1 nothing is proved, so the bound is only needed up to 1
-        x2 = (norms.w_on_E * min(previous, Fraction(1)) + abs(dkm)) / akm
-        level = round_up(
-            previous * gamma + abs(dk - dkm) * norms.jump + abs(ak - akm) * (x2 * norms.jump + action), digits
-        )
+        level = _step_upper(previous, gamma, (ak, akm), (dk, dkm), norms, action, digits)
         last = k
         if level > peak:
             peak, at = level, k

@@ -52,3 +52,11 @@ def pytest_collection_modifyitems(items):
 def collected_slow_marks() -> dict[str, bool]:
     """{node id: marked slow} of every test this run collected (see COLLECTED_SLOW_MARKS)."""
     return COLLECTED_SLOW_MARKS
+
+
+@pytest.fixture(scope="session")
+def paper_audit():
+    """``certify.audit()`` of the paper's config, run once per test process (several files read the same result)."""
+    import certify
+
+    return certify.audit()

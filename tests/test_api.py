@@ -11,8 +11,8 @@ from certify.errors import CertifyError, ConfigError, ExitCode
 
 
 @pytest.fixture(scope="module")
-def paper():
-    return certify.audit()
+def paper(paper_audit):
+    return paper_audit  # certify.audit() of the paper's config (tests/conftest.py: one run per test process)
 
 
 def test_audit_of_the_paper_is_certified_with_typed_results(paper):

@@ -20,7 +20,6 @@ from fractions import Fraction as F
 
 import pytest
 
-import certify
 from certify.cli.app import main
 from certify.engine import kinds
 
@@ -368,11 +367,6 @@ def test_the_text_output_prints_the_same_proved_sentences(capsys, tight_region):
     assert main(["region", "--clip", "10/9", "10", "--fast"]) == tight_region["exit_code"]
     text = [line[len("proved    ") :] for line in capsys.readouterr().out.splitlines() if line.startswith("proved ")]
     assert text == tight_region["proved"]
-
-
-@pytest.fixture(scope="module")
-def paper_audit():
-    return certify.audit()
 
 
 def test_the_audit_deployed_loop_items_are_implied_by_the_certificates(paper_audit):

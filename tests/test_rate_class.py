@@ -94,11 +94,10 @@ def test_the_assumes_line_says_the_rate_class_proves_Ad_for_a_constant_plant_gai
     assert "A_d(rho_k)" in statement and "constant plant gain a" in statement and "(jumpdir)" in statement
 
 
-def test_the_audit_rate_item_and_its_json_state_the_constant_gain_caveat():
-    import certify
+def test_the_audit_rate_item_and_its_json_state_the_constant_gain_caveat(paper_audit):
     from certify.engine.rate.deployed import CONSTANT_GAIN_CAVEAT
 
-    result = certify.audit()
+    result = paper_audit  # certify.audit() of the paper's config (tests/conftest.py)
     detail = result.item("rate").detail
     assert detail.endswith(CONSTANT_GAIN_CAVEAT) and "a changing a adds the (jumpdir) term" in detail
     assert "holds while a is constant" in CONSTANT_GAIN_CAVEAT

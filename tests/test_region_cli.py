@@ -28,8 +28,8 @@ def test_paper_config_declares_the_deployed_loop():
     assert cfg.student.clip == (Fraction(1, 2), 12) and cfg.u_max == 12000 and not cfg.require_deployment
 
 
-def test_the_audit_proves_rho_coverage_of_the_papers_clip_by_construction():
-    result = run_audit(load_audit_config())
+def test_the_audit_proves_rho_coverage_of_the_papers_clip_by_construction(paper_audit):
+    result = paper_audit  # run_audit of the paper's config, through certify.audit() (tests/conftest.py)
     rho = result.item("assumption.rho")
     # the box [0.05, 10.8] has no quadratic certificate but a degree-6 polynomial one: coverage by construction
     assert (
@@ -131,10 +131,10 @@ def test_u_max_must_be_positive(tmp_path):
     assert run.returncode == 2 and "actuator.u_max must be > 0" in run.stderr
 
 
-def test_rate_item_on_the_papers_domain():
+def test_rate_item_on_the_papers_domain(paper_audit):
     """Without a slew limit alphahat may jump across the clip: the exact supremum of |Delta rho| is
     Tc a_rate alpha_U + a_max s - Tc a_rate s with s = 11.5 (rateslew), and the box is certified anyway (sos6)."""
-    result = run_audit(load_audit_config())
+    result = paper_audit  # run_audit of the paper's config, through certify.audit() (tests/conftest.py)
     rate = result.item("rate")
     s = Fraction(23, 2)
     assert rate.data["delta"] == Fraction(1, 10**4) * 100 * (12 - s) + Fraction(9, 10) * s

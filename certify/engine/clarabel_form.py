@@ -106,16 +106,29 @@ def svec(M: np.ndarray) -> np.ndarray:
     return _svec(M, lay.triangle, lay.scale)
 
 
+@lru_cache(maxsize=17)
+def _block_indices(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(vec E_k as columns, the column-major positions of (i, j) and (j, i) of each triangle entry, svec(I))."""
+    lay = layout(n)
+    columns = np.column_stack([E.reshape(n * n, order="F") for E in lay.basis])
+    upper = np.array([i + j * n for i, j in lay.triangle])
+    lower = np.array([j + i * n for i, j in lay.triangle])
+    return columns, upper, lower, _svec(np.eye(n), lay.triangle, lay.scale)
+
+
 def endpoint_block(K: np.ndarray, contraction: float) -> np.ndarray:
-    """The n(n+1)/2 x (n(n+1)/2 + 1) block of A for sym(mat(K vec P)) - c P - t I >= 0 (s = -A x); K is n^2 x n^2."""
+    """The n(n+1)/2 x (n(n+1)/2 + 1) block of A for sym(mat(K vec P)) - c P - t I >= 0 (s = -A x); K is n^2 x n^2.
+
+    Column k is -svec(sym(mat(K vec E_k)) - c E_k), all columns at once: K vec E_k adds at most two entries of K
+    (E_k has one or two ones), so the product is exact in any summation order and the block is the same as column
+    by column.
+    """
     n = math.isqrt(len(K))
     lay = layout(n)
-    columns = []
-    for E in lay.basis:
-        M = (K @ E.reshape(n * n, order="F")).reshape(n, n, order="F")
-        columns.append(-_svec((M + M.T) / 2 - contraction * E, lay.triangle, lay.scale))
-    columns.append(_svec(np.eye(n), lay.triangle, lay.scale))  # -(-t I)
-    return np.column_stack(columns)
+    vec_E, upper, lower, identity = _block_indices(n)
+    images = K @ vec_E  # column k: vec(mat(K vec E_k)), column-major
+    sym = (images[upper] + images[lower]) / 2 - contraction * vec_E[upper]
+    return np.column_stack([-(sym * lay.scale[:, None]), identity])
 
 
 def conic_data(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float):

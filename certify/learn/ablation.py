@@ -102,7 +102,7 @@ def run_ablation(
             AblationRow(
                 variant=variant,
                 title=TITLES[variant],
-                action_nrmse=float(models[variant].metrics["action_nrmse"]),
+                action_nrmse=float((models[variant].metrics or {})["action_nrmse"]),
                 failures=int(sum(failed)),
                 n_trials=len(cases),
                 mean_rmse=float(np.mean(ok)) if ok else float("nan"),

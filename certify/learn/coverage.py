@@ -22,6 +22,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -76,7 +77,8 @@ class _Tally:
         self.lo, self.hi, self.u_max = lo, hi, u_max
         self.n_valid = self.n_inside = 0
         self.rho_min, self.rho_max = np.inf, -np.inf
-        self.leaving, self.saturating = [], []
+        self.leaving: list[Any] = []
+        self.saturating: list[Any] = []
 
     def add(self, traj_id, name, t, rho, u, u_structured) -> None:
         inside = (rho >= self.lo) & (rho <= self.hi)

@@ -32,6 +32,7 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 from certify.errors import ConfigError
 from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, finite_float
@@ -151,7 +152,7 @@ class Domain:
         return d
 
     @classmethod
-    def from_dict(cls, data: dict) -> Domain:
+    def from_dict(cls, data: Any) -> Domain:
         if not isinstance(data, dict):
             raise ConfigError(f"domain must be an object of named fields, got {type(data).__name__} {data!r:.40}")
         try:

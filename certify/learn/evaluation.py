@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from certify.console import log
-from certify.sim.controllers import Expert, Observer, Student
+from certify.sim.controllers import Controller, Expert, Observer, Student
 from certify.sim.engine import PlantConfig, simulate
 from certify.sim.runner import run_scenario
 from certify.sim.scenarios import get_scenario, random_cases, transition_case
@@ -43,7 +44,7 @@ def evaluate(model_dir, scenarios=SCENARIOS, show: bool = True) -> dict:
             log(f"evaluate: scenario {name}")
         run = run_scenario(get_scenario(name), ("expert", "observer", "student"), estimator=estimator, progress=show)
         rows = [dict(r) for r in run.rows]
-        summary = {}
+        summary: dict[str, Any] = {}
         for ctrl in ("expert", "observer", "student"):
             mine = [r for r in rows if r["controller"] == ctrl]
             ok = [r["rmse_e1"] for r in mine if not r["failed"]]
@@ -211,16 +212,16 @@ def hard_figure(model_dir, path: str | os.PathLike) -> Path:
     import matplotlib.pyplot as plt
 
     scenario = get_scenario("hard")
-    controllers = [Expert(), Observer(), Student(load_student(model_dir))]
+    controllers: list[Controller] = [Expert(), Observer(), Student(load_student(model_dir))]
     res = simulate(scenario.cases, controllers, record=True, record_every=5)
-    t = res.t
+    t, records = res.recorded()
     ks = np.arange(len(t)) * 5
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True, constrained_layout=True)
     for j, ctrl in enumerate(controllers):
-        axes[0].plot(t, 1.0 - res.records[j, :, 0], label=ctrl.label)
-        axes[1].plot(t, res.records[j, :, 2], label=ctrl.label)
+        axes[0].plot(t, 1.0 - records[j, :, 0], label=ctrl.label)
+        axes[1].plot(t, records[j, :, 2], label=ctrl.label)
     axes[2].plot(t, 1.0 / res.a[0, ks], "k--", label="1/a (privileged)")
-    axes[2].plot(t, res.records[2, :, 5], label="student alpha_hat")
+    axes[2].plot(t, records[2, :, 5], label="student alpha_hat")
     axes[0].set_ylabel("e1 = r - x1")
     axes[1].set_ylabel("u")
     axes[2].set_ylabel("inverse gain")

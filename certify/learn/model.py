@@ -24,6 +24,7 @@ import zipfile
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -235,7 +236,7 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
             kind=side["kind"],
             inputs=side["inputs"],
             delays=tuple(int(d) for d in side.get("delays", [])),
-            log_alpha_bounds=tuple(float(b) for b in side["log_alpha_bounds"]),
+            log_alpha_bounds=_bound_pair(side["log_alpha_bounds"]),
             u_center=float(side.get("u_center", 0.0)),
             u_scale=float(side.get("u_scale", 1.0)),
             config=config,
@@ -244,6 +245,11 @@ def load_model(directory: str | os.PathLike) -> TrainedModel:
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise ModelError(f"{side_path} is malformed: {exc}") from None
+
+
+def _bound_pair(value: Any) -> tuple[float, float]:
+    lo, hi = (float(b) for b in value)  # ValueError unless exactly two
+    return lo, hi
 
 
 def _check_unhashed(side: dict, side_path: Path) -> None:

@@ -141,7 +141,7 @@ def structured_action(alpha_hat, q, dx2, k2: float, u_max: float) -> np.ndarray:
 
 def _targets(split: dict, variant: str, domain: Domain, q_min: float, u_stats=None):
     kind, _, label_kind = VARIANTS[variant]
-    if kind == "action":
+    if label_kind is None:  # the direct (action) variants
         keep = ~split["saturated"]
         center, scale = u_stats
         # direct policies regress the (unsaturated) expert action, scaled: (u_p - c)/s
@@ -297,9 +297,10 @@ def _closed_loop_select(result, best_arrays, scaler, dataset: Dataset, config: T
         items = [c * J + j for c in range(len(val_cases))]
         rm = [res.metrics[b].rmse_e1 for b in items]
         # closed-loop rho_k = a_k alpha_hat_k over the valid histories of the student's own run
-        ks = np.arange(res.records.shape[1]) * RHO_RECORD_EVERY
+        records = res.recorded()[1]
+        ks = np.arange(records.shape[1]) * RHO_RECORD_EVERY
         keep = ks >= first
-        rho = np.concatenate([res.a[c, ks[keep]] * res.records[b, keep, 5] for c, b in enumerate(items)])
+        rho = np.concatenate([res.a[c, ks[keep]] * records[b, keep, 5] for c, b in enumerate(items)])
         inside = float(np.mean((rho >= lo) & (rho <= hi))) if np.all(np.isfinite(rho)) else 0.0
         coverages.append(inside)
         ok = all(np.isfinite(rm)) and not any(res.metrics[b].failed for b in items)
@@ -340,7 +341,7 @@ def offline_metrics(model: TrainedModel, split: dict, domain: Domain) -> dict:
     u_hat = predicted_action(model, split, domain)
     # NRMSE = RMSE(u_hat - u_p) / std(u_p)
     nrmse = float(np.sqrt(np.mean((u_hat - u) ** 2)) / max(np.std(u), 1e-300))
-    out = {"action_nrmse": nrmse}
+    out: dict[str, float | list[float]] = {"action_nrmse": nrmse}
     if model.kind == "log-alpha":
         alpha_hat = model.alpha(split["features"])
         out["log_alpha_rmse"] = float(np.sqrt(np.mean((np.log(alpha_hat) + np.log(split["a"])) ** 2)))

@@ -52,6 +52,13 @@ class Case:
         if not a_min > 0:
             raise ParameterError(f"a must be > 0 throughout case {self.name!r}, but its schedule reaches {a_min:g}")
 
+    @property
+    def metric_window(self) -> tuple[float, float]:
+        """``window`` once validated (the default filled in): never None."""
+        if self.window is None:
+            raise AssertionError("Case.__post_init__ sets the window")
+        return self.window
+
 
 def constant_case(name: str, a: float, d: float, horizon: float, **kw) -> Case:
     return Case(name, Constant(a), Constant(d), horizon, **kw)

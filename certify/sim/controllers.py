@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import numpy as np
 
@@ -147,7 +148,7 @@ class GreedyClip:
     privileged: xi_{k+1} from the held a_{k+1}, d_{k+1}); ties go to alpha_U.  Before sample ``start`` alpha is
     ``settle_alpha`` (the settling phase of an a-step trial).  Evidence only (:mod:`certify.sim.falsify`)."""
 
-    clip: tuple[float, float]
+    clip: tuple[float, float] | tuple[Fraction, Fraction]  # floats after __post_init__
     P: np.ndarray | None = None
     start: int = 0
     settle_alpha: float = 1.0

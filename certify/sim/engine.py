@@ -370,11 +370,17 @@ class BatchResult:
     def item(self, case_index: int, controller_index: int) -> int:
         return case_index * len(self.controllers) + controller_index
 
+    def recorded(self) -> tuple[np.ndarray, np.ndarray]:
+        """(t, records) of a run made with ``record=True``."""
+        if self.t is None or self.records is None:
+            raise AssertionError("simulate(record=False) keeps no records")
+        return self.t, self.records
+
 
 def _pack_mlps(controllers: Sequence[Controller]):
     """Stack every MLP of the run into zero-padded arrays (padding units are exactly inert:
     a zero-weight hidden unit has zero pre-activation plus zero bias, ReLU(0) = 0)."""
-    nets = []
+    nets: list[tuple[MLPEstimator | MLPPolicy, int, int]] = []
     for ctrl in controllers:
         if isinstance(ctrl, Student) and isinstance(ctrl.estimator, MLPEstimator):
             nets.append((ctrl.estimator, 0, 0))
@@ -412,7 +418,7 @@ def _pack_mlps(controllers: Sequence[Controller]):
         clipc[m] = net.clip
         out_kind[m] = okind
         in_kind[m] = ikind
-        if okind == 0:
+        if isinstance(net, MLPEstimator):  # okind 0
             out_lo[m], out_hi[m] = net.log_alpha_lo, net.log_alpha_hi
         else:
             u_center[m], u_scale[m] = net.u_center, net.u_scale
@@ -473,13 +479,13 @@ def check_cases(cases: Sequence[Case], Tc: float) -> tuple[np.ndarray, np.ndarra
         )
     nsteps = np.array(counts, dtype=np.int64)
     # window [t0, t1): samples with t0 <= k Tc < t1 (SIM_WINDOW_EDGE guards t/Tc rounding)
-    win_lo = np.array([math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
-    win_hi = np.array([math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
+    win_lo = np.array([math.ceil(case.metric_window[0] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
+    win_hi = np.array([math.ceil(case.metric_window[1] / Tc - SIM_WINDOW_EDGE) for case in cases], dtype=np.int64)
     for c, case in enumerate(cases):
         if not win_lo[c] < min(win_hi[c], nsteps[c]):
             # no sample would enter the metrics: every row would read as an (unfounded) task failure
             raise ParameterError(
-                f"case {case.name}: the metric window [{case.window[0]:g}, {case.window[1]:g}) s holds no sample "
+                f"case {case.name}: the metric window [{case.metric_window[0]:g}, {case.metric_window[1]:g}) s holds no sample "
                 f"at Tc = {Tc:g} s (horizon {case.horizon:g} s)"
             )
     return nsteps, win_lo, win_hi
@@ -510,7 +516,7 @@ def _regimes(cases: tuple[Case, ...], nsteps: np.ndarray, Tc: float):
 
 def _controller_codes(controllers: tuple[Controller, ...], controller_of: np.ndarray):
     """(kind, gainL, est_kind, est_const, mlp_of) per run: what the kernel dispatches on."""
-    net_index = {}
+    net_index: dict[int, int] = {}
     for j, ctrl in enumerate(controllers):
         if (isinstance(ctrl, Student) and isinstance(ctrl.estimator, MLPEstimator)) or isinstance(ctrl, MLPPolicy):
             net_index[j] = len(net_index)

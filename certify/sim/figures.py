@@ -26,7 +26,7 @@ def _plt():
 def signal_figures(result, folder: Path, max_cases: int = 12) -> list[Path]:
     """One PNG per case with a, d, x1, x2, u of every controller."""
     plt = _plt()
-    paths = []
+    paths: list[Path] = []
     if result.records is None:
         return paths
     t = result.t

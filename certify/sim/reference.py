@@ -37,8 +37,8 @@ def reference_run(case: Case, controller, config: PlantConfig = PlantConfig()) -
     n = int(round(case.horizon / Tc)) + 1
     A = held_values(case.a, n, Tc).tolist()
     D = held_values(case.d, n, Tc).tolist()
-    lo = math.ceil(case.window[0] / Tc - SIM_WINDOW_EDGE)
-    hi = math.ceil(case.window[1] / Tc - SIM_WINDOW_EDGE)
+    lo = math.ceil(case.metric_window[0] / Tc - SIM_WINDOW_EDGE)
+    hi = math.ceil(case.metric_window[1] / Tc - SIM_WINDOW_EDGE)
     x1 = x2 = 0.0
     x1_prev = x2_prev = 0.0
     p = dhat = 0.0

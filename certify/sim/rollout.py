@@ -70,11 +70,11 @@ def rollout(
         cases = tuple(replace(c, noise_x1=sigma, seed=base + i) for i, c in enumerate(cases))
     config = PlantConfig(Tc=Tc, k1=k1, k2=k2, u_max=u_max)
     res = simulate(cases, [controller], config, record=True, progress=progress)
-    rec = res.records
+    t, rec = res.recorded()
     n = rec.shape[1]
     r = np.array([c.r for c in cases])[:, None] * np.ones((1, n))
     return Rollout(
-        t=res.t,
+        t=t,
         x1=rec[:, :, REC_X1],
         x2=rec[:, :, REC_X2],
         x1_meas=rec[:, :, REC_X1M],

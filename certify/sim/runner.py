@@ -26,14 +26,15 @@ from certify.deployed_loop import deployed_loop
 from certify.engine import classes
 from certify.engine.classes import class_of
 from certify.engine.rational import round_down, round_up
-from certify.engine.region.clip import certify_box
+from certify.engine.region.certificate import RegionCertificate
+from certify.engine.region.clip import BoxVerdict, certify_box
 from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
 from certify.numbers import format_exact, parse_exact
 from certify.sim import falsify as falsify_mod
 from certify.sim.cases import Case
 from certify.sim.controllers import Expert, Observer, Student
-from certify.sim.engine import REC_ALPHA, BatchResult, PlantConfig, simulate
+from certify.sim.engine import REC_ALPHA, BatchResult, Controller, PlantConfig, simulate
 from certify.sim.estimators import OracleEstimator, clipped_oracle
 from certify.sim.scenarios import Scenario
 from certify.sim.schedules import held_values
@@ -52,9 +53,9 @@ def parse_controllers(text: str | Sequence[str]) -> tuple:
     return tuple(dict.fromkeys(names))
 
 
-def build_controllers(names: Sequence[str], scenario: Scenario, estimator=None) -> list:
+def build_controllers(names: Sequence[str], scenario: Scenario, estimator=None) -> list[Controller]:
     """Controller objects for the names; "observer" expands to the scenario's gains."""
-    out = []
+    out: list[Controller] = []
     for n in names:
         if n == "expert":
             out.append(Expert())
@@ -160,9 +161,9 @@ class RegionRun:
     deployment: Deployment
     analysed_clip: tuple | None
     analysed_reason: str
-    certificate: object | None  # certify.engine.region.certificate.RegionCertificate
+    certificate: RegionCertificate | None
     factor: float
-    falsification: object | None  # certify.sim.falsify.FalsificationSummary
+    falsification: falsify_mod.FalsificationSummary | None
 
     @property
     def broken(self) -> tuple:
@@ -239,7 +240,7 @@ class ClipRun:
     deployment: Deployment
     student: str
     clip: tuple
-    box: object  # certify.engine.region.clip.BoxVerdict
+    box: BoxVerdict
     proved: dict
     rows: tuple
     traces: dict
@@ -313,14 +314,14 @@ def _case_rows(case: Case, estimator, clip: tuple, dep: Deployment, config: Plan
     every = max(1, len(a_held) // TRACE_POINTS)
     rows, traces = [], {}
     for b, (variant, _student) in enumerate(variants):
-        rho = a_held * result.records[b, : len(a_held), REC_ALPHA]
+        rho = a_held * result.recorded()[1][b, : len(a_held), REC_ALPHA]
         a_lo, a_hi = float(a_held.min()), float(a_held.max())
         row = {
             "case": case.name,
             "controller": "student-oracle" if estimator is None else "student",
             "variant": variant,
             **case.params,
-            "window": list(case.window),
+            "window": list(case.metric_window),
             "clip_range": [a_lo * float(clip[0]), a_hi * float(clip[1])],
             "in_a_range": bool(float(dep.a_range[0]) <= a_lo and a_hi <= float(dep.a_range[1])),
         }
@@ -404,7 +405,8 @@ def _outside_sentences(run: ClipRun, clipped: list) -> tuple[list, list]:
     for r in clipped:
         if not r["in_a_range"]:
             groups.setdefault(run.proved[r["case"]][0], []).append(r)
-    good, bad = [], []
+    good: list[str] = []
+    bad: list[str] = []
     for rows in groups.values():
         ok, sentence = _range_sentence([r["case"] for r in rows], rows[0]["a"], run.proved[rows[0]["case"]])
         (good if ok else bad).append(sentence)

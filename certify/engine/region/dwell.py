@@ -29,6 +29,7 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from certify import derived
 from certify.engine import contraction
@@ -330,8 +331,8 @@ def comparison_bound(
     domain: Domain,
     P: Matrix,
     gamma_squared: Any,
-    a: Sequence[float],
-    d: Sequence[float],
+    a: Sequence[float] | npt.NDArray[np.float64],
+    d: Sequence[float] | npt.NDArray[np.float64],
     start_level: Any = 0,
     start: int = 1,
     digits: int = BOUND_DIGITS,

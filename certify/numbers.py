@@ -234,6 +234,11 @@ def format_exact(x: Fraction) -> str:
     return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
 
 
+def format_optional(x: Fraction | None) -> str | None:
+    """:func:`format_exact`, None for None (an optional field of a certificate's JSON)."""
+    return None if x is None else format_exact(x)
+
+
 def decimal_text(x: Fraction) -> str:
     """A readable exact name: the finite decimal when there is one ("0.0001"), else "p/q"."""
     den = x.denominator

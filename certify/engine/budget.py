@@ -21,6 +21,7 @@ import time
 from collections.abc import Iterator
 from contextvars import ContextVar
 from dataclasses import dataclass, field
+from typing import Any
 
 #: The default budget of one command's searches, in seconds (``--budget`` changes it).
 DEFAULT_SECONDS = 120.0
@@ -119,7 +120,7 @@ def solver_time_limit(where: str = "a solve") -> float | None:
     return left
 
 
-def solver_options(where: str = "a solve") -> dict | None:
+def solver_options(where: str = "a solve") -> dict[str, Any] | None:
     """Clarabel options bounding the next solve by the active budget: ``{}`` (no active budget),
     ``{"time_limit": seconds}``, or None when the budget is spent (do not start the solve)."""
     limit = solver_time_limit(where)

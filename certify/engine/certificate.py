@@ -160,7 +160,7 @@ class Certificate:
         return isinstance(self.system, AffineSystem)
 
     # JSON ----------------------------------------------------------------
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the verifier reads."""
         if self.is_family:
             where: tuple[str, Any] = ("family", family_json(self.system))
@@ -173,7 +173,7 @@ class Certificate:
             "P": [[format_exact(x) for x in row] for row in self.P],
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The file content: :meth:`core`, its ``sha256`` and ``meta`` (informative, not verified)."""
         out = self.core()
         out["sha256"] = self.sha256()
@@ -226,13 +226,13 @@ class Certificate:
         return cls(system=system, rho=rho_exact, P=obj["P"], meta=meta, stored_sha256=stored)
 
     # files -----------------------------------------------------------------
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=2, sort_keys=False) + "\n", flag=flag, force=force)
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> Certificate:
+    def load(cls, path: str | os.PathLike[str]) -> Certificate:
         return load(path)
 
     def P_float(self):
@@ -256,7 +256,7 @@ def _sampled_system(system_obj: Any) -> SampledSystem:
         raise CertificateFormatError(f"system: {exc}") from None
 
 
-def family_json(system: AffineSystem) -> dict:
+def family_json(system: AffineSystem) -> dict[str, Any]:
     """The ``family`` field of every certificate kind of an affine family: {"A0": rows, "A1": rows}, exact text."""
     return {key: [[format_exact(x) for x in row] for row in M] for key, M in (("A0", system.A0), ("A1", system.A1))}
 
@@ -283,13 +283,13 @@ def read_family(value: Any, where: str = "family") -> AffineSystem:
         raise CertificateFormatError(f"{where}: {exc}") from None
 
 
-def load(path: str | os.PathLike) -> Certificate:
+def load(path: str | os.PathLike[str]) -> Certificate:
     """Read and parse a certificate file; unreadable or malformed files raise CertificateFormatError."""
     text = read_certificate_text(path)
     return loads(text, str(path))
 
 
-def read_certificate_text(path: str | os.PathLike) -> str:
+def read_certificate_text(path: str | os.PathLike[str]) -> str:
     """The text of a certificate file of any kind: a regular UTF-8 file within the input cap
     (:mod:`certify.input_files`), or CertificateFormatError naming the file."""
     return read_text(path, "certificate", CertificateFormatError)
@@ -307,8 +307,8 @@ def from_decoded(obj: Any) -> Certificate:
     return Certificate.from_json(obj)
 
 
-def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
-    obj: dict = {}
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    obj: dict[str, Any] = {}
     for key, value in pairs:
         if key in obj:
             raise CertificateFormatError(f"duplicate key {key!r} (which one counts would be ambiguous)")
@@ -344,7 +344,7 @@ def decode(text: str, source: str = "certificate") -> Any:
         raise CertificateFormatError(f"{source} is nested too deeply") from None
 
 
-def dump(cert: Certificate, path: str | os.PathLike, force: bool = False) -> None:
+def dump(cert: Certificate, path: str | os.PathLike[str], force: bool = False) -> None:
     cert.dump(path, force=force)
 
 

@@ -80,7 +80,7 @@ class GammaResult:
     iterations: int
     seconds: float
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "gamma": self.gamma,
             "gamma_squared": format_exact(self.gamma_squared),
@@ -143,7 +143,7 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
 
 
 # ISS ---------------------------------------------------------------------------------
-def _upper(P) -> tuple:
+def _upper(P) -> tuple[Any, ...]:
     return tuple(P[i][j] for i in range(3) for j in range(i, 3))
 
 
@@ -245,7 +245,7 @@ class IssResult:
     def value(self) -> float:
         return self.constant
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "constant": self.constant,
             "constant_estimate": self.constant_estimate,
@@ -328,7 +328,7 @@ class BoundResult:
     def value(self) -> float:
         return self.bound
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "bound": self.bound,
             "g_bar": format_exact(self.g_bar),

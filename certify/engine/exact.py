@@ -24,6 +24,7 @@ import math
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -88,7 +89,7 @@ class ExactVerification:
         g = self.gamma_upper_exact
         return None if g is None else float(g)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),

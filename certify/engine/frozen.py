@@ -104,7 +104,7 @@ class FrozenInterval:
     def upper_float(self) -> float | None:
         return self.pieces_float[0][1] if self.pieces and self.pieces_float[0][0] == 0.0 else None
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "pieces": [list(p) for p in self.pieces],
             # an unbounded piece ends at "oo" in ``pieces`` and null here (JSON has no infinity)

@@ -38,7 +38,7 @@ from certify.engine.budget import Budget
 from certify.engine.family import frozen_lower_cap, frozen_upper_cap, is_family, rho_point
 from certify.engine.frozen import frozen_schur_exact, frozen_upper_float
 from certify.engine.system import SampledSystem
-from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_exact, format_value, positive
+from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_optional, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
@@ -66,8 +66,8 @@ class IntervalSearch:
     def certified(self) -> bool:
         return self.certificate is not None and self.verification is not None and self.verification.valid
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "direction": self.direction,
             "rho_L": f(self.rho_lo),

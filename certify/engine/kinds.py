@@ -117,7 +117,7 @@ KINDS: dict[str, Kind] = {
 }
 
 
-def read(path: str | os.PathLike) -> tuple[Kind, Any]:
+def read(path: str | os.PathLike[str]) -> tuple[Kind, Any]:
     """(kind, certificate object) of a file; malformed or unknown files raise CertificateFormatError (one line)."""
     text = certificate.read_certificate_text(path)
     obj = certificate.decode(text, str(path))

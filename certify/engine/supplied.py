@@ -51,7 +51,7 @@ class MatrixAudit:
     def valid(self) -> bool:
         return self.verification.valid
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "valid": self.valid,
             "symmetric": self.symmetric,

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.numbers import format_exact
 
@@ -36,7 +37,7 @@ class SwitchingWitness:
     growth_per_step: float
     radius: Fraction
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "rho": [format_exact(r) for r in self.rho],
             "blocks": [[format_exact(r), n] for r, n in self.blocks],
@@ -63,7 +64,7 @@ class RefutationThreshold:
     bracket: tuple[Fraction, Fraction]
     iterations: int
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "rho_L": format_exact(self.rho_lo),
             "rho_U": format_exact(self.rho_hi),

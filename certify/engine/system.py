@@ -21,11 +21,11 @@ from certify.engine.linalg import ExactMatrix
 from certify.numbers import decimal_text, format_exact, parameter, positive
 
 
-def _reshape3(entries: tuple) -> tuple:
+def _reshape3(entries: tuple[Any, ...]) -> tuple[Any, ...]:
     return tuple(tuple(entries[3 * i : 3 * i + 3]) for i in range(3))
 
 
-def _exact3(entries: tuple) -> ExactMatrix:
+def _exact3(entries: tuple[Any, ...]) -> ExactMatrix:
     # sympy prints integer entries as int literals; make every entry a Fraction.
     return _reshape3(tuple(Fraction(x) for x in entries))
 

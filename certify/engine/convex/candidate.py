@@ -20,6 +20,7 @@ import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.affine import AffineSystem
 from certify.engine.bisection import round_digits
@@ -68,7 +69,7 @@ def norm_coordinates(system: AffineSystem, lo: Fraction, hi: Fraction, tries: in
     return matmul(R, S)
 
 
-def round_norm(candidate: NormCandidate, transformed: Sequence[ExactMatrix]) -> tuple:
+def round_norm(candidate: NormCandidate, transformed: Sequence[ExactMatrix]) -> tuple[Any, ...]:
     """Exact (Q, H, S_i): Q rounded; H and each S_i rounded and projected onto their exact identities."""
     Q = rationalize_symmetric(candidate.Q, ROUND_DIGITS)
     V = gram_form(Q, candidate.basis)
@@ -85,7 +86,7 @@ def round_norm(candidate: NormCandidate, transformed: Sequence[ExactMatrix]) -> 
     return Q, H, S
 
 
-def _meta(candidate: NormCandidate) -> dict:
+def _meta(candidate: NormCandidate) -> dict[str, Any]:
     import clarabel  # deferred on purpose: versions go into the certificate's meta
     import cvxpy
 

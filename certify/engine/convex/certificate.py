@@ -119,7 +119,10 @@ class ConvexCertificate:
 
     def __post_init__(self) -> None:
         n = self._validate_vertices()
-        put = lambda name, value: object.__setattr__(self, name, value)
+
+        def put(name: str, value: Any) -> None:
+            object.__setattr__(self, name, value)
+
         put("degree", _integer(self.degree, "degree", 2, MAX_DEGREE))
         if self.degree % 2:
             raise CertificateFormatError(f"degree must be even (V = z^T Q z has degree 2d), got {self.degree}")
@@ -200,7 +203,7 @@ class ConvexCertificate:
         return tuple(transform(self.coordinates, T_inverse, A) for A in self.vertex_matrices())
 
     # JSON ----------------------------------------------------------------
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads (plus the fixed coverage)."""
         out: dict[str, Any] = {"schema": SCHEMA}
         if self.family is not None:
@@ -222,7 +225,7 @@ class ConvexCertificate:
         )
         return out
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         if self.meta:
@@ -275,7 +278,7 @@ class ConvexCertificate:
         object.__setattr__(cert, "stored_sha256", stored)
         return cert
 
-    def dump(self, path: str | os.PathLike) -> None:
+    def dump(self, path: str | os.PathLike[str]) -> None:
         """Write the certificate atomically (nothing half-written)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag="certificate")
 
@@ -298,7 +301,7 @@ def loads(text: str, source: str = "convex certificate") -> ConvexCertificate:
     return from_decoded(decode(text, source))
 
 
-def load(path: str | os.PathLike) -> ConvexCertificate:
+def load(path: str | os.PathLike[str]) -> ConvexCertificate:
     """Read and parse a convex certificate file; unreadable or malformed files raise CertificateFormatError."""
     try:
         text = Path(path).read_text(encoding="utf-8")

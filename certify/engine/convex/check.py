@@ -29,6 +29,7 @@ import math
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.hessian import hessian_form
@@ -61,7 +62,7 @@ class ConvexVerification:
         root = float(self.decay_upper) ** (1.0 / self.degree)
         return math.nextafter(math.nextafter(root, math.inf), math.inf)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),
@@ -83,7 +84,7 @@ def _structure_reasons(cert: ConvexCertificate) -> list[str]:
     return reasons
 
 
-def _convexity_reasons(cert: ConvexCertificate, V: dict) -> list[str]:
+def _convexity_reasons(cert: ConvexCertificate, V: dict[str, Any]) -> list[str]:
     """Step 3: the Hessian identity and H > 0."""
     reasons = []
     wrong = gram_mismatch(cert.H, cert.hessian_basis, hessian_form(V, cert.dimension))
@@ -94,7 +95,7 @@ def _convexity_reasons(cert: ConvexCertificate, V: dict) -> list[str]:
     return reasons
 
 
-def _vertex_reasons(cert: ConvexCertificate, V: dict) -> tuple[list[str], list[float]]:
+def _vertex_reasons(cert: ConvexCertificate, V: dict[str, Any]) -> tuple[list[str], list[float]]:
     """Step 4: the exact decrease identity and S_i > 0 at every vertex."""
     reasons, margins = [], []
     for i, (A, S) in enumerate(zip(cert.transformed_matrices(), cert.S)):

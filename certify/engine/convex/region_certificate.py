@@ -65,7 +65,7 @@ class NormDwell:
     jump_mass: Fraction
     gain_mass: Fraction
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         return {
             "samples": self.samples,
             "jump_mass": format_exact(self.jump_mass),
@@ -86,7 +86,7 @@ class NormClaims:
     action_bound: Fraction
     dwell: NormDwell | None = None
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         f = format_exact
         return {
             "reference_step": f(self.reference_step),
@@ -100,7 +100,7 @@ class NormClaims:
         }
 
 
-def _bound_json(bound: LinearBound) -> dict:
+def _bound_json(bound: LinearBound) -> dict[str, Any]:
     return {"M": format_exact(bound.M), "W": _text(bound.W)}
 
 
@@ -115,11 +115,11 @@ class ConvexRegionCertificate:
     error: LinearBound
     w: LinearBound
     claims: NormClaims
-    directions: Mapping[str, tuple]
+    directions: Mapping[str, tuple[Any, ...]]
     meta: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
     stored_sha256: str | None = field(default=None, compare=False, hash=False)
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         f = format_exact
         norm = self.norm.core()
         norm["sha256"] = self.norm.sha256()
@@ -137,7 +137,7 @@ class ConvexRegionCertificate:
             "claims": self.claims.core(),
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         if self.meta:
@@ -150,7 +150,7 @@ class ConvexRegionCertificate:
     def sha256(self) -> str:
         return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
-    def dump(self, path: str | os.PathLike) -> None:
+    def dump(self, path: str | os.PathLike[str]) -> None:
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag="convex region certificate")
 
     def lyapunov_float(self, xi):
@@ -168,14 +168,14 @@ def _field(value: Any, where: str) -> Fraction:
     return exact_field(value, where, CertificateFormatError)
 
 
-def _keys(obj: Any, keys: set, where: str) -> dict:
+def _keys(obj: Any, keys: set[Any], where: str) -> dict[str, Any]:
     if not isinstance(obj, dict) or set(obj) != keys:
         found = sorted(obj) if isinstance(obj, dict) else type(obj).__name__
         raise CertificateFormatError(f"{where} must hold exactly {', '.join(sorted(keys))}; found {found}")
     return obj
 
 
-def _pair(value: Any, where: str) -> tuple:
+def _pair(value: Any, where: str) -> tuple[Any, ...]:
     if not isinstance(value, list) or len(value) != 2:
         raise CertificateFormatError(f"{where} must be a list of 2 exact numbers, got {value!r}")
     return tuple(_field(x, f"{where}[{i}]") for i, x in enumerate(value))
@@ -207,7 +207,7 @@ def _claims(obj: Any) -> NormClaims:
     return NormClaims(**exact, a_step=a_step, dwell=dwell)
 
 
-def _system_and_domain(obj: dict) -> tuple[SampledSystem, Domain]:
+def _system_and_domain(obj: dict[str, Any]) -> tuple[SampledSystem, Domain]:
     gains = _keys(obj["system"], {"k1", "k2", "Tc"}, "system")
     dom = _keys(obj["domain"], {"a_range", "d_range", "clip", "u_max"}, "domain")
     try:
@@ -263,7 +263,7 @@ def from_json(obj: Any) -> ConvexRegionCertificate:
     )
 
 
-def _list3(value: Any, name: str) -> list:
+def _list3(value: Any, name: str) -> list[Any]:
     if not isinstance(value, list) or len(value) != 3:
         raise CertificateFormatError(f"directions.{name} must be a list of 3 exact numbers")
     return value
@@ -273,7 +273,7 @@ def loads(text: str, source: str = "convex region certificate") -> ConvexRegionC
     return from_json(decode(text, source))
 
 
-def load(path: str | os.PathLike) -> ConvexRegionCertificate:
+def load(path: str | os.PathLike[str]) -> ConvexRegionCertificate:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:

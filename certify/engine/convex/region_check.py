@@ -28,6 +28,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.convex.bounds import LinearBound, bound_reasons, image, in_coordinates, value
 from certify.engine.convex.certificate import ConvexCertificate
@@ -47,7 +48,7 @@ CLAIM_DIGITS = 6
 BOUND_DIGITS = 20
 
 
-def expected_directions(system: SampledSystem) -> dict:
+def expected_directions(system: SampledSystem) -> dict[str, Any]:
     """The directions of (reststep) and (jumpdir), from the derivations."""
     return {
         "reference_step": ellipsoid.step_direction(),
@@ -142,7 +143,7 @@ def canonical_claims(
     corners: Sequence[LinearBound],
     error: LinearBound,
     w: LinearBound,
-    dwell_budget: tuple | None = None,
+    dwell_budget: tuple[Any, ...] | None = None,
 ) -> NormClaims:
     """The claims this norm and these bounds support, each rounded to CLAIM_DIGITS digits on its safe side."""
     vals = norm_values(system, domain, norm, w)
@@ -174,11 +175,11 @@ class ConvexRegionCheck:
     items: Mapping[str, bool]
     reasons: tuple[str, ...]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"valid": self.valid, "items": dict(self.items), "reasons": list(self.reasons)}
 
 
-def _norm_items(cert: ConvexRegionCertificate, expected_sha256: str | None) -> tuple[dict, list[str]]:
+def _norm_items(cert: ConvexRegionCertificate, expected_sha256: str | None) -> tuple[dict[str, Any], list[str]]:
     system, domain, norm = cert.system, cert.domain, cert.norm
     family = system.affine()
     items = {
@@ -194,7 +195,7 @@ def _norm_items(cert: ConvexRegionCertificate, expected_sha256: str | None) -> t
     return items, list(verification.reasons)
 
 
-def _bound_items(cert: ConvexRegionCertificate) -> tuple[dict, list[str]]:
+def _bound_items(cert: ConvexRegionCertificate) -> tuple[dict[str, Any], list[str]]:
     system, domain, norm = cert.system, cert.domain, cert.norm
     V = gram_form(norm.Q, norm.basis)
     n, reasons = norm.degree, []
@@ -217,7 +218,7 @@ def _bound_items(cert: ConvexRegionCertificate) -> tuple[dict, list[str]]:
     return items, reasons
 
 
-def _claim_items(cert: ConvexRegionCertificate) -> dict:
+def _claim_items(cert: ConvexRegionCertificate) -> dict[str, Any]:
     system, domain, norm, claims = cert.system, cert.domain, cert.norm, cert.claims
     vals = norm_values(system, domain, norm, cert.w)
     n, x2_rest = vals.degree, domain.x2_rest_max

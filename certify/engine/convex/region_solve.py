@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -70,9 +71,9 @@ class _Setup:
     system: SampledSystem
     domain: Domain
     degree: int
-    T: tuple
-    transformed: tuple
-    corner_lines: tuple  # exact l_c = T^-T v_c
+    T: tuple[Any, ...]
+    transformed: tuple[Any, ...]
+    corner_lines: tuple[Any, ...]  # exact l_c = T^-T v_c
     step: np.ndarray  # T e_1 (float)
     jump: np.ndarray  # T h (float)
 
@@ -110,7 +111,7 @@ def _own_value(setup: _Setup, decay: Fraction, point: np.ndarray) -> float | Non
     return candidate.objective if candidate.Q is not None and candidate.objective and candidate.objective > 0 else None
 
 
-def _linear_bound(setup: _Setup, V: dict, Q, direction) -> LinearBound | None:
+def _linear_bound(setup: _Setup, V: dict[str, Any], Q, direction) -> LinearBound | None:
     """min M with M V - (l^T y)^(2d) SOS for the exact V, rounded up and projected; None if nothing is definite."""
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
@@ -141,7 +142,7 @@ def _linear_bound(setup: _Setup, V: dict, Q, direction) -> LinearBound | None:
     return None
 
 
-def _exactify(setup: _Setup, candidate: NormCandidate, decay: Fraction, dwell_budget, meta: dict):
+def _exactify(setup: _Setup, candidate: NormCandidate, decay: Fraction, dwell_budget, meta: dict[str, Any]):
     """Round and scale V until every Gram is exactly definite, then the |e|, |w| bounds and the claims."""
     system, domain, n = setup.system, setup.domain, setup.degree
     Q0 = rationalize_symmetric(candidate.Q, ROUND_DIGITS)
@@ -294,7 +295,7 @@ def _budget(system: SampledSystem, domain: Domain, dwell_jump):
     """The dwell budget (J, 0): ``dwell_jump``, else a full-range d-jump when the claimed jump admits it, else half
     the claimed jump (as :mod:`certify.deployed_loop` states it for the ellipsoid)."""
 
-    def budget(norm: ConvexCertificate, w: LinearBound) -> tuple:
+    def budget(norm: ConvexCertificate, w: LinearBound) -> tuple[Any, ...]:
         if dwell_jump is not None:
             return Fraction(dwell_jump), Fraction(0)
         vals = region_check.norm_values(system, domain, norm, w)

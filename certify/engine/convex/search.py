@@ -31,7 +31,7 @@ from certify.engine.convex.check import ConvexVerification, check_convex_certifi
 from certify.engine.frozen_affine import frozen_set
 from certify.engine.schur import is_schur_matrix
 from certify.errors import ParameterError
-from certify.numbers import format_exact, parse_exact
+from certify.numbers import format_exact, format_optional, parse_exact
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 from certify.verdict import Verdict
 
@@ -66,7 +66,7 @@ class ConvexDecision:
         if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
             raise ValueError("a 'certified' result needs an exactly valid verification")
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "verdict": str(self.verdict),
             "rho": [format_exact(r) for r in self.rho],
@@ -99,7 +99,10 @@ def decide(system: Any, lo: Any, hi: Any, budget: Budget | None = None, degree: 
     start = time.perf_counter()
     family = as_family(system)
     lo, hi = _interval(lo, hi)
-    elapsed = lambda: time.perf_counter() - start
+
+    def elapsed() -> float:
+        return time.perf_counter() - start
+
     for r in (lo, hi):
         if not is_schur_matrix(family.A_exact(r)):
             reason = f"A(rho) is not Schur stable at the vertex rho = {format_exact(r)} (exact Schur-Cohn test)"
@@ -140,8 +143,8 @@ class ConvexReach:
     def certified(self) -> bool:
         return self.verification is not None and self.verification.valid
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "rho_L": f(self.lo),
             "rho_U": f(self.hi),

@@ -132,7 +132,7 @@ def blocks(variables: int, half_degree: int) -> _Blocks:
     return _Blocks(variables, half_degree)
 
 
-def _solve(problem, options: dict) -> str:
+def _solve(problem, options: dict[str, Any]) -> str:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
     limit = solver_options("a convex-norm solve")
@@ -292,7 +292,7 @@ def solve_region_norm(
         cons.append(evaluation_row(point, degree) @ w <= tau * weight)
     problem = cp.Problem(cp.Minimize(tau), cons)
     sym = lambda X: (X.value + X.value.T) / 2
-    best: tuple = ("not solved", -math.inf, None)
+    best: tuple[Any, ...] = ("not solved", -math.inf, None)
     for options in SOLVER_ATTEMPTS:  # the first run whose matrices exhibit the imposed margin; else the best
         status = _solve(problem, options)
         values = [X.value for X in [Q, G, *S, *W]]

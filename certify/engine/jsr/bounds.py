@@ -37,7 +37,7 @@ class LowerBound:
     def length(self) -> int:
         return sum(n for _, n in self.pattern)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "value": format_exact(self.value),
             "value_float": lower_bound_float(self.value),
@@ -61,7 +61,7 @@ class UpperBound:
     certificate: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
     seconds: float = 0.0
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "value": format_exact(self.value),
             "value_float": json_upper_float(self.value),

@@ -20,6 +20,7 @@ import time
 import warnings
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 from flint import arb, fmpq
@@ -111,15 +112,16 @@ class _MarginProblem:
         P, t = self.P.value, self.t.value
         if self.problem.status not in cp.settings.SOLUTION_PRESENT or P is None or t is None or not t > MIN_MARGIN:
             return None
-        return (P + P.T) / 2
+        symmetric: np.ndarray = (P + P.T) / 2
+        return symmetric
 
 
 def _bisect_candidates(
     problem: _MarginProblem, high: float, low: float, deadline: float = math.inf
-) -> list[tuple[float, tuple]]:
+) -> list[tuple[float, np.ndarray]]:
     """Feasible (g, (P, ys)) of a geometric bisection on g in (low, high], smallest g first (stops at ``deadline``)."""
     low = min(max(low, high * 1e-12), high / 1.01)
-    feasible: list[tuple[float, tuple]] = []
+    feasible: list[tuple[float, np.ndarray]] = []
     solution = problem.solve(high)
     if solution is None:
         return feasible
@@ -206,7 +208,7 @@ def _in_coordinates(matrices: MatrixSet, C: ExactMatrix) -> MatrixSet:
     return MatrixSet(tuple(transform(A, C, inverse) for A in matrices.matrices), matrices.origin)
 
 
-def _exact_matrix(rows, where: str) -> ExactMatrix:
+def _exact_matrix(rows: Any, where: str) -> ExactMatrix:
     """Certificate text back to exact numbers, size-capped (a "1e999999999" entry must not hang the check)."""
     return tuple(tuple(exact_field(x, where, CertifyError) for x in row) for row in rows)
 
@@ -260,7 +262,7 @@ class QuadraticNormBound:
         return None
 
     @staticmethod
-    def _certificate(P: ExactMatrix, gamma: Fraction, C: ExactMatrix | None) -> dict:
+    def _certificate(P: ExactMatrix, gamma: Fraction, C: ExactMatrix | None) -> dict[str, Any]:
         cert = {
             "P": _matrix_text(P),
             "gamma": format_exact(gamma),

@@ -20,13 +20,14 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.budget import BudgetSpent, active, active_remaining
 from certify.engine.jsr.bounds import LowerBound, UpperBound, UpperBoundStrategy
 from certify.engine.jsr.ellipsoidal import QuadraticNormBound
 from certify.engine.jsr.matrix_set import MatrixSet
 from certify.engine.jsr.polynomial_bound import PolynomialBound
-from certify.engine.linalg import safe_float
+from certify.engine.linalg import ExactMatrix, safe_float
 from certify.engine.witness.block_search import Pattern, SearchBudget, search_patterns
 from certify.engine.witness.radius_proof import METHOD, prove_best_growth, prove_growth_at_least
 from certify.errors import ParameterError
@@ -45,7 +46,7 @@ def default_strategies(degree: int = 2) -> list[UpperBoundStrategy]:
     return [QuadraticNormBound()] + [PolynomialBound(d) for d in range(4, degree + 1, 2)]
 
 
-def _blocks(matrices: MatrixSet, pattern: Pattern):
+def _blocks(matrices: MatrixSet, pattern: Pattern) -> list[tuple[ExactMatrix, int]]:
     return [(matrices.matrices[i], n) for i, n in pattern]
 
 
@@ -92,7 +93,7 @@ class JsrEnclosure:
     seconds: float
     stopped: str = ""  # the command's budget ran out before every strategy had its say (its reason), else ""
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         up = self.upper
         return {
             "schema": SCHEMA,

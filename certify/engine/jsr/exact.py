@@ -20,6 +20,7 @@ import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -59,7 +60,7 @@ class ExactJsr:
     def proved(self) -> bool:
         return self.verification is not None and self.verification.valid is True
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         v = self.verification
         return {
             "proved": self.proved,
@@ -76,6 +77,8 @@ class ExactJsr:
 def cycle(field: NumberField, matrices: Sequence[Matrix], word: Word, v: Vector) -> list[Vector]:
     """v and its images along the word, each divided by lambda: v, A_{w_1} v / lambda, ... (k vectors)."""
     inverse = field.inverse(field.generator)
+    if inverse is None:  # lambda is a root of an irreducible q with q(0) != 0: a unit
+        raise ArithmeticError("the eigenvalue has no inverse in its field")
     out = [v]
     for i in word[:-1]:
         out.append(field.times(inverse, field.image(matrices[i], out[-1])))
@@ -102,12 +105,20 @@ def _balanced_start(
     return start, scales
 
 
-def _grow(matrices, lead: Leading, start, deadline: float, max_vertices: int = MAX_VERTICES) -> Growth:
+def _grow(
+    matrices: Sequence[Matrix],
+    lead: Leading,
+    start: Sequence[Vector],
+    deadline: float,
+    max_vertices: int = MAX_VERTICES,
+) -> Growth:
     limits = GrowthLimits(max_vertices=max_vertices, deadline=deadline)
     return grow_invariant_polytope(matrices, lead.field, lead.field.generator, start, limits)
 
 
-def _attempts(matrices: Sequence[Matrix], ranked, lead: Leading, began: float, seconds: float) -> tuple[Growth, dict]:
+def _attempts(
+    matrices: Sequence[Matrix], ranked: Sequence[Candidate], lead: Leading, began: float, seconds: float
+) -> tuple[Growth, dict[str, Any]]:
     """The best product's cycles alone, then with the exactly tied products' cycles balanced.
 
     With tied products the first attempt is cut short (TIED_FIRST_VERTICES): its orbit then tends to the other
@@ -117,7 +128,7 @@ def _attempts(matrices: Sequence[Matrix], ranked, lead: Leading, began: float, s
     tied = _tie_cycles(matrices, ranked, lead)
     cap = TIED_FIRST_VERTICES if tied else MAX_VERTICES
     growth = _grow(matrices, lead, [v for c in own for v in c], began + FIRST_SHARE * seconds, cap)
-    info: dict = {"attempts": 1, "first": growth.reason or "closed"}
+    info: dict[str, Any] = {"attempts": 1, "first": growth.reason or "closed"}
     if growth.closed or not tied:
         return growth, info
     balanced = _balanced_start(matrices, lead, own + tied, began + seconds)
@@ -131,7 +142,10 @@ def _attempts(matrices: Sequence[Matrix], ranked, lead: Leading, began: float, s
 def exact_jsr(matrices: MatrixSet, extra: Iterable[Pattern] = (), seconds: float = 20.0) -> ExactJsr:
     """Try to prove JSR = rho(Pi)^(1/k) for the best candidate product within ``seconds`` (see the module docstring)."""
     began = time.perf_counter()
-    elapsed = lambda: time.perf_counter() - began
+
+    def elapsed() -> float:
+        return time.perf_counter() - began
+
     ranked = candidates(matrices, extra)
     if not ranked or not ranked[0].growth > 0:
         return ExactJsr(None, None, "every product found has spectral radius 0", None, elapsed())
@@ -142,7 +156,7 @@ def exact_jsr(matrices: MatrixSet, extra: Iterable[Pattern] = (), seconds: float
     if lead is None:
         return ExactJsr(None, None, why, top, elapsed())
     growth, info = _attempts(matrices.matrices, ranked, lead, began, seconds)
-    if not growth.closed:
+    if growth.norm is None or growth.coefficients is None:  # not closed
         return ExactJsr(None, None, f"the invariant polytope did not close: {growth.reason}", top, elapsed())
     cert = JsrPolytopeCertificate(
         matrices.matrices,

@@ -48,7 +48,7 @@ def parse_matrix(value: Any, where: str) -> ExactMatrix:
     return tuple(rows)
 
 
-def _matrices(obj: dict) -> MatrixSet:
+def _matrices(obj: dict[str, Any]) -> MatrixSet:
     mats = obj["matrices"]
     if not isinstance(mats, list) or not mats:
         raise JsrInputError(f"matrices must be a non-empty list of matrices, got {_shape(mats)}")
@@ -63,7 +63,7 @@ def _matrices(obj: dict) -> MatrixSet:
     return MatrixSet(tuple(parsed))
 
 
-def _affine(obj: dict) -> MatrixSet:
+def _affine(obj: dict[str, Any]) -> MatrixSet:
     for key in ("A0", "A1", "rho"):
         if key not in obj:
             raise JsrInputError(f"missing field {key!r} (an affine family needs A0, A1 and rho)")
@@ -104,7 +104,7 @@ def loads_matrix_set(text: str, source: str = "input") -> MatrixSet:
     return parse_matrix_set(obj)
 
 
-def load_matrix_set(path: str | os.PathLike) -> MatrixSet:
+def load_matrix_set(path: str | os.PathLike[str]) -> MatrixSet:
     """Read and parse an input file; unreadable or malformed files raise JsrInputError."""
     return loads_matrix_set(read_text(path, "matrix file", JsrInputError), str(path))
 

@@ -22,10 +22,11 @@ import math
 import time
 from dataclasses import dataclass, replace
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.budget import BudgetSpent, active
 from certify.engine.jsr import enclosure
-from certify.engine.jsr.bounds import UpperBound
+from certify.engine.jsr.bounds import UpperBound, UpperBoundStrategy
 from certify.engine.jsr.ellipsoidal import QuadraticNormBound
 from certify.engine.jsr.exact import ExactJsr, exact_jsr
 from certify.engine.jsr.matrix_set import MatrixSet
@@ -61,7 +62,7 @@ class Rung:
     upper: Fraction | None
     skipped: str = ""
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "strategy": self.strategy,
             "degree": self.degree,
@@ -105,7 +106,7 @@ class JsrResult:
             return None
         return (self.upper - self.lower) / self.lower
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.enclosure.to_json()
         gap = self.gap
         out.update(  # the keys of earlier releases keep their meaning (witness and Lyapunov certificate)
@@ -123,7 +124,7 @@ class JsrResult:
         return out
 
 
-def _predicted(strategy, n: int, rungs: list[Rung]) -> float:
+def _predicted(strategy: UpperBoundStrategy, n: int, rungs: list[Rung]) -> float:
     """Seconds the rung will take (the cost model of SOS_COST); 0 for the quadratic rung (it always runs)."""
     if not isinstance(strategy, PolynomialBound):
         return 0.0
@@ -135,7 +136,7 @@ def _predicted(strategy, n: int, rungs: list[Rung]) -> float:
     return last.seconds * (size / gram_size(n, last.degree)) ** 4
 
 
-def _tuned(strategy, seconds: float):
+def _tuned(strategy: UpperBoundStrategy, seconds: float) -> UpperBoundStrategy:
     """The ladder's settings of a default strategy: a finer SOS bisection, the quadratic bisection within the budget."""
     if isinstance(strategy, PolynomialBound):
         return PolynomialBound(strategy.degree, REL_WIDTH)
@@ -154,11 +155,13 @@ def _spent() -> str:
     return budget.reason() if budget is not None else "budget spent"
 
 
-def _climb(matrices: MatrixSet, lower: Fraction, exact: ExactJsr, degree: int | None, deadline: float):
+def _climb(
+    matrices: MatrixSet, lower: Fraction, exact: ExactJsr, degree: int | None, deadline: float
+) -> tuple[list[Rung], list[UpperBound], str]:
     """Run the rungs; (rungs, proved upper bounds, why the ladder stopped)."""
     top = auto_degree(matrices.dimension) if degree is None else degree
     hint = safe_float(lower) if lower > 0 else None
-    exact_upper = exact.verification.upper if exact.proved else None
+    exact_upper = exact.verification.upper if exact.proved and exact.verification is not None else None
     rungs: list[Rung] = []
     proved: list[UpperBound] = []
     for strategy in enclosure.default_strategies(top):
@@ -190,8 +193,12 @@ def _climb(matrices: MatrixSet, lower: Fraction, exact: ExactJsr, degree: int | 
         except BudgetSpent:  # a long exact step met the command's budget: this rung proves nothing
             rungs.append(Rung(tuned.name, tuned.degree, time.perf_counter() - began, None, "the budget ran out"))
             return rungs, proved, f"{_spent()} at degree {tuned.degree}"
-        rungs.append(Rung(tuned.name, tuned.degree, time.perf_counter() - began, upper.value if ok else None))
-        if ok:
+        rungs.append(
+            Rung(
+                tuned.name, tuned.degree, time.perf_counter() - began, upper.value if ok and upper is not None else None
+            )
+        )
+        if ok and upper is not None:
             proved.append(upper)
     if degree is not None:
         return rungs, proved, f"every degree up to {degree} (--degree)"
@@ -211,8 +218,8 @@ def jsr_ladder(matrices: MatrixSet, seconds: float = DEFAULT_SECONDS, degree: in
     rungs, proved, stopped = _climb(matrices, lower.value, exact, degree, deadline)
     best = min(proved, key=lambda u: u.value) if proved else None
     low, high = lower.value, None if best is None else best.value
-    if exact.proved:
-        v = exact.verification
+    v = exact.verification
+    if exact.proved and v is not None and v.lower is not None and v.upper is not None:  # proved: both are set
         low, high = max(low, v.lower), v.upper if high is None else min(high, v.upper)
     if high is not None and high < low:
         raise RuntimeError(f"proved lower bound {low} exceeds proved upper bound {high}: a bug in a proof")

@@ -17,14 +17,15 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
-from flint import fmpq, fmpq_mat, fmpq_poly
+from flint import acb, fmpq, fmpq_mat, fmpq_poly
 
 from certify.engine.jsr.smp import Word
 from certify.engine.linalg import ExactMatrix, Matrix, matmul, to_float
 from certify.engine.polytope.algebraic import RealAlgebraic
-from certify.engine.polytope.field import NumberField, Vector
+from certify.engine.polytope.field import Element, NumberField, Vector
 from certify.engine.witness.ball_product import lower_end, upper_end
 
 #: relative distance below which an eigenvalue modulus counts as the leading one, and an imaginary part as 0
@@ -78,9 +79,11 @@ def _minimal_root(chi: Sequence[Fraction], k: int, sign: int, estimate: float) -
     poly = fmpq_poly([fmpq(c.numerator, c.denominator) for c in substituted])
     best = None
     for factor, _ in poly.factor()[1]:
-        for root, _ in factor.complex_roots():
-            real = root.real
-            if root.imag.is_zero() and real > 0 and abs(float(real.mid()) - estimate) <= 1e-6 * estimate:
+        # python-flint's stub says list[acb]; fmpq_poly.complex_roots returns (root, multiplicity) pairs
+        roots: list[tuple[acb, int]] = factor.complex_roots()  # type: ignore[assignment]
+        for z, _ in roots:
+            real = z.real
+            if z.imag.is_zero() and real > 0 and abs(float(real.mid()) - estimate) <= 1e-6 * estimate:
                 distance = abs(float(real.mid()) - estimate)
                 if best is None or distance < best[0]:
                     best = (distance, factor, real)
@@ -110,10 +113,11 @@ def _short(root: RealAlgebraic) -> RealAlgebraic:
     return root
 
 
-def _nullspace(field: NumberField, M: list[list]) -> list[Vector]:
+def _nullspace(field: NumberField, M: list[list[Any]]) -> list[Vector]:
     """A basis of {v : M v = 0} over the field (q irreducible: exact reduced row echelon form)."""
     n = len(M)
-    rows, pivots = [list(r) for r in M], []
+    rows = [list(r) for r in M]
+    pivots: list[int] = []
     for col in range(n):
         r = next((r for r in range(len(pivots), n) if not field.is_zero(rows[r][col])), None)
         if r is None:
@@ -121,6 +125,8 @@ def _nullspace(field: NumberField, M: list[list]) -> list[Vector]:
         top = len(pivots)
         rows[top], rows[r] = rows[r], rows[top]
         inv = field.inverse(rows[top][col])
+        if inv is None:  # q irreducible: every nonzero element is a unit
+            raise ArithmeticError("a nonzero pivot has no inverse: the minimal polynomial is reducible")
         rows[top] = [field.mul(inv, e) for e in rows[top]]
         for other in range(n):
             if other != top and not field.is_zero(rows[other][col]):
@@ -137,7 +143,7 @@ def _nullspace(field: NumberField, M: list[list]) -> list[Vector]:
     return basis
 
 
-def eigenspace(field: NumberField, Pi: ExactMatrix, mu) -> list[Vector]:
+def eigenspace(field: NumberField, Pi: ExactMatrix, mu: Element) -> list[Vector]:
     """A basis of ker(Pi - mu I) over the field, each vector scaled to a first nonzero entry of 1."""
     n = len(Pi)
     M = [[field.sub(field.rational(Pi[r][c]), mu if r == c else field.zero) for c in range(n)] for r in range(n)]
@@ -145,6 +151,8 @@ def eigenspace(field: NumberField, Pi: ExactMatrix, mu) -> list[Vector]:
     for v in _nullspace(field, M):
         first = next(x for x in v if not field.is_zero(x))
         inv = field.inverse(first)
+        if inv is None:  # q irreducible: every nonzero element is a unit
+            raise ArithmeticError("a nonzero entry has no inverse: the minimal polynomial is reducible")
         out.append(field.times(inv, v))
     return out
 

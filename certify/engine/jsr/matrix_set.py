@@ -85,7 +85,7 @@ class MatrixSet:
         factor = Fraction(1, 2**e) if e >= 0 else Fraction(2 ** (-e))
         return [to_float([[x * factor for x in row] for row in M]) for M in self.matrices], e
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "dimension": self.dimension,
             "count": len(self),

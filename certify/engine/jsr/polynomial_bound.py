@@ -38,10 +38,11 @@ class PolynomialBound:
     def bound(self, matrices: MatrixSet, hint: float | None = None) -> UpperBound | None:
         start = time.perf_counter()
         result = jsr_upper_bound_sos(matrices.matrices, degree=self.degree, rel_width=self.rel_width)
-        if not result.proved or result.verification.decay_upper is None:
+        v, cert = result.verification, result.certificate
+        if not result.proved or v is None or cert is None or v.decay_upper is None:
             return None
-        value = root_upper(result.verification.decay_upper, self.degree)
-        return UpperBound(value, self.name, self.degree, result.certificate.to_json(), time.perf_counter() - start)
+        value = root_upper(v.decay_upper, self.degree)
+        return UpperBound(value, self.name, self.degree, cert.to_json(), time.perf_counter() - start)
 
     def check(self, matrices: MatrixSet, upper: UpperBound) -> bool:
         """Exact re-check from the certificate data alone: the same matrices, a valid certificate, value^degree >= c."""

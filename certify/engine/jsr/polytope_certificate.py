@@ -69,7 +69,7 @@ REQUIRED = ("schema", "matrices", "value", "product", "eigenvalue_sign", "vertic
 FIELDS = REQUIRED + ("claim", "sha256", "meta")
 
 
-def _list(value: Any, where: str, low: int, high: int) -> list:
+def _list(value: Any, where: str, low: int, high: int) -> list[Any]:
     if not isinstance(value, (list, tuple)) or not low <= len(value) <= high:
         found = f"a list of {len(value)}" if isinstance(value, (list, tuple)) else type(value).__name__
         raise CertificateFormatError(f"{where} must be a list of {low} to {high} entries, got {found}")
@@ -96,7 +96,7 @@ def _element(value: Any, where: str, d: int) -> Element:
     return tuple(_exact_field(x, f"{where}[{t}]") for t, x in enumerate(_list(value, where, d, d)))
 
 
-def _terms(value: Any, where: str, d: int, vertices: int) -> tuple:
+def _terms(value: Any, where: str, d: int, vertices: int) -> tuple[Any, ...]:
     out = []
     for t, term in enumerate(_list(value, where, 0, vertices)):
         pair = _list(term, f"{where}[{t}]", 2, 2)
@@ -124,7 +124,10 @@ class JsrPolytopeCertificate:
 
     def __post_init__(self) -> None:
         """Every shape and size is checked here, for files and hand-built objects alike (CertificateFormatError)."""
-        set_ = lambda name, value: object.__setattr__(self, name, value)
+
+        def set_(name: str, value: Any) -> None:
+            object.__setattr__(self, name, value)
+
         mats = _list(self.matrices, "matrices", 1, MAX_MATRICES)
         first = mats[0]
         n = len(first) if isinstance(first, (list, tuple)) else 0
@@ -157,7 +160,7 @@ class JsrPolytopeCertificate:
     def degree(self) -> int:
         return self.root.degree
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads."""
         return {
             "schema": SCHEMA,
@@ -174,7 +177,7 @@ class JsrPolytopeCertificate:
             "claim": CLAIM,
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         if self.meta:
@@ -192,7 +195,7 @@ class JsrPolytopeCertificate:
         """Does the stored ``sha256`` match the content (None: none stored)?  Reported, never part of the verdict."""
         return None if self.stored_sha256 is None else self.stored_sha256 == self.sha256()
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
@@ -286,7 +289,7 @@ def loads(text: str, source: str = "certificate") -> JsrPolytopeCertificate:
     return from_decoded(decode(text, source))
 
 
-def load(path: str | os.PathLike) -> JsrPolytopeCertificate:
+def load(path: str | os.PathLike[str]) -> JsrPolytopeCertificate:
     """Read and parse a ``certify.jsr_polytope/1`` file; unreadable or malformed files raise CertificateFormatError."""
     try:
         text = Path(path).read_text(encoding="utf-8")

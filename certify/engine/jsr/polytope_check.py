@@ -21,12 +21,13 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.jsr.polytope_certificate import JsrPolytopeCertificate
 from certify.engine.polytope.algebraic import is_irreducible, polynomial_text
 from certify.engine.polytope.field import NumberField
 from certify.engine.polytope.norm import PolytopeNorm, check_invariance
-from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound
+from certify.numbers import decimal_text, format_exact, format_lower_bound, format_optional, format_upper_bound
 
 #: decimal digits of the printed enclosure of lambda
 ENCLOSURE_DIGITS = 30
@@ -51,8 +52,8 @@ class JsrPolytopeVerification:
     sha256_matches: bool | None
     seconds: float
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),
@@ -63,7 +64,9 @@ class JsrPolytopeVerification:
             "isolating_interval": [format_exact(self.interval[0]), format_exact(self.interval[1])],
             "lower": f(self.lower),
             "upper": f(self.upper),
-            "enclosure_decimal": None if self.lower is None else _decimal_pair(self.lower, self.upper),
+            "enclosure_decimal": None
+            if self.lower is None or self.upper is None
+            else _decimal_pair(self.lower, self.upper),
             "product": list(self.product),
             "vertices": self.vertices,
             "pairs": self.pairs,
@@ -73,7 +76,7 @@ class JsrPolytopeVerification:
         }
 
     def __repr__(self) -> str:
-        if not self.valid:
+        if not self.valid or self.lower is None or self.upper is None:  # valid: both are set
             return f"<JsrPolytopeVerification INVALID: {'; '.join(self.reasons)}>"
         return (
             f"<JsrPolytopeVerification VALID: JSR = root of {self.polynomial} in "

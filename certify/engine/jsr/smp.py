@@ -59,7 +59,8 @@ def _is_lyndon(word: Word) -> bool:
 def _growth(products: np.ndarray, logs: np.ndarray, length: int) -> np.ndarray:
     radii = np.max(np.abs(np.linalg.eigvals(products)), axis=-1)
     with np.errstate(divide="ignore"):
-        return np.exp((np.log(radii) + logs) / length)
+        growth: np.ndarray = np.exp((np.log(radii) + logs) / length)
+    return growth
 
 
 def _normalised(products: np.ndarray, logs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

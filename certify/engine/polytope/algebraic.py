@@ -17,8 +17,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from flint import arb, ctx, fmpq, fmpq_poly
+
+if TYPE_CHECKING:  # the stub's class: flint builds the manager in C
+    from flint.flint_base.flint_context import PrecisionManager
 
 from certify.engine.rate.roots import distinct_roots_between, primitive, sign_at
 from certify.numbers import format_exact
@@ -39,7 +43,9 @@ class RealAlgebraic:
     polynomial: tuple[Fraction, ...]
     low: Fraction
     high: Fraction
-    _bisection: dict = field(default_factory=dict, compare=False, hash=False, repr=False)  # steps -> interval
+    _bisection: dict[int, tuple[Fraction, Fraction]] = field(
+        default_factory=dict, compare=False, hash=False, repr=False
+    )  # steps -> interval
 
     @property
     def degree(self) -> int:
@@ -103,7 +109,7 @@ class RealAlgebraic:
         steps = 0
         while True:
             lo, hi = self.interval(steps)
-            if hi - lo <= Fraction(1, 10**digits) * max(1, self.high) or steps >= MAX_BITS:
+            if hi - lo <= Fraction(1, 10**digits) * max(Fraction(1), self.high) or steps >= MAX_BITS:
                 return lo, hi
             steps += 16
 
@@ -147,7 +153,7 @@ def polynomial_text(polynomial: tuple[Fraction, ...], variable: str = "x") -> st
     return text + "".join(f" {s} {b}" for s, b in terms[1:])
 
 
-def with_precision(bits: int):
+def with_precision(bits: int) -> PrecisionManager:
     """Context manager: python-flint's working precision set to ``bits`` inside."""
     return ctx.workprec(int(bits))
 

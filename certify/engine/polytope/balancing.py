@@ -87,6 +87,8 @@ def balance(
         mid = (low + high) / 2
         low, high = (mid, high) if _feasible(weights, mid) is not None else (low, mid)
     potentials = _feasible(weights, low) or _feasible(weights, 0.0)
+    if potentials is None:  # never: margin 0 was feasible above
+        return None
     shift = potentials[0]
     return [Fraction(math.exp(p - shift)).limit_denominator(1000) for p in potentials]
 

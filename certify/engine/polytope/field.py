@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from fractions import Fraction
+from typing import Any
 
 from flint import arb, fmpq
 
@@ -68,7 +69,7 @@ def _poly_mul(a: Sequence[Fraction], b: Sequence[Fraction]) -> list[Fraction]:
 
 def _poly_sub(a: Sequence[Fraction], b: Sequence[Fraction]) -> list[Fraction]:
     n = max(len(a), len(b))
-    return _trim([(a[i] if i < len(a) else 0) - (b[i] if i < len(b) else 0) for i in range(n)])
+    return _trim([(a[i] if i < len(a) else Fraction(0)) - (b[i] if i < len(b) else Fraction(0)) for i in range(n)])
 
 
 class NumberField:
@@ -86,10 +87,10 @@ class NumberField:
         return f"NumberField(degree {self.degree})"
 
     # construction ------------------------------------------------------------------------------------------
-    def rational(self, r) -> Element:
+    def rational(self, r: int | Fraction) -> Element:
         return (Fraction(r),) + (Fraction(0),) * (self.degree - 1)
 
-    def element(self, coefficients: Iterable) -> Element:
+    def element(self, coefficients: Iterable[Any]) -> Element:
         """The class of the polynomial with these coefficients (constant first, any length) modulo q."""
         return self._reduce([Fraction(c) for c in coefficients])
 

@@ -108,7 +108,14 @@ def _basis(polytope: _Polytope, n: int) -> tuple[int, ...] | None:
     return tuple(sorted(chosen))
 
 
-def _close(polytope: _Polytope, matrices, inverse: Element, queue: deque, found: dict, limits: GrowthLimits) -> str:
+def _close(
+    polytope: _Polytope,
+    matrices: Sequence[Matrix],
+    inverse: Element,
+    queue: deque[int],
+    found: dict[tuple[int, int], Terms],
+    limits: GrowthLimits,
+) -> str:
     """Process the queue until every image of every vertex has terms; the reason it stopped early, or ''."""
     field = polytope.field
     while queue:

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from certify.engine.linalg import Matrix
 from certify.engine.polytope.field import Element, NumberField, Vector
@@ -57,7 +58,7 @@ class InvarianceCheck:
     pairs: int  # (matrix, vertex) pairs proved
     tight: int  # of which sum |c_ijk| = 1 exactly (the image lies on the boundary)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"valid": self.valid, "reasons": list(self.reasons), "pairs": self.pairs, "tight": self.tight}
 
 

@@ -132,7 +132,7 @@ class RateCertificate:
         return Parametrisation(self.grid, self.matrices, PIECEWISE_AFFINE)
 
     # JSON ----------------------------------------------------------------
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads."""
         f = format_exact
         shape = {"kind": self.kind} if self.kind == AFFINE else {"kind": self.kind, "grid": [f(g) for g in self.grid]}
@@ -146,7 +146,7 @@ class RateCertificate:
             "coordinates": COORDINATES,
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         out["sha256_covers"] = SHA256_COVERS
@@ -165,7 +165,7 @@ class RateCertificate:
         """Does the stored ``sha256`` match the content (None: none stored)?  Reported, not part of the verdict."""
         return None if self.stored_sha256 is None else self.stored_sha256 == self.sha256()
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "rate certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "rate certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=2) + "\n", flag=flag, force=force)
@@ -252,7 +252,7 @@ def loads(text: str, source: str = "certificate") -> RateCertificate:
     return from_decoded(decode(text, source))
 
 
-def load(path: str | os.PathLike) -> RateCertificate:
+def load(path: str | os.PathLike[str]) -> RateCertificate:
     """Read and parse a ``certify.rate/1`` file; unreadable or malformed files raise CertificateFormatError."""
     text = read_certificate_text(path)
     return loads(text, str(path))

@@ -22,6 +22,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.linalg import is_positive_definite, min_eig_lower_bound
 from certify.engine.rate.decrease import affine_dynamics, decrease_matrix
@@ -29,7 +30,7 @@ from certify.engine.rate.definite import proved_margin
 from certify.engine.rate.parametrisation import Parametrisation
 from certify.engine.rate.pieces import decrease_pieces
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact, format_lower_bound
+from certify.numbers import format_exact, format_lower_bound, format_optional
 
 
 @dataclass(frozen=True)
@@ -55,8 +56,8 @@ class RateVerification:
     sha256_matches: bool | None
     seconds: float
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),

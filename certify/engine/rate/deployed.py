@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.rate.decide import RateResult, certify_rate
 from certify.engine.rate.slew import SlewBound, rate_bound
@@ -41,7 +42,7 @@ class DomainRate:
     box: Pair
     result: RateResult
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "bound": self.bound.to_json(),
             "slew_declared": self.slew_declared,

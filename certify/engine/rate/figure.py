@@ -10,7 +10,7 @@ import os
 from typing import Any
 
 
-def delta_max_figure(curve: Any, path: str | os.PathLike | None = None):
+def delta_max_figure(curve: Any, path: str | os.PathLike[str] | None = None):
     """A matplotlib Figure of ``curve.figure_data()``; saved to ``path`` (PNG) when given."""
     import matplotlib  # deferred on purpose: only figures need matplotlib
 

@@ -29,6 +29,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from itertools import pairwise
+from typing import Any
 
 from certify.numbers import format_exact
 
@@ -57,7 +58,7 @@ class DecreasePiece:
             return "rho"
         return f"rho {'+' if self.offset > 0 else '-'} {format_exact(abs(self.offset))}"
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "rho": [format_exact(self.lo), format_exact(self.hi)],
             "slope": self.slope,

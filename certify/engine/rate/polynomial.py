@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.linalg import ExactMatrix, Matrix
 
@@ -19,7 +20,7 @@ Poly = tuple[Fraction, ...]
 PolyMatrix = tuple[tuple[Poly, ...], ...]
 
 
-def poly(coefficients: Sequence) -> Poly:
+def poly(coefficients: Sequence[Any]) -> Poly:
     """The polynomial with these coefficients (constant first), trailing zeros dropped."""
     coeffs = [Fraction(c) for c in coefficients]
     while coeffs and coeffs[-1] == 0:

@@ -29,7 +29,7 @@ from certify.engine.frozen import frozen_schur_exact
 from certify.engine.rate.decide import attempt
 from certify.engine.rate.solve import DEFAULT_CELLS
 from certify.engine.system import SampledSystem
-from certify.numbers import format_exact, format_value, interval
+from certify.numbers import format_exact, format_optional, format_value, interval
 
 #: relative width of the final delta bracket (the solver's margin resolves about this much)
 DELTA_REL_WIDTH = 1e-3
@@ -68,8 +68,8 @@ class RateSearch:
         """delta / Tc: the certified bound on |d rho/dt| in 1/s."""
         return None if self.delta is None else self.delta / self.system.Tc
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "rho": [f(r) for r in self.rho],
             "rho_U_float": float(self.rho[1]),
@@ -166,7 +166,7 @@ class RateCurve:
     searches: tuple[RateSearch, ...]
     frozen_limit: Fraction
 
-    def figure_data(self) -> dict:
+    def figure_data(self) -> dict[str, Any]:
         """Plain lists for plotting: rho_U, delta_max (None: nothing certified), unbounded flags, failed ends."""
         return {
             "rho_L": float(self.rho_lo),
@@ -179,7 +179,7 @@ class RateCurve:
             "failed": [None if s.bracket is None else float(s.bracket[1]) for s in self.searches],
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "system": self.system.as_dict(),
             "rho_L": format_exact(self.rho_lo),

@@ -72,7 +72,7 @@ class SlewBound:
     def rate_per_second(self) -> Fraction:
         return self.delta / self.Tc
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         f = format_exact
         return {
             "delta": f(self.delta),

@@ -159,7 +159,7 @@ class _Equations:
         self.rhs.append(rhs)
 
 
-def _coefficient_terms(maps_of_power: dict, i: int, j: int) -> dict[int, float]:
+def _coefficient_terms(maps_of_power: dict[str, Any], i: int, j: int) -> dict[int, float]:
     """Entry (i, j) of the symmetrised coefficient matrix sum_v K_v vec(Q_v), as {column: value}."""
     terms: dict[int, float] = {}
     for v, K in maps_of_power.items():
@@ -176,7 +176,7 @@ def _minus(terms: dict[int, float], *entries: tuple[int, float]) -> dict[int, fl
     return out
 
 
-def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> None:
+def _piece_equations(eq: _Equations, coefficients: list[dict[str, Any]], point: bool) -> None:
     """C(s) - t I = s Z^T F Z + (1 - s) Z^T G Z (Markov-Lukacs), or C0 - t I = H for a point piece."""
     if point:
         H = eq.block(3)
@@ -203,7 +203,7 @@ def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> N
         eq.add(_minus(c3, (f(3 + i, 3 + j), 1.0), (g(3 + i, 3 + j), -1.0)))
 
 
-def _build(system: SampledSystem, grid, pieces) -> tuple[Any, list, Any]:
+def _build(system: SampledSystem, grid, pieces) -> tuple[Any, list[Any], Any]:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
     from scipy import sparse
 
@@ -272,7 +272,9 @@ class _BudgetSpent(Exception):
     """The command's budget was spent before the solve could start."""
 
 
-def candidate_certificate(system: SampledSystem, solution: RateSolution, meta: dict | None = None) -> RateCertificate:
+def candidate_certificate(
+    system: SampledSystem, solution: RateSolution, meta: dict[str, Any] | None = None
+) -> RateCertificate:
     """Round the solver's vertex values to decimals, map to xi exactly (P = S^T P~ S): an unverified certificate."""
     lo, hi = solution.rho
     if solution.kind == AFFINE:

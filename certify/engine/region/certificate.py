@@ -103,7 +103,7 @@ class DwellClaim:
     jump_mass: Fraction
     gain_mass: Fraction
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         return {
             "samples": self.samples,
             "jump_mass": format_exact(self.jump_mass),
@@ -155,7 +155,7 @@ class RegionClaims:
     action_bound: Fraction
     dwell: DwellClaim | None = None
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         f = format_exact
         return {
             "reference_step": f(self.reference_step),
@@ -178,9 +178,9 @@ class RegionCertificate:
     P: ExactMatrix
     gamma_squared: Fraction
     claims: RegionClaims
-    directions: Mapping[str, tuple] = field(default_factory=dict)
+    directions: Mapping[str, tuple[Any, ...]] = field(default_factory=dict)
     meta: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
-    rho_box: tuple | None = None
+    rho_box: tuple[Any, ...] | None = None
     level: Fraction = LEVEL
     stored_sha256: str | None = None  # the "sha256" field of a loaded file (None: built in memory)
 
@@ -192,7 +192,7 @@ class RegionCertificate:
             object.__setattr__(self, "rho_box", self.domain.rho_box)
         object.__setattr__(self, "meta", dict(self.meta))
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         f = format_exact
         return {
             "schema": SCHEMA,
@@ -206,7 +206,7 @@ class RegionCertificate:
             "claims": self.claims.core(),
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         if self.meta:
@@ -219,7 +219,7 @@ class RegionCertificate:
     def sha256(self) -> str:
         return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "region certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "region certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=2) + "\n", flag=flag, force=force)
@@ -230,7 +230,7 @@ class RegionCertificate:
         return np.array([[float(x) for x in row] for row in self.P])
 
 
-def expected_directions(system: SampledSystem) -> dict:
+def expected_directions(system: SampledSystem) -> dict[str, Any]:
     """The directions of (reststep) and (jumpdir) for this system, from the derivations."""
     return {
         "reference_step": ellipsoid.step_direction(),
@@ -249,7 +249,7 @@ class RegionCheck:
     reasons: tuple[str, ...]
     corner_margins: tuple[Fraction | None, ...]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "valid": self.valid,
             "items": dict(self.items),
@@ -290,7 +290,7 @@ def check(cert: RegionCertificate, expected_sha256: str | None = None) -> Region
     return _verdict(items, margins)
 
 
-def dwell_masses(dwell_budget: tuple, x2_bound: Fraction) -> tuple[Fraction, Fraction]:
+def dwell_masses(dwell_budget: tuple[Any, ...], x2_bound: Fraction) -> tuple[Fraction, Fraction]:
     """(J, A) of a dwell budget (J, A); A = None means every a-change the mass J admits: A = J / X_E, X_E = x2_bound.
 
     The printed budget is a mass sum(|Dd| + X_E |Da|) <= J, which allows sum |Da| up to J / X_E; (jumpdir)'s
@@ -301,7 +301,11 @@ def dwell_masses(dwell_budget: tuple, x2_bound: Fraction) -> tuple[Fraction, Fra
 
 
 def canonical_claims(
-    system: SampledSystem, domain: Domain, P: ExactMatrix, gamma_squared: Fraction, dwell_budget: tuple | None = None
+    system: SampledSystem,
+    domain: Domain,
+    P: ExactMatrix,
+    gamma_squared: Fraction,
+    dwell_budget: tuple[Any, ...] | None = None,
 ) -> RegionClaims:
     """The claims this exact P supports, each rounded to CLAIM_DIGITS digits on its safe side (P must be > 0).
 
@@ -330,7 +334,9 @@ def canonical_claims(
     )
 
 
-def _claim_items(system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Fraction, claims: RegionClaims) -> dict:
+def _claim_items(
+    system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Fraction, claims: RegionClaims
+) -> dict[str, Any]:
     """Each claim's defining inequality, then its equality with the canonical claim."""
     step, jump = ellipsoid.step_direction(), ellipsoid.jump_direction(system)
     hPh = ellipsoid.quadratic_form(P, jump)
@@ -368,13 +374,13 @@ def _claim_items(system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Frac
     return items
 
 
-def _verdict(items: dict, margins) -> RegionCheck:
+def _verdict(items: dict[str, Any], margins) -> RegionCheck:
     reasons = tuple(f"fails: {name}" for name, ok in items.items() if not ok)
     return RegionCheck(not reasons, items, reasons, tuple(margins))
 
 
 # files -------------------------------------------------------------------------------------------------
-def load(path: str | os.PathLike) -> RegionCertificate:
+def load(path: str | os.PathLike[str]) -> RegionCertificate:
     text = read_certificate_text(path)
     return loads(text, str(path))
 
@@ -397,13 +403,13 @@ def _exact_field(value: Any, where: str) -> Fraction:
     return exact_field(value, where, CertificateFormatError)
 
 
-def _exact_keys(obj: Any, keys: set, where: str) -> None:
+def _exact_keys(obj: Any, keys: set[Any], where: str) -> None:
     if not isinstance(obj, dict) or set(obj) != keys:
         found = sorted(obj) if isinstance(obj, dict) else type(obj).__name__
         raise CertificateFormatError(f"{where} must hold exactly {', '.join(sorted(keys))}; found {found}")
 
 
-def _exact_list(value: Any, n: int, where: str) -> tuple:
+def _exact_list(value: Any, n: int, where: str) -> tuple[Any, ...]:
     if not isinstance(value, list) or len(value) != n:
         raise CertificateFormatError(f"{where} must be a list of {n} exact numbers, got {value!r}")
     return tuple(_exact_field(x, f"{where}[{i}]") for i, x in enumerate(value))
@@ -450,7 +456,7 @@ def from_json(obj: Any) -> RegionCertificate:
     )
 
 
-def _sha_field(obj: dict) -> str:
+def _sha_field(obj: dict[str, Any]) -> str:
     value = _require(obj, "sha256", "certificate")
     if not isinstance(value, str) or len(value) != 64 or any(c not in "0123456789abcdef" for c in value):
         raise CertificateFormatError(f"sha256 must be 64 lower-case hex digits, got {value!r}")

@@ -37,7 +37,7 @@ from certify.engine.frozen import frozen_interval
 from certify.engine.rational import round_down, round_up
 from certify.engine.region.domain import Pair, clip_range, gain_range
 from certify.engine.system import SampledSystem
-from certify.numbers import PARAMETER_MAX, format_exact, positive
+from certify.numbers import PARAMETER_MAX, format_exact, format_optional, positive
 from certify.verdict import Verdict
 
 Certifier = Callable[[SampledSystem, Fraction, Fraction], Any]
@@ -62,11 +62,11 @@ class Evidence:
     rho: Pair
     result: Any
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"rho": [format_exact(x) for x in self.rho], **certificate_json(self.result)}
 
 
-def certificate_json(result: Any) -> dict:
+def certificate_json(result: Any) -> dict[str, Any]:
     """The certificate a certifier's result carries, as its file content (``certify verify`` re-checks it) and sha256,
     so that every printed claim resting on it can be re-derived from the output alone."""
     cert = getattr(result, "certificate", None)
@@ -85,7 +85,7 @@ class BoxVerdict:
     certified: bool
     result: Any
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         f = format_exact
         return {
             "a_range": [f(x) for x in self.a_range],
@@ -163,7 +163,7 @@ class ClipFrontierPoint:
     alpha_U_max: Fraction
     evidence: Evidence
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "alpha_L": format_exact(self.alpha_L),
             "alpha_U_max": format_exact(self.alpha_U_max),
@@ -197,8 +197,8 @@ class ClipRecommendation:
     box: BoxVerdict | None
     reason: str = ""
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "criterion": self.criterion,
             "clip": None if self.clip is None else [f(x) for x in self.clip],
@@ -301,7 +301,7 @@ class ProtectedRange:
     clip: Pair
     a_lo: Fraction | None
     a_hi: Fraction | None
-    links: tuple
+    links: tuple[Any, ...]
 
     @property
     def empty(self) -> bool:
@@ -311,8 +311,8 @@ class ProtectedRange:
         lo, hi = gain_range(a_range)
         return not self.empty and self.a_lo <= lo and hi <= self.a_hi
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "clip": [f(x) for x in self.clip],
             "a_lo": f(self.a_lo),
@@ -356,7 +356,7 @@ def protected_a_range(
     return ProtectedRange(c, links[0][0], links[-1][1], links)
 
 
-def _chain(start: Fraction, extend, next_point, max_links: int, rel_step: float, up: bool) -> list:
+def _chain(start: Fraction, extend, next_point, max_links: int, rel_step: float, up: bool) -> list[Any]:
     links, a_i = [], start
     for _ in range(max_links):
         evidence = extend(a_i)

@@ -119,7 +119,7 @@ class Domain:
     def with_clip(self, clip: Any) -> Domain:
         return Domain(self.a_range, self.d_range, clip_range(clip), self.u_max)
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         f = format_exact
         return {
             "a_range": [f(x) for x in self.a_range],

@@ -45,7 +45,7 @@ from certify.engine.region.ellipsoid import (
 )
 from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
-from certify.numbers import format_exact, nonnegative
+from certify.numbers import format_exact, format_optional, nonnegative
 
 #: significant digits of the rational upper bounds used by the dwell inequalities
 BOUND_DIGITS = 20
@@ -61,7 +61,7 @@ class JumpNorms:
     x2_on_E: Fraction  # >= (max_E |w| + max|d|)/a_min >= |x_2| while xi is in E
     e_on_E: Fraction  # >= max_E |e_k|
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {k: format_exact(getattr(self, k)) for k in ("jump", "action", "w_on_E", "x2_on_E", "e_on_E")}
 
 
@@ -210,8 +210,8 @@ class DwellResult:
         """Samples after which the envelope is ``fraction`` of its peak: log(fraction)/log(gamma), rounded up."""
         return math.ceil(math.log(fraction) / math.log(float(gamma_upper(self.gamma_squared))))
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "jump_mass": f(self.jump_mass),
             "gain_mass": f(self.gain_mass),

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import Any
 
 from certify import derived
 from certify.engine.linalg import Matrix, congruence, is_positive_definite, ldl_pivots, subtract
@@ -51,7 +52,7 @@ def quadratic_form(P: Matrix, x: Sequence[Fraction]) -> Fraction:
     return sum((Fraction(x[i]) * P[i][j] * Fraction(x[j]) for i in range(3) for j in range(3)), Fraction(0))
 
 
-def _bordered(P: Matrix, x: Sequence[Fraction], corner: Fraction) -> tuple:
+def _bordered(P: Matrix, x: Sequence[Fraction], corner: Fraction) -> tuple[Any, ...]:
     return tuple(tuple(P[i]) + (Fraction(x[i]),) for i in range(3)) + (
         tuple(Fraction(v) for v in x) + (Fraction(corner),),
     )

@@ -30,6 +30,7 @@ import time
 import warnings
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -176,7 +177,7 @@ class RegionResult:
     def valid(self) -> bool:
         return self.check is not None and self.check.valid
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "objective": self.objective,
             "contraction_c": self.contraction,
@@ -190,13 +191,13 @@ class RegionResult:
 
 
 def claims_of(
-    system: SampledSystem, domain: Domain, P, gamma_squared: Fraction, dwell_budget: tuple | None
+    system: SampledSystem, domain: Domain, P, gamma_squared: Fraction, dwell_budget: tuple[Any, ...] | None
 ) -> region.RegionClaims:
     """The best claims this exact P supports (:func:`certify.engine.region.certificate.canonical_claims`)."""
     return region.canonical_claims(system, domain, P, gamma_squared, dwell_budget)
 
 
-def _exactify(system: SampledSystem, domain: Domain, P_scaled: np.ndarray, meta: dict, dwell_budget):
+def _exactify(system: SampledSystem, domain: Domain, P_scaled: np.ndarray, meta: dict[str, Any], dwell_budget):
     """Round, scale until the corners hold exactly, prove a contraction, and check; (certificate, check) or None."""
     P0 = to_original(rationalize_symmetric(P_scaled, ROUND_DIGITS))
     box = domain.rho_box
@@ -223,7 +224,7 @@ def solve_region(
     domain: Domain,
     objective: str = "balanced",
     contraction: float | None = None,
-    dwell_budget: tuple | None = None,
+    dwell_budget: tuple[Any, ...] | None = None,
     c_max: float | None = None,
 ) -> RegionResult:
     """Solve one objective at contraction c (default: DEFAULT_CONTRACTION of the largest), round, check exactly."""
@@ -273,7 +274,7 @@ def _own_bound(system: SampledSystem, domain: Domain, c: float, kind: str) -> fl
     return 1 / math.sqrt(value) if value > 0 else None
 
 
-def with_dwell_budget(cert: region.RegionCertificate, dwell_budget: tuple | None) -> RegionResult:
+def with_dwell_budget(cert: region.RegionCertificate, dwell_budget: tuple[Any, ...] | None) -> RegionResult:
     """The same P with its claims re-derived for another dwell budget (J, A), re-checked exactly."""
     start = time.perf_counter()
     claims = claims_of(cert.system, cert.domain, cert.P, cert.gamma_squared, dwell_budget)
@@ -293,9 +294,9 @@ def with_dwell_budget(cert: region.RegionCertificate, dwell_budget: tuple | None
 def best_dwell(
     system: SampledSystem,
     domain: Domain,
-    dwell_budget: tuple,
+    dwell_budget: tuple[Any, ...],
     c_max: float,
-    fractions: tuple = (0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.98),
+    fractions: tuple[Any, ...] = (0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.98),
 ) -> RegionResult | None:
     """The dwell's own optimum: over c = f c_max, the jump-optimal P with the smallest exact N*."""
     best = None

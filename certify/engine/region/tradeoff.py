@@ -33,7 +33,7 @@ class TradeoffPoint:
     regime_jump: Fraction  # own optimum (exactly checked)
     dwell_samples: int | None  # of the balanced certificate at DEFAULT_CONTRACTION c_max
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         f = format_exact
         return {
             "margin": f(self.margin),
@@ -59,7 +59,7 @@ def default_margins(widest: Any, points: int = 6) -> list[Fraction]:
 
 
 def tradeoff(
-    system: SampledSystem, domain: Domain, margins: Sequence[Any], dwell_budget: tuple | None = None
+    system: SampledSystem, domain: Domain, margins: Sequence[Any], dwell_budget: tuple[Any, ...] | None = None
 ) -> list[TradeoffPoint]:
     """One point per margin M (see the module docstring); ``dwell_budget`` (J, A) defaults to a mass of the d-range
     width with every a-change it admits (A = None, :func:`certify.engine.region.certificate.dwell_masses`)."""

@@ -77,7 +77,7 @@ def round_candidate(
     return Q, S
 
 
-def _meta(candidate: SosCandidate, source: str) -> dict:
+def _meta(candidate: SosCandidate, source: str) -> dict[str, Any]:
     import clarabel  # deferred on purpose (like certify.engine.lmi): versions go into the certificate's meta
     import cvxpy
 

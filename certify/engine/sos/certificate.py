@@ -175,7 +175,10 @@ class PolynomialCertificate:
 
     def __post_init__(self) -> None:
         n = self._validate_vertices()
-        setattr_ = lambda name, value: object.__setattr__(self, name, value)
+
+        def setattr_(name: str, value: Any) -> None:
+            object.__setattr__(self, name, value)
+
         setattr_("degree", _integer(self.degree, "degree", 2, MAX_DEGREE))
         if self.degree % 2:
             raise CertificateFormatError(f"degree must be even (V = z^T Q z has degree 2d), got {self.degree}")
@@ -250,7 +253,7 @@ class PolynomialCertificate:
         return tuple(transform(T, T_inverse, A) for A in self.vertex_matrices())
 
     # JSON ----------------------------------------------------------------
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads (plus the fixed coverage)."""
         out: dict[str, Any] = {"schema": SCHEMA}
         if self.system is not None:
@@ -272,7 +275,7 @@ class PolynomialCertificate:
         )
         return out
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The file content: :meth:`core`, its ``sha256`` (compared by ``certify verify``) and ``meta``."""
         out = self.core()
         out["sha256"] = self.sha256()
@@ -325,7 +328,7 @@ class PolynomialCertificate:
         object.__setattr__(cert, "stored_sha256", stored)
         return cert
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
@@ -359,13 +362,13 @@ def from_decoded(obj: Any) -> PolynomialCertificate:
     return PolynomialCertificate.from_json(obj)
 
 
-def load(path: str | os.PathLike) -> PolynomialCertificate:
+def load(path: str | os.PathLike[str]) -> PolynomialCertificate:
     """Read and parse a polynomial certificate file; unreadable or malformed files raise CertificateFormatError."""
     text = read_certificate_text(path)
     return loads(text, str(path))
 
 
-def dump(cert: PolynomialCertificate, path: str | os.PathLike, force: bool = False) -> None:
+def dump(cert: PolynomialCertificate, path: str | os.PathLike[str], force: bool = False) -> None:
     cert.dump(path, force=force)
 
 

@@ -32,12 +32,13 @@ import math
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.linalg import ExactMatrix, is_positive_definite, min_eig_estimate, min_eig_lower_bound
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.gram import decrease_form, gram_mismatch
 from certify.engine.sos.polynomial import gram_form, monomial_basis
-from certify.numbers import format_exact
+from certify.numbers import format_exact, format_optional
 
 
 @dataclass(frozen=True)
@@ -76,8 +77,8 @@ class PolynomialVerification:
         root = float(self.decay_upper) ** (1.0 / self.degree)
         return math.nextafter(math.nextafter(root, math.inf), math.inf)
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -40,7 +41,7 @@ def identity(n: int) -> ExactMatrix:
     return tuple(tuple(Fraction(int(i == j)) for j in range(n)) for i in range(n))
 
 
-def exact_matrix(rows: Sequence[Sequence]) -> ExactMatrix:
+def exact_matrix(rows: Sequence[Sequence[Any]]) -> ExactMatrix:
     return tuple(tuple(Fraction(x) for x in row) for row in rows)
 
 

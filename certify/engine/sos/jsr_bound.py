@@ -53,7 +53,7 @@ class JsrUpperBound:
     def proved(self) -> bool:
         return self.certificate is not None and self.verification is not None and self.verification.valid
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "proved": self.proved,
             "gamma": None if self.gamma is None else format_exact(self.gamma),

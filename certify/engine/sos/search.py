@@ -71,7 +71,7 @@ class SosResult:
         if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
             raise ValueError("a 'certified' result needs an exactly valid verification")
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "verdict": str(self.verdict),
             "rho": [format_exact(r) for r in self.rho],

@@ -66,7 +66,7 @@ from certify.numbers import parse_exact
 from certify.tolerances import LMI_SOLVER_EPS
 
 #: Clarabel settings tried in turn until one gives a consistent positive margin (the exact check decides anyway)
-SOLVER_ATTEMPTS: tuple[dict, ...] = (
+SOLVER_ATTEMPTS: tuple[dict[str, Any], ...] = (
     {},
     {"direct_solve_method": "qdldl"},
     {"max_step_fraction": 0.9},
@@ -187,7 +187,7 @@ class SosProblem:
                 break
         return best
 
-    def _solve_once(self, options: dict, number: int) -> _Solution:
+    def _solve_once(self, options: dict[str, Any], number: int) -> _Solution:
         import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
         limit = solver_options("an SOS solve")
@@ -233,7 +233,7 @@ class _Solution:
     t_hat: float
     exhibited: float
     Q: np.ndarray | None
-    S: list | None
+    S: list[Any] | None
     attempt: int
 
 

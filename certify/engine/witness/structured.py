@@ -53,7 +53,7 @@ class StructuredWitness(SwitchingWitness):
         letters = {self.rho[0]: 0, self.rho[1]: 1}
         return tuple((letters[r], n) for r, n in self.blocks if r in letters)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = super().to_json()
         for key in ("spectral_radius", "growth_per_step"):  # JSON has no infinity
             out[key] = out[key] if isinstance(out[key], float) and math.isfinite(out[key]) else None

@@ -93,7 +93,7 @@ def layout(n: int) -> Layout:
 
 
 def _svec(M: np.ndarray, entries, scale: np.ndarray) -> np.ndarray:
-    return np.array([M[i, j] for i, j in entries]) * scale
+    return np.asarray(np.array([M[i, j] for i, j in entries]) * scale)
 
 
 #: the symmetric 3x3 basis matrices E_k of the entries of TRIANGLE (P = sum p_k E_k)

@@ -104,7 +104,7 @@ def to_original(P_scaled: ExactMatrix, system: Any = None) -> ExactMatrix:
 
 def to_original_float(P_scaled: np.ndarray, S: np.ndarray | None = None) -> np.ndarray:
     S = np.array(SCALING, dtype=float) if S is None else S
-    return S.T @ P_scaled @ S
+    return np.asarray(S.T @ P_scaled @ S)
 
 
 @lru_cache(maxsize=64)

@@ -22,7 +22,7 @@ DIGITS = 16
 
 def _at_least_power(n: int, d: int, e: int) -> bool:
     """10^e <= n/d (n, d > 0), in integers."""
-    return 10**e * d <= n if e >= 0 else d <= n * 10 ** (-e)
+    return bool(10**e * d <= n if e >= 0 else d <= n * 10 ** (-e))
 
 
 def _exponent10(x: Fraction) -> int:

@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+import numpy as np
+
 from certify.engine.affine import AffineSystem
 from certify.engine.bisection import round_digits
 from certify.engine.certificate import rationalize_symmetric
@@ -65,8 +67,15 @@ def norm_coordinates(system: AffineSystem, lo: Fraction, hi: Fraction, tries: in
         h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
         if not h > lo:
             break
-    R = identity(system.n) if last is None else dyadic_balancing(last.Q)
+    R = identity(system.n) if last is None or last.Q is None else dyadic_balancing(last.Q)  # last: a Q
     return matmul(R, S)
+
+
+def solved_S(candidate: NormCandidate) -> tuple[np.ndarray, ...]:
+    """The decrease Grams S_i of a candidate the solver returned (only those are rounded)."""
+    if candidate.S is None:
+        raise AssertionError("only a solved candidate is rounded")
+    return candidate.S
 
 
 def round_norm(candidate: NormCandidate, transformed: Sequence[ExactMatrix]) -> tuple[Any, ...]:
@@ -81,7 +90,7 @@ def round_norm(candidate: NormCandidate, transformed: Sequence[ExactMatrix]) -> 
             candidate.basis,
             decrease_form(V, A, candidate.decay, candidate.scale),
         )
-        for G, A in zip(candidate.S, transformed)
+        for G, A in zip(solved_S(candidate), transformed)
     )
     return Q, H, S
 
@@ -106,6 +115,8 @@ def norm_attempt(system: AffineSystem, lo: Fraction, hi: Fraction, degree: int) 
     """Solve, round and project one degree-``degree`` sos-convex candidate for the vertices A(lo), A(hi)."""
     T = norm_coordinates(system, lo, hi)
     T_inverse = inverse(T)
+    if T_inverse is None:  # never: norm_coordinates returns an invertible T
+        raise ArithmeticError("the norm coordinates are singular")
     transformed = [transform(T, T_inverse, system.A_exact(r)) for r in (lo, hi)]
     candidate = solve_norm(transformed, degree, scale=system.scale)
     if not candidate.ok:

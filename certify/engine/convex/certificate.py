@@ -175,11 +175,23 @@ class ConvexCertificate:
         return hessian_basis(self._n(), self.degree // 2)
 
     def _n(self) -> int:
-        return len(self.family[0]) if self.family is not None else len(self.matrices[0])
+        return len(self.family[0]) if self.family is not None else len(self._stored()[0])
+
+    def _stored(self) -> tuple[ExactMatrix, ...]:
+        """``matrices`` of a certificate without a family (``__post_init__`` requires one of the two)."""
+        if self.matrices is None:
+            raise AssertionError("a convex certificate holds matrices or a family")
+        return self.matrices
+
+    def _interval(self) -> tuple[Fraction, Fraction]:
+        """``rho`` of a family certificate (``__post_init__`` requires it with a family)."""
+        if self.rho is None:
+            raise AssertionError("a family certificate holds its interval")
+        return self.rho
 
     @property
     def vertex_count(self) -> int:
-        return 2 if self.family is not None else len(self.matrices)
+        return 2 if self.family is not None else len(self._stored())
 
     @property
     def coverage(self) -> str:
@@ -188,9 +200,11 @@ class ConvexCertificate:
     def vertex_matrices(self) -> tuple[ExactMatrix, ...]:
         """A(rho_L), A(rho_U) of the family, or the stored matrices (exact, in x)."""
         if self.family is None:
-            return self.matrices
+            return self._stored()
         A0, A1 = self.family
-        return tuple(tuple(tuple(a + r * b for a, b in zip(r0, r1)) for r0, r1 in zip(A0, A1)) for r in self.rho)
+        return tuple(
+            tuple(tuple(a + r * b for a, b in zip(r0, r1)) for r0, r1 in zip(A0, A1)) for r in self._interval()
+        )
 
     def inverse_coordinates(self) -> ExactMatrix | None:
         return inverse(self.coordinates)
@@ -208,9 +222,9 @@ class ConvexCertificate:
         out: dict[str, Any] = {"schema": SCHEMA}
         if self.family is not None:
             out["family"] = {"A0": _text(self.family[0]), "A1": _text(self.family[1])}
-            out["rho"] = [format_exact(r) for r in self.rho]
+            out["rho"] = [format_exact(r) for r in self._interval()]
         else:
-            out["matrices"] = [_text(A) for A in self.matrices]
+            out["matrices"] = [_text(A) for A in self._stored()]
         out.update(
             {
                 "coordinates": _text(self.coordinates),

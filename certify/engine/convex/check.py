@@ -33,9 +33,9 @@ from typing import Any
 
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.hessian import hessian_form
-from certify.engine.linalg import is_positive_definite, min_eig_estimate, min_eig_lower_bound
+from certify.engine.linalg import Matrix, is_positive_definite, min_eig_estimate, min_eig_lower_bound
 from certify.engine.sos.gram import decrease_form, gram_mismatch
-from certify.engine.sos.polynomial import gram_form
+from certify.engine.sos.polynomial import Form, gram_form
 from certify.numbers import format_exact
 
 
@@ -84,7 +84,7 @@ def _structure_reasons(cert: ConvexCertificate) -> list[str]:
     return reasons
 
 
-def _convexity_reasons(cert: ConvexCertificate, V: dict[str, Any]) -> list[str]:
+def _convexity_reasons(cert: ConvexCertificate, V: Form) -> list[str]:
     """Step 3: the Hessian identity and H > 0."""
     reasons = []
     wrong = gram_mismatch(cert.H, cert.hessian_basis, hessian_form(V, cert.dimension))
@@ -95,10 +95,14 @@ def _convexity_reasons(cert: ConvexCertificate, V: dict[str, Any]) -> list[str]:
     return reasons
 
 
-def _vertex_reasons(cert: ConvexCertificate, V: dict[str, Any]) -> tuple[list[str], list[float]]:
+def _vertex_reasons(cert: ConvexCertificate, V: Form) -> tuple[list[str], list[float]]:
     """Step 4: the exact decrease identity and S_i > 0 at every vertex."""
-    reasons, margins = [], []
-    for i, (A, S) in enumerate(zip(cert.transformed_matrices(), cert.S)):
+    reasons: list[str] = []
+    margins: list[float] = []
+    transformed = cert.transformed_matrices()
+    if transformed is None:  # T singular: step 1 says so
+        return ["the coordinate matrix T is singular"], margins
+    for i, (A, S) in enumerate(zip(transformed, cert.S)):
         wrong = gram_mismatch(S, cert.basis, decrease_form(V, A, cert.decay, cert.scale))
         if wrong:
             reasons.append(
@@ -110,7 +114,7 @@ def _vertex_reasons(cert: ConvexCertificate, V: dict[str, Any]) -> tuple[list[st
     return reasons, margins
 
 
-def _gershgorin_upper(M) -> Fraction:
+def _gershgorin_upper(M: Matrix) -> Fraction:
     return max(sum((abs(x) for x in row), Fraction(0)) for row in M)
 
 

@@ -24,7 +24,10 @@ def hessian_basis(variables: int, half_degree: int) -> tuple[Exponent, ...]:
     """The monomials x^alpha y_i (|alpha| = d - 1, i = 1..n) as exponents of length 2n, x-part descending first."""
     if variables < 1 or half_degree < 1:
         raise ValueError(f"a Hessian basis needs variables >= 1 and half_degree >= 1, got {variables}, {half_degree}")
-    unit = lambda i: tuple(int(k == i) for k in range(variables))
+
+    def unit(i: int) -> Exponent:
+        return tuple(int(k == i) for k in range(variables))
+
     return tuple(
         tuple(alpha) + unit(i) for alpha in monomial_basis(variables, half_degree - 1) for i in range(variables)
     )

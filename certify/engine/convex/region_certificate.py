@@ -153,7 +153,7 @@ class ConvexRegionCertificate:
     def dump(self, path: str | os.PathLike[str]) -> None:
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag="convex region certificate")
 
-    def lyapunov_float(self, xi):
+    def lyapunov_float(self, xi: Any) -> Any:
         """V(T xi) in floats for states xi of shape (3, batch): the simulator's adversaries only, never a proof."""
         import numpy as np
 
@@ -212,10 +212,8 @@ def _system_and_domain(obj: dict[str, Any]) -> tuple[SampledSystem, Domain]:
     dom = _keys(obj["domain"], {"a_range", "d_range", "clip", "u_max"}, "domain")
     try:
         system = SampledSystem(*(_field(gains[k], f"system.{k}") for k in ("k1", "k2", "Tc")))
-        domain = Domain.of(
-            *(_pair(dom[k], f"domain.{k}") for k in ("a_range", "d_range", "clip")),
-            _field(dom["u_max"], "domain.u_max"),
-        )
+        a_range, d_range, clip = (_pair(dom[k], f"domain.{k}") for k in ("a_range", "d_range", "clip"))
+        domain = Domain.of(a_range, d_range, clip, _field(dom["u_max"], "domain.u_max"))
     except CertificateFormatError:
         raise
     except CertifyError as exc:

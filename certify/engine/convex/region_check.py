@@ -35,6 +35,7 @@ from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.check import check_convex_certificate
 from certify.engine.convex.region_certificate import ConvexRegionCertificate, NormClaims, NormDwell
 from certify.engine.convex.roots import root_lower, root_upper
+from certify.engine.linalg import ExactMatrix
 from certify.engine.rational import pow_upper, round_down, round_up
 from certify.engine.region import ellipsoid
 from certify.engine.region.certificate import dwell_statement
@@ -75,7 +76,10 @@ def norm_values(system: SampledSystem, domain: Domain, norm: ConvexCertificate, 
     """The values of :class:`NormValues` for this norm (V evaluated at T x, y = T x)."""
     V = gram_form(norm.Q, norm.basis)
     T, n = norm.coordinates, norm.degree
-    at = lambda x: value(V, image(T, x))
+
+    def at(x: Sequence[Fraction]) -> Fraction:
+        return value(V, image(T, x))
+
     step, jump, action = (
         at(ellipsoid.step_direction()),
         at(ellipsoid.jump_direction(system)),
@@ -94,7 +98,9 @@ def norm_values(system: SampledSystem, domain: Domain, norm: ConvexCertificate, 
     )
 
 
-def jump_mass_bound(system: SampledSystem, domain: Domain, values: NormValues, jump_mass, gain_mass) -> Fraction:
+def jump_mass_bound(
+    system: SampledSystem, domain: Domain, values: NormValues, jump_mass: Fraction, gain_mass: Fraction
+) -> Fraction:
     """beta >= J N(h) + A Tc u_max N(e_2): the norm a window's regime changes add at most."""
     return round_up(
         Fraction(jump_mass) * values.jump_norm + Fraction(gain_mass) * system.Tc * domain.u_max * values.action_norm,
@@ -131,8 +137,16 @@ def dwell_samples(decay: Fraction, degree: int, beta: Fraction, limit: int = 10*
     return hi
 
 
-def _corner_lines(system: SampledSystem, domain: Domain, norm: ConvexCertificate) -> list[tuple[Fraction, ...]]:
+def _valid_inverse(norm: ConvexCertificate) -> ExactMatrix:
+    """T^-1 of a norm certificate already checked valid (its check refuses a singular T)."""
     T_inverse = norm.inverse_coordinates()
+    if T_inverse is None:
+        raise AssertionError("a valid norm certificate has an invertible T")
+    return T_inverse
+
+
+def _corner_lines(system: SampledSystem, domain: Domain, norm: ConvexCertificate) -> list[tuple[Fraction, ...]]:
+    T_inverse = _valid_inverse(norm)
     return [in_coordinates(T_inverse, v) for _, _, v in ellipsoid.corner_vectors(system, domain)]
 
 
@@ -202,7 +216,7 @@ def _bound_items(cert: ConvexRegionCertificate) -> tuple[dict[str, Any], list[st
     for k, (bound, line) in enumerate(zip(cert.corners, _corner_lines(system, domain, norm))):
         reasons += bound_reasons(V, norm.basis, bound, line, n, f"corner {k}")
     corner_ok = not reasons and all(system.k2**n * b.M <= domain.u_max**n for b in cert.corners)
-    T_inverse = norm.inverse_coordinates()
+    T_inverse = _valid_inverse(norm)
     axis = [
         bound_reasons(V, norm.basis, b, in_coordinates(T_inverse, d), n, name)
         for b, d, name in (

@@ -18,6 +18,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -28,17 +29,18 @@ from certify.engine.budget import solver_options
 from certify.engine.certificate import rationalize_symmetric
 from certify.engine.convex import region_check
 from certify.engine.convex.bounds import LinearBound, bound_form, image, in_coordinates
-from certify.engine.convex.candidate import norm_coordinates
+from certify.engine.convex.candidate import norm_coordinates, solved_S
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.hessian import hessian_form
 from certify.engine.convex.region_certificate import ConvexRegionCertificate
+from certify.engine.convex.roots import root_lower
 from certify.engine.convex.solve import NormCandidate, blocks, power_coefficients, solve_norm, solve_region_norm
-from certify.engine.linalg import is_positive_definite
+from certify.engine.linalg import ExactMatrix, is_positive_definite
 from certify.engine.region import ellipsoid
 from certify.engine.region.domain import Domain
 from certify.engine.sos.coordinates import inverse, transform
 from certify.engine.sos.gram import decrease_form, project_gram
-from certify.engine.sos.polynomial import gram_form, monomial_basis
+from certify.engine.sos.polynomial import Exponent, Form, gram_form, monomial_basis
 from certify.engine.system import SampledSystem
 from certify.tolerances import ROUND_DIGITS
 
@@ -82,10 +84,13 @@ def _setup(system: SampledSystem, domain: Domain, degree: int) -> _Setup:
     family = system.affine()
     lo, hi = domain.rho_box
     T = norm_coordinates(family, lo, hi)
-    T_inverse = inverse(T)
+    T_inverse = _inverse_of(T)
     transformed = tuple(transform(T, T_inverse, family.A_exact(r)) for r in (lo, hi))
     lines = tuple(in_coordinates(T_inverse, v) for _, _, v in ellipsoid.corner_vectors(system, domain))
-    floats = lambda x: np.array([float(v) for v in image(T, x)])
+
+    def floats(x: Sequence[Fraction]) -> np.ndarray:
+        return np.array([float(v) for v in image(T, x)])
+
     return _Setup(
         system,
         domain,
@@ -98,7 +103,17 @@ def _setup(system: SampledSystem, domain: Domain, degree: int) -> _Setup:
     )
 
 
-def _region_candidate(setup: _Setup, decay: Fraction, targets) -> NormCandidate:
+def _inverse_of(T: ExactMatrix) -> ExactMatrix:
+    T_inverse = inverse(T)
+    if T_inverse is None:  # never: norm_coordinates returns an invertible T
+        raise ArithmeticError("the norm coordinates are singular")
+    return T_inverse
+
+
+Targets = list[tuple[np.ndarray, float]]
+
+
+def _region_candidate(setup: _Setup, decay: Fraction, targets: Targets) -> NormCandidate:
     scale = float(setup.system.k2 / setup.domain.u_max)
     bounded = [[float(x) * scale for x in line] for line in setup.corner_lines]
     return solve_region_norm(
@@ -111,7 +126,7 @@ def _own_value(setup: _Setup, decay: Fraction, point: np.ndarray) -> float | Non
     return candidate.objective if candidate.Q is not None and candidate.objective and candidate.objective > 0 else None
 
 
-def _linear_bound(setup: _Setup, V: dict[str, Any], Q, direction) -> LinearBound | None:
+def _linear_bound(setup: _Setup, V: Form, Q: ExactMatrix, direction: Sequence[Fraction]) -> LinearBound | None:
     """min M with M V - (l^T y)^(2d) SOS for the exact V, rounded up and projected; None if nothing is definite."""
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
@@ -142,7 +157,9 @@ def _linear_bound(setup: _Setup, V: dict[str, Any], Q, direction) -> LinearBound
     return None
 
 
-def _exactify(setup: _Setup, candidate: NormCandidate, decay: Fraction, dwell_budget, meta: dict[str, Any]):
+def _exactify(
+    setup: _Setup, candidate: NormCandidate, decay: Fraction, dwell_budget: DwellBudget, meta: dict[str, Any]
+) -> tuple[ConvexRegionCertificate | None, region_check.ConvexRegionCheck] | None:
     """Round and scale V until every Gram is exactly definite, then the |e|, |w| bounds and the claims."""
     system, domain, n = setup.system, setup.domain, setup.degree
     Q0 = rationalize_symmetric(candidate.Q, ROUND_DIGITS)
@@ -162,7 +179,7 @@ def _exactify(setup: _Setup, candidate: NormCandidate, decay: Fraction, dwell_bu
         if not all(is_positive_definite(c.W) for c in corners):
             continue
         norm = _norm_certificate(setup, candidate, Q, V, decay, float(factor))
-        T_inverse = inverse(setup.T)
+        T_inverse = _inverse_of(setup.T)
         error = _linear_bound(setup, V, Q, in_coordinates(T_inverse, ellipsoid.step_direction()))
         w = _linear_bound(setup, V, Q, in_coordinates(T_inverse, ellipsoid.action_direction()))
         if error is None or w is None:
@@ -185,13 +202,15 @@ def _exactify(setup: _Setup, candidate: NormCandidate, decay: Fraction, dwell_bu
 
 
 def _norm_certificate(
-    setup: _Setup, candidate: NormCandidate, Q, V, decay: Fraction, factor: float
+    setup: _Setup, candidate: NormCandidate, Q: ExactMatrix, V: Form, decay: Fraction, factor: float
 ) -> ConvexCertificate:
-    project = lambda G, basis, target: project_gram(rationalize_symmetric(factor * G, ROUND_DIGITS), basis, target)
+    def project(G: Any, basis: Sequence[Exponent], target: Form) -> ExactMatrix:
+        return project_gram(rationalize_symmetric(factor * G, ROUND_DIGITS), basis, target)
+
     H = project(candidate.G, candidate.hessian_basis, hessian_form(V, len(setup.T)))
     S = tuple(
         project(G, candidate.basis, decrease_form(V, A, decay, setup.system.Tc))
-        for G, A in zip(candidate.S, setup.transformed)
+        for G, A in zip(solved_S(candidate), setup.transformed)
     )
     family = setup.system.affine()
     return ConvexCertificate(
@@ -214,7 +233,7 @@ def solve_convex_region(
     degree: int = 6,
     objective: str = "balanced",
     contraction: float = DEFAULT_CONTRACTION,
-    dwell_jump=None,
+    dwell_jump: Any = None,
 ) -> ConvexRegionResult:
     """Solve, round and check one regional certificate on {V <= 1} (module docstring)."""
     if objective not in OBJECTIVES:
@@ -277,21 +296,29 @@ def best_convex_region(
     valid = [r for r in results if r.valid]
     if not valid:
         return results[-1]
-    return max(valid, key=lambda r: r.certificate.claims.reference_step * r.certificate.claims.regime_jump)
+    return max(valid, key=_step_times_jump)
 
 
-def _targets(setup: _Setup, decay: Fraction, objective: str):
+def _step_times_jump(result: ConvexRegionResult) -> Fraction:
+    cert = result.certificate
+    return Fraction(0) if cert is None else cert.claims.reference_step * cert.claims.regime_jump  # valid: cert
+
+
+def _targets(setup: _Setup, decay: Fraction, objective: str) -> Targets | None:
     if objective == "reference_step":
         return [(setup.step, 1.0)]
     if objective == "regime_jump":
         return [(setup.jump, 1.0)]
-    own = [_own_value(setup, decay, p) for p in (setup.step, setup.jump)]
-    if any(v is None for v in own):
+    own_step, own_jump = (_own_value(setup, decay, p) for p in (setup.step, setup.jump))
+    if own_step is None or own_jump is None:
         return None
-    return [(setup.step, own[0]), (setup.jump, own[1])]
+    return [(setup.step, own_step), (setup.jump, own_jump)]
 
 
-def _budget(system: SampledSystem, domain: Domain, dwell_jump):
+DwellBudget = Callable[[ConvexCertificate, LinearBound], tuple[Any, ...]]
+
+
+def _budget(system: SampledSystem, domain: Domain, dwell_jump: Any) -> DwellBudget:
     """The dwell budget (J, 0): ``dwell_jump``, else a full-range d-jump when the claimed jump admits it, else half
     the claimed jump (as :mod:`certify.deployed_loop` states it for the ellipsoid)."""
 
@@ -299,7 +326,7 @@ def _budget(system: SampledSystem, domain: Domain, dwell_jump):
         if dwell_jump is not None:
             return Fraction(dwell_jump), Fraction(0)
         vals = region_check.norm_values(system, domain, norm, w)
-        jump = region_check.root_lower(1 / vals.jump, norm.degree, region_check.CLAIM_DIGITS)
+        jump = root_lower(1 / vals.jump, norm.degree, region_check.CLAIM_DIGITS)
         width = domain.d_range[1] - domain.d_range[0]
         if width > 0 and width < jump:
             return width, Fraction(0)

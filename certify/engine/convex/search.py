@@ -18,6 +18,7 @@ A certified interval's level sets {V <= c} are invariant for every rho in it (th
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -25,7 +26,7 @@ from typing import Any
 from certify.engine.affine import AffineSystem
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
-from certify.engine.convex.candidate import norm_attempt
+from certify.engine.convex.candidate import NormAttempt, norm_attempt
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.check import ConvexVerification, check_convex_certificate
 from certify.engine.frozen_affine import frozen_set
@@ -46,7 +47,8 @@ def as_family(system: Any) -> AffineSystem:
     affine = getattr(system, "affine", None)
     if affine is None:
         raise TypeError(f"system must be an AffineSystem or have .affine(), got {type(system).__name__}")
-    return affine()
+    family: AffineSystem = affine()
+    return family
 
 
 @dataclass(frozen=True)
@@ -89,7 +91,7 @@ def _interval(lo: Any, hi: Any) -> tuple[Fraction, Fraction]:
     return a, b
 
 
-def _claim(attempt) -> str:
+def _claim(attempt: NormAttempt) -> str:
     c = attempt.candidate
     return f"{c.status}, margin {c.margin:.4g}"
 
@@ -166,8 +168,11 @@ def _frozen_cap(family: AffineSystem, lo: Fraction) -> Fraction | None:
     return None if piece[1] is None else piece[1].lo
 
 
-def _exact(family: AffineSystem, lo: Fraction, degree: int):
-    def probe(hi: Fraction):
+Probe = Callable[[Fraction], tuple[ConvexCertificate, ConvexVerification] | None]
+
+
+def _exact(family: AffineSystem, lo: Fraction, degree: int) -> Probe:
+    def probe(hi: Fraction) -> tuple[ConvexCertificate, ConvexVerification] | None:
         attempt = norm_attempt(family, lo, hi, degree)
         if attempt.certificate is None:
             return None
@@ -204,7 +209,7 @@ def max_interval(
         return ConvexReach(lo, None, degree, None, None, None, None, probes, time.perf_counter() - start)
     claimed = [good]
 
-    def steer(hi: Fraction):
+    def steer(hi: Fraction) -> ConvexCertificate | None:
         cert = norm_attempt(family, lo, hi, degree).certificate
         if cert is not None:
             claimed[0] = max(claimed[0], hi)

@@ -71,7 +71,7 @@ def decay_operator(A: ExactMatrix, degree: int, decay: Fraction) -> np.ndarray:
     K = len(M)
     exact = [[(decay if i == j else 0) - M[i][j] for j in range(K)] for i in range(K)]
     mu = monomial_weights(len(A), degree)
-    return np.array([[float(x) for x in row] for row in exact]) * mu[None, :] / mu[:, None]
+    return np.asarray(np.array([[float(x) for x in row] for row in exact]) * mu[None, :] / mu[:, None])
 
 
 def _hessian_weights(variables: int, half_degree: int) -> np.ndarray:
@@ -121,10 +121,10 @@ class _Blocks:
                         self.Hmap[row[key], col] += factor * self.mu[col] / muH[row[key]]
 
     def plain(self, G: np.ndarray) -> np.ndarray:
-        return self.c[:, None] * G * self.c[None, :]
+        return np.asarray(self.c[:, None] * G * self.c[None, :])
 
     def plain_hessian(self, G: np.ndarray) -> np.ndarray:
-        return self.cH[:, None] * G * self.cH[None, :]
+        return np.asarray(self.cH[:, None] * G * self.cH[None, :])
 
 
 @lru_cache(maxsize=16)
@@ -132,7 +132,15 @@ def blocks(variables: int, half_degree: int) -> _Blocks:
     return _Blocks(variables, half_degree)
 
 
-def _solve(problem, options: dict[str, Any]) -> str:
+def _solved(*variables: Any) -> list[np.ndarray] | None:
+    """The values of solved cvxpy variables; None if one is missing or not finite."""
+    values = [v.value for v in variables]
+    if any(v is None or not np.all(np.isfinite(v)) for v in values):
+        return None
+    return values
+
+
+def _solve(problem: Any, options: dict[str, Any]) -> str:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
     limit = solver_options("a convex-norm solve")
@@ -189,19 +197,19 @@ class NormProblem:
         best: tuple[str, float, Any] = ("not solved", -math.inf, None)
         for options in SOLVER_ATTEMPTS:
             status = _solve(self.problem, options)
-            values = [self.Q.value, self.G.value, self.t.value] + [S.value for S in self.S]
-            if any(v is None or not np.all(np.isfinite(v)) for v in values):
+            values = _solved(self.Q, self.G, self.t, *self.S)
+            if values is None:
                 continue
-            grams = [self.Q.value, self.G.value] + [S.value for S in self.S]
-            exhibited = min([float(self.t.value)] + [_min_eig(G) for G in grams])
+            Q, G, t, *S = values
+            exhibited = min([float(t)] + [_min_eig(X) for X in [Q, G, *S]])
             if exhibited > best[1]:
                 plain = (
-                    self.b.plain((self.Q.value + self.Q.value.T) / 2),
-                    tuple(self.b.plain((S.value + S.value.T) / 2) for S in self.S),
-                    self.b.plain_hessian((self.G.value + self.G.value.T) / 2),
+                    self.b.plain((Q + Q.T) / 2),
+                    tuple(self.b.plain((X + X.T) / 2) for X in S),
+                    self.b.plain_hessian((G + G.T) / 2),
                 )
                 best = (status, exhibited, plain)
-            if status == "optimal" and exhibited > 0 and exhibited >= 0.5 * float(self.t.value):
+            if status == "optimal" and exhibited > 0 and exhibited >= 0.5 * float(t):
                 break
         return best
 
@@ -242,15 +250,17 @@ def power_coefficients(direction: Sequence[float], degree: int) -> np.ndarray:
     n = len(direction)
     basis = monomial_basis(n, degree)
     mu = monomial_weights(n, degree)
-    return np.array([_multinomial(m) * np.prod([direction[k] ** m[k] for k in range(n)]) for m in basis]) / mu
+    return np.asarray(
+        np.array([_multinomial(m) * np.prod([direction[k] ** m[k] for k in range(n)]) for m in basis]) / mu
+    )
 
 
-def evaluation_row(point: Sequence[float], degree: int) -> np.ndarray:
+def evaluation_row(point: Sequence[float] | np.ndarray, degree: int) -> np.ndarray:
     """r with V(point) = r . w for the scaled coefficients w of V (v_m = mu_m w_m)."""
     n = len(point)
     basis = monomial_basis(n, degree)
     mu = monomial_weights(n, degree)
-    return np.array([np.prod([point[k] ** m[k] for k in range(n)]) for m in basis]) * mu
+    return np.asarray(np.array([np.prod([point[k] ** m[k] for k in range(n)]) for m in basis]) * mu)
 
 
 def solve_region_norm(
@@ -260,7 +270,7 @@ def solve_region_norm(
     decay: Fraction,
     scale: Fraction,
     bounded: Sequence[Sequence[float]],
-    targets: Sequence[tuple[Sequence[float], float]],
+    targets: Sequence[tuple[Sequence[float] | np.ndarray, float]],
     margin: float = 1e-7,
 ) -> NormCandidate:
     """min tau with V(p_j) <= tau weight_j for every (p_j, weight_j) of ``targets``, subject to the decrease at
@@ -291,7 +301,10 @@ def solve_region_norm(
     for point, weight in targets:
         cons.append(evaluation_row(point, degree) @ w <= tau * weight)
     problem = cp.Problem(cp.Minimize(tau), cons)
-    sym = lambda X: (X.value + X.value.T) / 2
+
+    def sym(X: Any) -> np.ndarray:  # a solved cvxpy variable's symmetric part
+        return np.asarray((X.value + X.value.T) / 2)
+
     best: tuple[Any, ...] = ("not solved", -math.inf, None)
     for options in SOLVER_ATTEMPTS:  # the first run whose matrices exhibit the imposed margin; else the best
         status = _solve(problem, options)
@@ -300,7 +313,7 @@ def solve_region_norm(
             continue
         exhibited = min(_min_eig(sym(X)) for X in [Q, G, *S, *W])
         if exhibited > best[1]:
-            best = (status, exhibited, float(tau.value))
+            best = (status, exhibited, float(np.asarray(tau.value)))  # SOLUTION_PRESENT above: tau has a value
             kept = [sym(X) for X in [Q, G, *S, *W]]
         if status == "optimal" and exhibited >= 0.5 * margin * float(np.trace(sym(Q))) / b.N:
             break

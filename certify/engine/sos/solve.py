@@ -134,7 +134,7 @@ def decrease_operator(A: ExactMatrix, degree: int, gamma: Fraction) -> np.ndarra
     K = len(M)
     exact = [[(g if i == j else 0) - M[i][j] for j in range(K)] for i in range(K)]
     mu = monomial_weights(len(A), degree)
-    return np.array([[float(x) for x in row] for row in exact]) * mu[None, :] / mu[:, None]
+    return np.asarray(np.array([[float(x) for x in row] for row in exact]) * mu[None, :] / mu[:, None])
 
 
 class SosProblem:

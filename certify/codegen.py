@@ -45,9 +45,17 @@ def _field_arithmetic_only(exprs: Sequence[sp.Basic], name: str) -> None:
 
 
 def function_source(
-    expr: sp.Basic | Sequence[sp.Basic], args: Sequence[sp.Symbol], name: str = "f", description: str = ""
+    expr: sp.Basic | Sequence[sp.Basic],
+    args: Sequence[sp.Symbol],
+    name: str = "f",
+    description: str = "",
+    annotated: bool = False,
 ) -> str:
-    """The Python source of ``def name(*args): return expr`` (a flat tuple for a sequence of expressions)."""
+    """The Python source of ``def name(*args): return expr`` (a flat tuple for a sequence of expressions).
+
+    ``annotated``: every argument and the result typed ``Any`` (the module then imports it): the same code runs
+    on Fractions (exact), floats and under numba, so no narrower type is true of all three.
+    """
     exprs = tuple(expr) if isinstance(expr, (tuple, list)) else (expr,)
     _field_arithmetic_only(exprs, name)
     printer = _ExactPrinter({"fully_qualified_modules": False})
@@ -57,7 +65,8 @@ def function_source(
     ret = body[0] if not isinstance(expr, (tuple, list)) else "(" + ", ".join(body) + (",)" if len(body) == 1 else ")")
     arguments = ", ".join(f"{p} = {sp.sstr(s)}" for p, s in zip(params, args))
     doc = "; ".join(part for part in (description, f"arguments {arguments}" if arguments else "") if part)
-    return f"def {name}({', '.join(params)}):\n    {repr(doc)}\n    return {ret}\n"
+    signature = ", ".join(f"{p}: Any" for p in params) + ") -> Any" if annotated else ", ".join(params) + ")"
+    return f"def {name}({signature}:\n    {repr(doc)}\n    return {ret}\n"
 
 
 def to_function(expr: sp.Basic | Sequence[sp.Basic], args: Sequence[sp.Symbol], name: str = "f") -> Callable:

@@ -198,6 +198,7 @@ non-integer rational constant.  This module is part of the installed package:
 nothing on disk outside it can change what these functions compute.
 """
 from fractions import Fraction
+from typing import Any
 
 __all__ = [{names}]
 '''
@@ -209,7 +210,7 @@ def module_text() -> str:
     parts = [HEADER.format(names=names)]
     for name, description, build in SPECS:
         expr, args = build()
-        parts.append("\n" + function_source(expr, args, name, description))
+        parts.append("\n" + function_source(expr, args, name, description, annotated=True))
     return "".join(parts)
 
 

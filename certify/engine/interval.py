@@ -66,6 +66,13 @@ class IntervalSearch:
     def certified(self) -> bool:
         return self.certificate is not None and self.verification is not None and self.verification.valid
 
+    @property
+    def certified_interval(self) -> tuple[Fraction, Fraction] | None:
+        """(rho_lo, rho_hi) when :attr:`certified`, else None."""
+        if not self.certified or self.rho_lo is None or self.rho_hi is None:
+            return None
+        return self.rho_lo, self.rho_hi
+
     def to_json(self) -> dict[str, Any]:
         f = format_optional
         return {

@@ -54,10 +54,10 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.atomic import atomic_write_text
 from certify.engine.certificate import _jsonable, _validate_matrix, decode, read_certificate_text, reject_unknown_fields
@@ -69,6 +69,9 @@ from certify.engine.region.domain import Domain
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, CertifyError
 from certify.numbers import format_exact, format_lower_bound, format_upper_bound
+
+if TYPE_CHECKING:  # numpy only for P_float: the exact check never loads it
+    import numpy as np
 
 SCHEMA = "certify.region/1"
 LEVEL = Fraction(1)
@@ -198,7 +201,7 @@ class RegionCertificate:
             "schema": SCHEMA,
             "system": self.system.as_dict(),
             "domain": {k: v for k, v in self.domain.as_dict().items() if k != "rho_box"},
-            "rho_box": [f(x) for x in self.rho_box],
+            "rho_box": [f(x) for x in self.box],
             "P": [[f(x) for x in row] for row in self.P],
             "level": f(self.level),
             "directions": {k: [f(x) for x in v] for k, v in self.directions.items()},
@@ -224,7 +227,14 @@ class RegionCertificate:
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=2) + "\n", flag=flag, force=force)
 
-    def P_float(self):
+    @property
+    def box(self) -> tuple[Any, ...]:
+        """``rho_box`` (``__post_init__`` fills in the domain's when none is given)."""
+        if self.rho_box is None:
+            raise AssertionError("RegionCertificate.__post_init__ sets rho_box")
+        return self.rho_box
+
+    def P_float(self) -> np.ndarray:
         import numpy as np
 
         return np.array([[float(x) for x in row] for row in self.P])
@@ -272,7 +282,7 @@ def check(cert: RegionCertificate, expected_sha256: str | None = None) -> Region
     if expected_sha256 is not None:
         items["sha256 is the expected one"] = cert.sha256() == expected_sha256
     items["level is 1"] = cert.level == LEVEL
-    items["rho box is [a_min alpha_L, a_max alpha_U]"] = tuple(cert.rho_box) == domain.rho_box
+    items["rho box is [a_min alpha_L, a_max alpha_U]"] = tuple(cert.box) == domain.rho_box
     items["directions are those of (reststep), (jumpdir)"] = dict(cert.directions) == expected_directions(system)
     items["P symmetric and > 0"] = ellipsoid.symmetric(P) and is_positive_definite(P)
     if not items["P symmetric and > 0"]:
@@ -322,6 +332,9 @@ def canonical_claims(
         n = dwell.dwell_samples(gamma_squared, dwell.jump_mass_bound(system, domain, norms, J, A))
         claim = None if n is None else DwellClaim(n, J, A)
     corners = [ellipsoid.inverse_form(P, v) for _, _, v in ellipsoid.corner_vectors(system, domain)]
+    corner_forms = [c for c in corners if c is not None]
+    if len(corner_forms) < len(corners):  # never: the claims are derived for a P > 0 only
+        raise ArithmeticError("P is not positive definite")
     return RegionClaims(
         reference_step=sqrt_lower(1 / ellipsoid.quadratic_form(P, ellipsoid.step_direction()), CLAIM_DIGITS),
         regime_jump=jump,
@@ -329,7 +342,7 @@ def canonical_claims(
         a_step=None if x2_rest == 0 else round_down(jump / x2_rest, CLAIM_DIGITS),
         x2_bound=x2_bound,
         error_bound=round_up(norms.e_on_E, CLAIM_DIGITS),
-        action_bound=round_up(system.k2 * sqrt_upper(max(corners), dwell.BOUND_DIGITS), CLAIM_DIGITS),
+        action_bound=round_up(system.k2 * sqrt_upper(max(corner_forms), dwell.BOUND_DIGITS), CLAIM_DIGITS),
         dwell=claim,
     )
 
@@ -353,12 +366,15 @@ def _claim_items(
         "a-step at the worst rest x2": (x2_rest == 0)
         if claims.a_step is None
         else (claims.a_step >= 0 and (claims.a_step * x2_rest) ** 2 * hPh <= 1),
-        "x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2": room >= 0 and room**2 >= w2,
-        "error bound on E: e_E^2 >= e_1^T P^-1 e_1": claims.error_bound >= 0 and claims.error_bound**2 >= e2,
+        # a None form (P not > 0) fails its item
+        "x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2": w2 is not None and room >= 0 and room**2 >= w2,
+        "error bound on E: e_E^2 >= e_1^T P^-1 e_1": e2 is not None
+        and claims.error_bound >= 0
+        and claims.error_bound**2 >= e2,
         "action bound: u_bar <= u_max, u_bar^2 >= k2^2 v^T P^-1 v at the corners": 0
         <= claims.action_bound
         <= domain.u_max
-        and all(claims.action_bound**2 >= system.k2**2 * q for q in t2),
+        and all(q is not None and claims.action_bound**2 >= system.k2**2 * q for q in t2),
     }
     if claims.dwell is not None:
         # the budget sum(|Dd| + X |Da|) is stated with the claimed X = x2_bound, so that bound must hold
@@ -374,7 +390,7 @@ def _claim_items(
     return items
 
 
-def _verdict(items: dict[str, Any], margins) -> RegionCheck:
+def _verdict(items: dict[str, Any], margins: Iterable[Fraction | None]) -> RegionCheck:
     reasons = tuple(f"fails: {name}" for name, ok in items.items() if not ok)
     return RegionCheck(not reasons, items, reasons, tuple(margins))
 
@@ -428,10 +444,10 @@ def from_json(obj: Any) -> RegionCertificate:
     dom = _require(obj, "domain", "certificate")
     try:
         system = SampledSystem(gains["k1"], gains["k2"], gains["Tc"])
-        domain = Domain.of(
-            *(_exact_list(_require(dom, k, "domain"), 2, f"domain.{k}") for k in ("a_range", "d_range", "clip")),
-            _exact_field(_require(dom, "u_max", "domain"), "domain.u_max"),
+        a_range, d_range, clip = (
+            _exact_list(_require(dom, k, "domain"), 2, f"domain.{k}") for k in ("a_range", "d_range", "clip")
         )
+        domain = Domain.of(a_range, d_range, clip, _exact_field(_require(dom, "u_max", "domain"), "domain.u_max"))
     except CertificateFormatError:
         raise
     except CertifyError as exc:

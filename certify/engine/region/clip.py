@@ -70,7 +70,7 @@ def certificate_json(result: Any) -> dict[str, Any]:
     """The certificate a certifier's result carries, as its file content (``certify verify`` re-checks it) and sha256,
     so that every printed claim resting on it can be re-derived from the output alone."""
     cert = getattr(result, "certificate", None)
-    if not hasattr(cert, "to_json"):
+    if cert is None or not hasattr(cert, "to_json"):
         return {"certificate_sha256": None, "certificate": None}
     return {"certificate_sha256": cert.sha256(), "certificate": cert.to_json()}
 
@@ -118,7 +118,8 @@ def upper_end(system: SampledSystem, rho_lo: Fraction, certifier: Certifier = QU
     """The certified interval [rho_lo, rho_U*] with the largest rho_U found (None if none)."""
     if certifier is QUADRATIC:
         search = interval.max_upper(system, rho_lo)
-        return Evidence((search.rho_lo, search.rho_hi), search) if search.certified else None
+        found = search.certified_interval
+        return Evidence(found, search) if found is not None else None
     cap = _frozen_cap(system)
     return _generic_end(system, rho_lo, cap, certifier, lambda x: (rho_lo, x))
 
@@ -127,14 +128,21 @@ def lower_end(system: SampledSystem, rho_hi: Fraction, certifier: Certifier = QU
     """The certified interval [rho_L*, rho_hi] with the smallest rho_L found (None if none)."""
     if certifier is QUADRATIC:
         search = interval.min_lower(system, rho_hi)
-        return Evidence((search.rho_lo, search.rho_hi), search) if search.certified else None
+        found = search.certified_interval
+        return Evidence(found, search) if found is not None else None
     return _generic_end(system, rho_hi, rho_hi * Fraction(1, 10**8), certifier, lambda x: (x, rho_hi))
 
 
-def _generic_end(system, fixed: Fraction, limit: Fraction, certifier: Certifier, interval_of) -> Evidence | None:
+def _generic_end(
+    system: SampledSystem,
+    fixed: Fraction,
+    limit: Fraction,
+    certifier: Certifier,
+    interval_of: Callable[[Fraction], tuple[Fraction, Fraction]],
+) -> Evidence | None:
     """Bracket outwards from ``fixed`` towards ``limit`` in log steps, then bisect on the certifier's verdict."""
 
-    def probe(x: Fraction):
+    def probe(x: Fraction) -> Any:
         lo, hi = interval_of(x)
         result = certifier(system, lo, hi)
         return result if is_certified(result) else None
@@ -247,7 +255,7 @@ def tightest_margin(a: Pair) -> Fraction:
 
 
 def _recommend_balanced(system: SampledSystem, a: Pair, certifier: Certifier) -> ClipRecommendation:
-    def probe(margin: Fraction):
+    def probe(margin: Fraction) -> BoxVerdict | None:
         verdict = certify_box(system, a, balanced_clip(a, margin), certifier)
         return verdict if verdict.certified else None
 
@@ -309,7 +317,7 @@ class ProtectedRange:
 
     def contains(self, a_range: Any) -> bool:
         lo, hi = gain_range(a_range)
-        return not self.empty and self.a_lo <= lo and hi <= self.a_hi
+        return self.a_lo is not None and self.a_hi is not None and self.a_lo <= lo and hi <= self.a_hi
 
     def to_json(self) -> dict[str, Any]:
         f = format_optional
@@ -356,7 +364,14 @@ def protected_a_range(
     return ProtectedRange(c, links[0][0], links[-1][1], links)
 
 
-def _chain(start: Fraction, extend, next_point, max_links: int, rel_step: float, up: bool) -> list[Any]:
+def _chain(
+    start: Fraction,
+    extend: Callable[[Fraction], Any],
+    next_point: Callable[..., Any],
+    max_links: int,
+    rel_step: float,
+    up: bool,
+) -> list[Any]:
     links, a_i = [], start
     for _ in range(max_links):
         evidence = extend(a_i)

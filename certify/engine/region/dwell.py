@@ -220,7 +220,7 @@ class DwellResult:
             "gamma_squared": f(self.gamma_squared),
             "samples": self.samples,
             "dwell_seconds": f(self.dwell_seconds),
-            "dwell_seconds_float": None if self.samples is None else float(self.dwell_seconds),
+            "dwell_seconds_float": None if self.dwell_seconds is None else float(self.dwell_seconds),
             "peak_error_after_jump": f(self.peak_error_after_jump),
             "peak_error_after_jump_float": float(self.peak_error_after_jump),
             "decay_samples_1pct": self.decay_samples(),
@@ -361,8 +361,13 @@ def comparison_bound(
     # a schedule holds few distinct values and gaps: each is read (and each gamma^gap bounded) once, the same numbers
     values: dict[float, Fraction] = {}
     decays: dict[int, Fraction] = {}
-    read = lambda x: values[x] if x in values else values.setdefault(x, schedule_value(x))
-    decay = lambda n: decays[n] if n in decays else decays.setdefault(n, _sqrt_pow_upper(g2, n))
+
+    def read(x: float) -> Fraction:
+        return values[x] if x in values else values.setdefault(x, schedule_value(x))
+
+    def decay(n: int) -> Fraction:
+        return decays[n] if n in decays else decays.setdefault(n, _sqrt_pow_upper(g2, n))
+
     for k in (int(x) for x in changes):
         ak, akm, dk, dkm = (read(float(x)) for x in (a_arr[k], a_arr[k - 1], d_arr[k], d_arr[k - 1]))
         previous = level if k - 1 == last else round_up(level * decay(k - 1 - last), digits)  # >= S_{k-1}

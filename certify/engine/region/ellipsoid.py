@@ -28,8 +28,9 @@ from certify.engine.system import SampledSystem
 Vector = tuple[Fraction, Fraction, Fraction]
 
 
-def _vector(entries) -> Vector:
-    return tuple(Fraction(x) for x in entries)  # type: ignore[return-value]
+def _vector(entries: Any) -> Vector:
+    x, y, z = (Fraction(e) for e in entries)
+    return x, y, z
 
 
 def step_direction() -> Vector:

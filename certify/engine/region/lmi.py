@@ -30,13 +30,14 @@ import time
 import warnings
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 
 from certify.engine import exact, lmi
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import rationalize_symmetric
+from certify.engine.linalg import ExactMatrix
 from certify.engine.lmi import SCALING, SHIFT_LIMIT, scaled_generator, to_original
 from certify.engine.region import certificate as region
 from certify.engine.region import ellipsoid
@@ -52,14 +53,16 @@ DEFAULT_CONTRACTION = 0.5
 _SCALE_BACKOFF = (0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
 
 
-def _floats(system: SampledSystem, domain: Domain):
+def _floats(
+    system: SampledSystem, domain: Domain
+) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], list[np.ndarray], float]:
     S = np.array(SCALING, dtype=float)
     G = [np.array(scaled_generator(system, r), dtype=float) for r in domain.rho_box]
     corners = [S.T @ np.array([float(x) for x in v]) for _, _, v in ellipsoid.corner_vectors(system, domain)]
     return S, np.array(SHIFT_LIMIT, dtype=float), G, corners, float(ellipsoid.action_bound_squared(system, domain))
 
 
-def _solve(problem) -> str:
+def _solve(problem: Any) -> str:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
     limit = solver_options("a regional-certificate solve")
@@ -82,7 +85,9 @@ def _solve(problem) -> str:
         return f"solver_error: {exc}"
 
 
-def _primal(system: SampledSystem, domain: Domain, c: float, objective: str, targets: tuple[float, float] | None):
+def _primal(
+    system: SampledSystem, domain: Domain, c: float, objective: str, targets: tuple[float, float] | None
+) -> tuple[np.ndarray | None, str]:
     """P-form SDP; returns (P in xi as floats or None, status)."""
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
@@ -103,6 +108,8 @@ def _primal(system: SampledSystem, domain: Domain, c: float, objective: str, tar
     elif objective == "regime_jump":
         goal = jump @ P @ jump
     else:  # balanced: the same fraction of both own optima
+        if targets is None:
+            raise ValueError("the balanced objective needs both own optima (targets)")
         tau = cp.Variable()
         goal = tau
         cons += [step @ P @ step <= tau / targets[0] ** 2, jump @ P @ jump <= tau / targets[1] ** 2]
@@ -114,13 +121,13 @@ def _primal(system: SampledSystem, domain: Domain, c: float, objective: str, tar
     return Ps, status
 
 
-def _finite(value) -> bool:
+def _finite(value: np.ndarray | None) -> TypeGuard[np.ndarray]:
     """A solver value that can be rounded and checked (each problem here is fresh: after a solver error or an
     infeasible stop its values are None)."""
     return value is not None and bool(np.all(np.isfinite(value)))
 
 
-def _dual_volume(system: SampledSystem, domain: Domain, c: float):
+def _dual_volume(system: SampledSystem, domain: Domain, c: float) -> tuple[np.ndarray | None, str]:
     """Q-form max log det: returns (P~ in eta as floats or None, status)."""
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
@@ -191,13 +198,23 @@ class RegionResult:
 
 
 def claims_of(
-    system: SampledSystem, domain: Domain, P, gamma_squared: Fraction, dwell_budget: tuple[Any, ...] | None
+    system: SampledSystem,
+    domain: Domain,
+    P: ExactMatrix,
+    gamma_squared: Fraction,
+    dwell_budget: tuple[Any, ...] | None,
 ) -> region.RegionClaims:
     """The best claims this exact P supports (:func:`certify.engine.region.certificate.canonical_claims`)."""
     return region.canonical_claims(system, domain, P, gamma_squared, dwell_budget)
 
 
-def _exactify(system: SampledSystem, domain: Domain, P_scaled: np.ndarray, meta: dict[str, Any], dwell_budget):
+def _exactify(
+    system: SampledSystem,
+    domain: Domain,
+    P_scaled: np.ndarray,
+    meta: dict[str, Any],
+    dwell_budget: tuple[Any, ...] | None,
+) -> tuple[region.RegionCertificate, region.RegionCheck] | None:
     """Round, scale until the corners hold exactly, prove a contraction, and check; (certificate, check) or None."""
     P0 = to_original(rationalize_symmetric(P_scaled, ROUND_DIGITS))
     box = domain.rho_box
@@ -237,11 +254,12 @@ def solve_region(
             return RegionResult(objective, 0.0, None, None, "rho box not certifiable", time.perf_counter() - start)
         contraction = DEFAULT_CONTRACTION * c_max
     c = float(contraction)
-    targets = None
+    targets: tuple[float, float] | None = None
     if objective == "balanced":
-        targets = tuple(_own_bound(system, domain, c, kind) for kind in ("reference_step", "regime_jump"))
-        if any(t is None for t in targets):
+        own_step, own_jump = (_own_bound(system, domain, c, kind) for kind in ("reference_step", "regime_jump"))
+        if own_step is None or own_jump is None:
             return RegionResult(objective, c, None, None, "an own optimum failed", time.perf_counter() - start)
+        targets = (own_step, own_jump)
     if objective == "initial_set":
         P_scaled, status = _dual_volume(system, domain, c)
     else:
@@ -299,12 +317,13 @@ def best_dwell(
     fractions: tuple[Any, ...] = (0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.98),
 ) -> RegionResult | None:
     """The dwell's own optimum: over c = f c_max, the jump-optimal P with the smallest exact N*."""
-    best = None
+    best: RegionResult | None = None
+    best_samples = 0
     for f in fractions:
         result = solve_region(system, domain, "regime_jump", contraction=f * c_max, dwell_budget=dwell_budget)
         dwell = None if result.certificate is None else result.certificate.claims.dwell
-        if dwell is not None and (best is None or dwell.samples < best.certificate.claims.dwell.samples):
-            best = result
+        if dwell is not None and (best is None or dwell.samples < best_samples):
+            best, best_samples = result, dwell.samples
     return best
 
 

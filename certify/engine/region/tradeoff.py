@@ -75,17 +75,18 @@ def tradeoff(
         step = region_lmi.solve_region(system, dom, "reference_step", contraction=small)
         jump = region_lmi.solve_region(system, dom, "regime_jump", contraction=small)
         main = region_lmi.solve_region(system, dom, "balanced", dwell_budget=budget, c_max=c_max)
-        if not (step.valid and jump.valid):
+        step_cert, jump_cert = step.certificate, jump.certificate
+        if not (step.valid and jump.valid) or step_cert is None or jump_cert is None:
             continue
-        dwell = main.certificate.claims.dwell if main.valid else None
+        dwell = main.certificate.claims.dwell if main.valid and main.certificate is not None else None
         out.append(
             TradeoffPoint(
                 M,
                 dom.clip,
                 dom.rho_box,
                 c_max,
-                step.certificate.claims.reference_step,
-                jump.certificate.claims.regime_jump,
+                step_cert.claims.reference_step,
+                jump_cert.claims.regime_jump,
                 None if dwell is None else dwell.samples,
             )
         )

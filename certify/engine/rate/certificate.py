@@ -102,7 +102,7 @@ class RateCertificate:
         object.__setattr__(self, "grid", self._validated_grid())
         if not isinstance(self.matrices, (list, tuple)):
             raise CertificateFormatError("P must be a list of 3x3 matrices")
-        expected = 2 if self.kind == AFFINE else len(self.grid)
+        expected = 2 if self.kind == AFFINE else len(self._grid())
         if len(self.matrices) != expected:
             raise CertificateFormatError(
                 f"P must hold {expected} matrices for kind {self.kind!r}, got {len(self.matrices)}"
@@ -129,13 +129,21 @@ class RateCertificate:
         """P(rho) as grid + vertex values (the affine kind exactly converted)."""
         if self.kind == AFFINE:
             return from_affine(self.matrices[0], self.matrices[1], self.rho)
-        return Parametrisation(self.grid, self.matrices, PIECEWISE_AFFINE)
+        return Parametrisation(self._grid(), self.matrices, PIECEWISE_AFFINE)
+
+    def _grid(self) -> tuple[Fraction, ...]:
+        """``grid`` of a piecewise-affine certificate (``__post_init__`` requires it for that kind)."""
+        if self.grid is None:
+            raise AssertionError("a piecewise-affine certificate has a grid")
+        return self.grid
 
     # JSON ----------------------------------------------------------------
     def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads."""
         f = format_exact
-        shape = {"kind": self.kind} if self.kind == AFFINE else {"kind": self.kind, "grid": [f(g) for g in self.grid]}
+        shape = (
+            {"kind": self.kind} if self.kind == AFFINE else {"kind": self.kind, "grid": [f(g) for g in self._grid()]}
+        )
         return {
             "schema": SCHEMA,
             "system": self.system.as_dict(),

@@ -25,6 +25,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.engine.linalg import is_positive_definite, min_eig_lower_bound
+from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.decrease import affine_dynamics, decrease_matrix
 from certify.engine.rate.definite import proved_margin
 from certify.engine.rate.parametrisation import Parametrisation
@@ -72,7 +73,7 @@ class RateVerification:
         }
 
     def __repr__(self) -> str:
-        if not self.valid:
+        if not self.valid or self.scaled_margin_lower is None:  # valid: the margin is proved
             return f"<RateVerification INVALID: {'; '.join(self.reasons)}>"
         return (
             f"<RateVerification VALID: {self.pieces} pieces, Tc-scaled decrease margin >= "
@@ -140,7 +141,7 @@ def check_parametrisation(
     )
 
 
-def check_rate_certificate(cert) -> RateVerification:
+def check_rate_certificate(cert: RateCertificate) -> RateVerification:
     """Exact re-verification of a :class:`certify.engine.rate.certificate.RateCertificate` (no solver)."""
     return check_parametrisation(cert.system, cert.rho, cert.delta, cert.parametrisation, cert.sha256_matches)
 

@@ -53,7 +53,7 @@ class RateResult:
         return head + (f": {self.reason}>" if self.reason else ">")
 
 
-def _frozen_refutation(system: SampledSystem, rho, delta) -> RateResult | None:
+def _frozen_refutation(system: SampledSystem, rho: tuple[Fraction, Fraction], delta: Fraction) -> RateResult | None:
     for r in rho:
         if not frozen_schur_exact(system, r):
             return RateResult(
@@ -70,7 +70,9 @@ def _frozen_refutation(system: SampledSystem, rho, delta) -> RateResult | None:
     return None
 
 
-def attempt(system: SampledSystem, rho: tuple[Fraction, Fraction], delta: Fraction, cells: int = DEFAULT_CELLS):
+def attempt(
+    system: SampledSystem, rho: tuple[Fraction, Fraction], delta: Fraction, cells: int = DEFAULT_CELLS
+) -> tuple[RateSolution, RateCertificate | None, RateVerification | None]:
     """(solution, certificate or None, verification or None): one solve, rounded and checked exactly."""
     solution = solve_rate_lmi(system, rho[0], rho[1], delta, cells)
     if not solution.ok:

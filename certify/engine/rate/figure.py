@@ -7,10 +7,13 @@ delta_max per sample on a log axis against rho_U; rho_U where arbitrary switchin
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # matplotlib only when a figure is drawn
+    from matplotlib.figure import Figure
 
 
-def delta_max_figure(curve: Any, path: str | os.PathLike[str] | None = None):
+def delta_max_figure(curve: Any, path: str | os.PathLike[str] | None = None) -> Figure:
     """A matplotlib Figure of ``curve.figure_data()``; saved to ``path`` (PNG) when given."""
     import matplotlib  # deferred on purpose: only figures need matplotlib
 

@@ -18,6 +18,8 @@ from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
+from certify.engine.rate.certificate import RateCertificate
+from certify.engine.rate.check import RateVerification
 from certify.engine.rate.decide import attempt
 from certify.engine.rate.search import frozen_limit
 from certify.engine.rate.solve import DEFAULT_CELLS
@@ -44,7 +46,12 @@ def max_upper_rate(
     lo, rate = positive(rho_lo, "rho_lo"), nonnegative(delta, "delta")
     limit = frozen_limit(system)
 
-    def result(good, best, bracket, probes):
+    def result(
+        good: Fraction | None,
+        best: tuple[RateCertificate, RateVerification] | None,
+        bracket: tuple[Fraction, Fraction] | None,
+        probes: int,
+    ) -> IntervalSearch:
         cert, check = best if best is not None else (None, None)
         stopped = budget.reason() if budget is not None and budget.spent_in else ""
         return IntervalSearch(
@@ -54,9 +61,9 @@ def max_upper_rate(
     if limit <= lo or not frozen_schur_exact(system, lo):
         return result(None, None, None, 0)
 
-    def probe(hi: Fraction):
+    def probe(hi: Fraction) -> tuple[RateCertificate, RateVerification] | None:
         _, cert, check = attempt(system, (lo, hi), rate, cells)
-        return (cert, check) if check is not None and check.valid else None
+        return (cert, check) if cert is not None and check is not None and check.valid else None
 
     cap = min(limit, PARAMETER_MAX)  # past the supported range of rho nothing is searched
     candidates = [round_digits(float(lo + f * (cap - lo)), RHO_DIGITS + 2) for f in START_FRACTIONS]

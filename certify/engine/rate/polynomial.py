@@ -42,7 +42,7 @@ def subtract(p: Poly, q: Poly) -> Poly:
     return add(p, scale(q, -1))
 
 
-def scale(p: Poly, c) -> Poly:
+def scale(p: Poly, c: Fraction | int) -> Poly:
     return poly([c * x for x in p])
 
 

@@ -34,12 +34,16 @@ def primitive(p: Poly) -> IntPoly:
     return _primitive_int(ints)
 
 
+def _gcd(a: int, b: int) -> int:
+    return math.gcd(a, b)
+
+
 def _primitive_int(coeffs: list[int]) -> IntPoly:
     while coeffs and coeffs[-1] == 0:
         coeffs.pop()
     if not coeffs:
         return ()
-    g = abs(reduce(math.gcd, coeffs))  # > 0: some coefficient is nonzero (abs: reduce returns a lone element as is)
+    g = abs(reduce(_gcd, coeffs))  # > 0: some coefficient is nonzero (abs: reduce returns a lone element as is)
     return tuple(c // g for c in coeffs)
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -26,6 +26,8 @@ from typing import Any
 from certify.engine.bisection import bisect, round_digits
 from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_schur_exact
+from certify.engine.rate.certificate import RateCertificate
+from certify.engine.rate.check import RateVerification
 from certify.engine.rate.decide import attempt
 from certify.engine.rate.solve import DEFAULT_CELLS
 from certify.engine.system import SampledSystem
@@ -76,7 +78,7 @@ class RateSearch:
             "delta": f(self.delta),
             "delta_float": None if self.delta is None else float(self.delta),
             "unbounded": self.unbounded,
-            "rate_per_second_float": None if self.delta is None else float(self.rate_per_second),
+            "rate_per_second_float": None if self.rate_per_second is None else float(self.rate_per_second),
             "bracket": None if self.bracket is None else [f(b) for b in self.bracket],
             "probes": self.probes,
             "seconds": self.seconds,
@@ -97,15 +99,21 @@ class RateSearch:
         return f"<RateSearch [{lo}, {hi}]: {what}, {self.probes} probes, {self.seconds:.1f} s>"
 
 
-def _probe(system: SampledSystem, rho, cells: int):
-    def probe(delta: Fraction):
+Found = tuple[RateCertificate, RateVerification]
+Probe = Callable[[Fraction], Found | None]
+
+
+def _probe(system: SampledSystem, rho: tuple[Fraction, Fraction], cells: int) -> Probe:
+    def probe(delta: Fraction) -> Found | None:
         _, cert, check = attempt(system, rho, delta, cells)
-        return (cert, check) if check is not None and check.valid else None
+        return (cert, check) if cert is not None and check is not None and check.valid else None
 
     return probe
 
 
-def _first_certified(probe, width: Fraction, budget: Budget | None):
+def _first_certified(
+    probe: Probe, width: Fraction, budget: Budget | None
+) -> tuple[Fraction | None, Found | None, Fraction, int]:
     """(good, value, bad, probes): the largest delta of width * START_FRACTIONS that is certified, else delta = 0."""
     bad, probes = width, 0
     for fraction in START_FRACTIONS:
@@ -134,7 +142,13 @@ def delta_max(
     rho = interval(rho_lo, rho_hi, "rho")
     width = rho[1] - rho[0]
 
-    def result(delta, unbounded, found, bracket, probes):
+    def result(
+        delta: Fraction | None,
+        unbounded: bool,
+        found: Found | None,
+        bracket: tuple[Fraction, Fraction] | None,
+        probes: int,
+    ) -> RateSearch:
         cert, check = found if found is not None else (None, None)
         stopped = budget.reason() if budget is not None and budget.spent_in else ""
         return RateSearch(
@@ -174,7 +188,7 @@ class RateCurve:
             "frozen_limit": float(self.frozen_limit),
             "rho_U": [float(s.rho[1]) for s in self.searches],
             "delta_max": [None if s.delta is None else float(s.delta) for s in self.searches],
-            "rate_per_second": [None if s.delta is None else float(s.rate_per_second) for s in self.searches],
+            "rate_per_second": [None if s.rate_per_second is None else float(s.rate_per_second) for s in self.searches],
             "unbounded": [s.unbounded for s in self.searches],
             "failed": [None if s.bracket is None else float(s.bracket[1]) for s in self.searches],
         }

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -89,7 +90,7 @@ def vertex_maps(system: SampledSystem) -> tuple[np.ndarray, ...]:
     G1 = np.array([[float(b - a) for a, b in zip(r1, r2)] for r1, r2 in zip(G_one, G_two)])
     G0 = np.array(G_one, dtype=float) - G1
     J = np.array(SHIFT_LIMIT, dtype=float)
-    maps = (
+    maps: tuple[Callable[[np.ndarray], np.ndarray], ...] = (
         lambda Q: (Q - J @ Q @ J) / Tc,
         lambda Q: J @ Q @ J,
         lambda Q: -(G0.T @ Q @ J + J @ Q @ G0) - Tc * (G0.T @ Q @ G0),
@@ -100,7 +101,9 @@ def vertex_maps(system: SampledSystem) -> tuple[np.ndarray, ...]:
     return tuple(np.column_stack([f(E).reshape(9, order="F") for E in basis]) for f in maps)
 
 
-def piece_maps(system: SampledSystem, grid, piece: DecreasePiece, maps) -> list[dict[int, np.ndarray]]:
+def piece_maps(
+    system: SampledSystem, grid: Sequence[Fraction], piece: DecreasePiece, maps: Sequence[np.ndarray]
+) -> list[dict[int, np.ndarray]]:
     """For s^0..s^3 (rho = a + (b - a) s): {vertex j: 9x9 map K} with vec(C_m) = sum_j K_mj vec(Q_j).
 
     The weights are exact on the piece: w_j(rho) = alpha_j + beta_j s, w_j(rho') = gamma_j + eps_j s,
@@ -159,7 +162,7 @@ class _Equations:
         self.rhs.append(rhs)
 
 
-def _coefficient_terms(maps_of_power: dict[str, Any], i: int, j: int) -> dict[int, float]:
+def _coefficient_terms(maps_of_power: dict[int, np.ndarray], i: int, j: int) -> dict[int, float]:
     """Entry (i, j) of the symmetrised coefficient matrix sum_v K_v vec(Q_v), as {column: value}."""
     terms: dict[int, float] = {}
     for v, K in maps_of_power.items():
@@ -176,7 +179,7 @@ def _minus(terms: dict[int, float], *entries: tuple[int, float]) -> dict[int, fl
     return out
 
 
-def _piece_equations(eq: _Equations, coefficients: list[dict[str, Any]], point: bool) -> None:
+def _piece_equations(eq: _Equations, coefficients: list[dict[int, np.ndarray]], point: bool) -> None:
     """C(s) - t I = s Z^T F Z + (1 - s) Z^T G Z (Markov-Lukacs), or C0 - t I = H for a point piece."""
     if point:
         H = eq.block(3)
@@ -184,8 +187,13 @@ def _piece_equations(eq: _Equations, coefficients: list[dict[str, Any]], point: 
             eq.add(_minus(_coefficient_terms(coefficients[0], i, j), (eq.t, float(i == j)), (H + i + 3 * j, 1.0)))
         return
     F, G = eq.block(6), eq.block(6)
-    f = lambda r, c: F + r + 6 * c
-    g = lambda r, c: G + r + 6 * c
+
+    def f(r: int, c: int) -> int:  # column of F[r, c]
+        return F + r + 6 * c
+
+    def g(r: int, c: int) -> int:  # column of G[r, c]
+        return G + r + 6 * c
+
     for i, j in _UPPER:
         c0, c1, c2, c3 = (_coefficient_terms(coefficients[m], i, j) for m in range(4))
         eq.add(_minus(c0, (eq.t, float(i == j)), (g(i, j), 1.0)))
@@ -203,7 +211,9 @@ def _piece_equations(eq: _Equations, coefficients: list[dict[str, Any]], point: 
         eq.add(_minus(c3, (f(3 + i, 3 + j), 1.0), (g(3 + i, 3 + j), -1.0)))
 
 
-def _build(system: SampledSystem, grid, pieces) -> tuple[Any, list[Any], Any]:
+def _build(
+    system: SampledSystem, grid: Sequence[Fraction], pieces: Sequence[DecreasePiece]
+) -> tuple[Any, list[Any], Any]:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
     from scipy import sparse
 
@@ -277,10 +287,12 @@ def candidate_certificate(
 ) -> RateCertificate:
     """Round the solver's vertex values to decimals, map to xi exactly (P = S^T P~ S): an unverified certificate."""
     lo, hi = solution.rho
+    if solution.vertices_scaled is None:
+        raise ValueError("no candidate to round: the solve returned no vertex values (check .ok first)")
     if solution.kind == AFFINE:
         V0, V1 = solution.vertices_scaled
         slope = (V1 - V0) / float(hi - lo)  # P~(rho) = P0~ + rho P1~
-        scaled = (V0 - float(lo) * slope, slope)
+        scaled: tuple[np.ndarray, ...] = (V0 - float(lo) * slope, slope)
     else:
         scaled = solution.vertices_scaled
     matrices = tuple(to_original(rationalize_symmetric(M, ROUND_DIGITS)) for M in scaled)

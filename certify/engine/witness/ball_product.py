@@ -15,16 +15,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from flint import arb, arb_mat, ctx, fmpq
 
 from certify.engine.linalg import Matrix
 
+if TYPE_CHECKING:  # the stub's class: flint builds the manager in C
+    from flint.flint_base.flint_context import PrecisionManager
+
 #: (matrix, repetitions) applied in order, first block first.
 Block = tuple[Matrix, int]
 
 
-def working_precision(bits: int):
+def working_precision(bits: int) -> PrecisionManager:
     """Context manager: python-flint's (process-wide) precision set to ``bits`` inside, restored after."""
     return ctx.workprec(int(bits))
 

@@ -96,6 +96,8 @@ class PowerTable:
         return self.cache[n]
 
     def _eigen_power(self, n: int) -> tuple[np.ndarray, float]:
+        if self.eigen is None:  # power() calls this only with an eigendecomposition
+            raise AssertionError("no usable eigendecomposition")
         logw, V, Vi = self.eigen
         exponent = n * logw
         shift = float(np.max(exponent.real))
@@ -226,7 +228,7 @@ def run_length(word: Sequence[int]) -> Pattern:
 
 def natural_lengths(matrices: Sequence[np.ndarray], max_block: int) -> list[int]:
     """Quarter periods of each letter's dominant rotation (its frozen eigenvector structure), up to max_block."""
-    out = set()
+    out: set[int] = set()
     for M in matrices:
         values = np.linalg.eigvals(M)
         theta = abs(float(np.angle(values[np.argmax(np.abs(values))])))
@@ -293,7 +295,7 @@ class PatternSearch:
                 break
         return Candidate(canonical(tuple(zip(letters, lengths))), best)
 
-    def _try(self, letters: list[int], trials: list[list[int]], best: float):
+    def _try(self, letters: list[int], trials: list[list[int]], best: float) -> tuple[float, list[int]] | None:
         for trial in trials:
             if all(1 <= n <= self.max_block for n in trial):
                 value = self.score(tuple(zip(letters, trial)))

@@ -89,7 +89,8 @@ def radius_estimate(blocks: Sequence[Block], bits: int = START_BITS) -> arb | No
         moduli = [abs(v).mid() for v in values]
         if not moduli or not all(m.is_finite() for m in moduli):
             return None
-        return max(moduli, key=lambda m: m.mid())
+        largest: arb = max(moduli, key=lambda m: m.mid())
+        return largest
 
 
 def _moderate(x: arb) -> Fraction:

@@ -35,7 +35,7 @@ from certify.engine.frozen import frozen_interval
 from certify.engine.switching import RefutationThreshold
 from certify.engine.system import SampledSystem
 from certify.engine.witness.block_search import Pattern, SearchBudget, search_patterns
-from certify.engine.witness.radius_proof import prove_best_radius
+from certify.engine.witness.radius_proof import RadiusProof, prove_best_radius
 from certify.engine.witness.structured import StructuredWitness
 from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, interval, positive
 
@@ -88,7 +88,9 @@ def _command_spent() -> bool:
     return budget is not None and budget.expired(WHERE)
 
 
-def _witness(system, letters, pattern: Pattern, proof, seconds: float) -> StructuredWitness:
+def _witness(
+    system: SampledSystem, letters: tuple[Fraction, Fraction], pattern: Pattern, proof: RadiusProof, seconds: float
+) -> StructuredWitness:
     length = sum(n for _, n in pattern)
     estimate = proof.estimate
     growth = math.exp(math.log(estimate) / length) if 0 < estimate < math.inf else estimate

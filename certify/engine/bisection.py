@@ -34,7 +34,7 @@ def _midpoint(a: Fraction, b: Fraction, digits: int, kind: str) -> Fraction:
 
 def bracket_outwards(
     candidates: Sequence[Fraction], probe: Callable[[Fraction], Any], missing: Fraction, budget: Budget | None = None
-):
+) -> tuple[Fraction | None, Any, Fraction, int]:
     """Probe ``candidates`` in order until the first failure: (last success or None, its value, first failure
     or ``missing``, probes made).  A spent ``budget`` stops it as if the next probe had failed; so does a probe the
     command's active budget cut short (:class:`certify.engine.budget.BudgetSpent`)."""

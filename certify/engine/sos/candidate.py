@@ -32,7 +32,7 @@ from certify.engine.sos.lift import lifted_grams
 from certify.engine.sos.polynomial import gram_form, monomial_basis
 from certify.engine.sos.solve import SosCandidate, solve_sos
 from certify.engine.system import SampledSystem
-from certify.errors import CertificateFormatError
+from certify.errors import CertificateFormatError, ParameterError
 from certify.numbers import parse_exact
 from certify.tolerances import ROUND_DIGITS
 
@@ -72,9 +72,24 @@ def round_candidate(
         project_gram(
             rationalize_symmetric(G, ROUND_DIGITS), candidate.basis, decrease_form(V, A, gamma_power, candidate.scale)
         )
-        for G, A in zip(candidate.S, transformed)
+        for G, A in zip(_solved_S(candidate), transformed)
     )
     return Q, S
+
+
+def _solved_S(candidate: SosCandidate) -> tuple[Any, ...]:
+    """The decrease Grams S_i of a candidate the solver returned (only those are rounded)."""
+    if candidate.S is None:
+        raise AssertionError("only a solved candidate is rounded")
+    return tuple(candidate.S)
+
+
+def _inverse(T: ExactMatrix) -> ExactMatrix:
+    """T^-1 of coordinates built invertible (a dyadic triangular balancing times the fixed scaling)."""
+    T_inverse = inverse(T)
+    if T_inverse is None:
+        raise ArithmeticError("the SOS coordinates are singular")
+    return T_inverse
 
 
 def _meta(candidate: SosCandidate, source: str) -> dict[str, Any]:
@@ -112,11 +127,11 @@ def sos_attempt(
     by the checker), otherwise it stores ``vertices`` as its matrices.
     """
     g, s = parse_exact(gamma, "gamma"), parse_exact(scale, "scale")
-    S_inverse = inverse(scaling)
+    S_inverse = _inverse(scaling)
     if balancing is None:
         balancing = balancing_for([transform(scaling, S_inverse, A) for A in vertices], g, s)
     T = matmul(balancing, scaling)
-    transformed = [transform(T, inverse(T), A) for A in vertices]
+    transformed = [transform(T, _inverse(T), A) for A in vertices]
     candidate = solve_sos(transformed, degree, gamma=g, scale=s)
     if not candidate.ok:
         return SosAttempt(None, candidate, balancing, f"solver margin {candidate.margin:.3g} ({candidate.status})")
@@ -143,11 +158,14 @@ def sos_attempt(
 
 def lifted_certificate(quadratic: Certificate, degree: int) -> PolynomialCertificate:
     """V = (eta^T P~ eta)^(degree/2) from an (lmi) certificate P (in xi), in eta = S xi, exact (see sos_lift)."""
+    system = quadratic.system
+    if not isinstance(system, SampledSystem):
+        raise ParameterError("a lifted SOS certificate is built from a certificate of the paper's (k1, k2, Tc) form")
     S = paper_scaling()
-    S_inverse = inverse(S)
+    S_inverse = _inverse(S)
     P_eta = congruence(S_inverse, quadratic.P)  # S^{-T} P S^{-1}
-    vertices = [transform(S, S_inverse, quadratic.system.A_exact(r)) for r in quadratic.rho]
-    Q, grams = lifted_grams(P_eta, vertices, degree, Fraction(1), quadratic.system.Tc)
+    vertices = [transform(S, S_inverse, system.A_exact(r)) for r in quadratic.rho]
+    Q, grams = lifted_grams(P_eta, vertices, degree, Fraction(1), system.Tc)
     return PolynomialCertificate(
         degree=degree,
         basis=monomial_basis(3, degree // 2),
@@ -155,9 +173,9 @@ def lifted_certificate(quadratic: Certificate, degree: int) -> PolynomialCertifi
         S=grams,
         scaling=S,
         balancing=identity(3),
-        system=quadratic.system,
+        system=system,
         rho=quadratic.rho,
-        scale=quadratic.system.Tc,
+        scale=system.Tc,
         meta={
             "generator": "certify.sos",
             "source": "quadratic lift: V = (x^T P x)^d of an exactly verified (lmi) P",

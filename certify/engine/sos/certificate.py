@@ -228,7 +228,7 @@ class PolynomialCertificate:
 
     @property
     def vertex_count(self) -> int:
-        return 2 if self.system is not None else len(self.matrices)
+        return 2 if self.system is not None else len(self._stored())
 
     @property
     def coverage(self) -> str:
@@ -237,8 +237,20 @@ class PolynomialCertificate:
     def vertex_matrices(self) -> tuple[ExactMatrix, ...]:
         """The exact vertex matrices in x: A_d(rho_L), A_d(rho_U) of (Ad), or the stored matrices."""
         if self.system is not None:
-            return tuple(self.system.A_exact(r) for r in self.rho)
+            return tuple(self.system.A_exact(r) for r in self._interval())
+        return self._stored()
+
+    def _stored(self) -> tuple[ExactMatrix, ...]:
+        """``matrices`` of a certificate without a system (``__post_init__`` requires one of the two)."""
+        if self.matrices is None:
+            raise AssertionError("a polynomial certificate holds matrices or a system")
         return self.matrices
+
+    def _interval(self) -> tuple[Fraction, Fraction]:
+        """``rho`` of a system certificate (``__post_init__`` requires it with a system)."""
+        if self.rho is None:
+            raise AssertionError("a system certificate holds its interval")
+        return self.rho
 
     def coordinates(self) -> tuple[ExactMatrix, ExactMatrix | None]:
         """(T, T^{-1}) with T = R S (T^{-1} None if T is singular)."""
@@ -258,9 +270,9 @@ class PolynomialCertificate:
         out: dict[str, Any] = {"schema": SCHEMA}
         if self.system is not None:
             out["system"] = self.system.as_dict()
-            out["rho"] = [format_exact(r) for r in self.rho]
+            out["rho"] = [format_exact(r) for r in self._interval()]
         else:
-            out["matrices"] = [_text(A) for A in self.matrices]
+            out["matrices"] = [_text(A) for A in self._stored()]
         out.update(
             {
                 "coordinates": {"scaling": _text(self.scaling), "balancing": _text(self.balancing)},

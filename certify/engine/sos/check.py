@@ -120,10 +120,14 @@ def _gershgorin_upper(M: ExactMatrix) -> Fraction:
 
 def _vertex_reasons(cert: PolynomialCertificate) -> tuple[list[str], list[float]]:
     """Step 4: the exact decrease identity and S_i > 0 for every vertex."""
-    reasons, margins = [], []
+    reasons: list[str] = []
+    margins: list[float] = []
     V = gram_form(cert.Q, cert.basis)
     gamma_power = cert.gamma**cert.degree
-    for i, (A, S) in enumerate(zip(cert.transformed_matrices(), cert.S)):
+    transformed = cert.transformed_matrices()
+    if transformed is None:  # T singular: step 1 says so
+        return ["the coordinate matrix R S is singular"], []
+    for i, (A, S) in enumerate(zip(transformed, cert.S)):
         target = decrease_form(V, A, gamma_power, cert.scale)
         wrong = gram_mismatch(S, cert.basis, target)
         if wrong:

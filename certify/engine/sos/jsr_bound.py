@@ -26,11 +26,12 @@ from typing import Any
 import numpy as np
 
 from certify.engine.bisection import bisect, round_digits
+from certify.engine.linalg import ExactMatrix
 from certify.engine.sos.candidate import sos_attempt
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.check import PolynomialVerification, check_polynomial_certificate
 from certify.engine.sos.coordinates import dyadic_balancing, identity
-from certify.engine.sos.solve import exact_matrices, solve_sos
+from certify.engine.sos.solve import SosCandidate, exact_matrices, solve_sos
 from certify.numbers import format_exact, parse_exact
 
 #: significant digits of a bisection point gamma (short exact decimals, finer than any rel_width used)
@@ -68,15 +69,22 @@ class JsrUpperBound:
         }
 
 
-def _candidate(matrices, degree: int, gamma: Fraction, scale: Fraction, balancing) -> PolynomialCertificate | None:
+def _candidate(
+    matrices: Sequence[ExactMatrix], degree: int, gamma: Fraction, scale: Fraction, balancing: ExactMatrix | None
+) -> PolynomialCertificate | None:
     return sos_attempt(
         matrices, degree, scaling=identity(len(matrices[0])), gamma=gamma, scale=scale, balancing=balancing
     ).certificate
 
 
 def certify_jsr_sos(
-    matrices: Sequence[Sequence[Sequence[Any]]], degree: int, gamma: Any, *, scale: Any = 1, balancing=None
-):
+    matrices: Sequence[Sequence[Sequence[Any]]],
+    degree: int,
+    gamma: Any,
+    *,
+    scale: Any = 1,
+    balancing: ExactMatrix | None = None,
+) -> tuple[PolynomialCertificate, PolynomialVerification] | None:
     """(certificate, verification) proving JSR < gamma at this degree, or None (one attempt, exact check).
 
     ``balancing``: the dyadic R of the coordinates y = R x (default: from the degree-2 candidate at gamma).
@@ -89,21 +97,32 @@ def certify_jsr_sos(
     return (cert, check) if check.valid else None
 
 
-def quadratic_bound(exact, scale: Fraction, lower: float, rel_width: float = 1e-6):
+def quadratic_bound(
+    exact: Sequence[ExactMatrix], scale: Fraction, lower: float, rel_width: float = 1e-6
+) -> tuple[Fraction, ExactMatrix]:
     """(gamma_2, R): the smallest gamma (to rel_width) at which the degree-2 candidate has a positive margin, and the
     dyadic balancing of that quadratic (the best ellipsoidal norm: the coordinates of the degree-2d search)."""
     norm = max(float(np.linalg.norm(np.array(A, dtype=float), 2)) for A in exact)
     hi = round_digits(max(norm, lower, 1e-12) * (1 + 1e-3) + 1e-12, GAMMA_DIGITS)
-    probe = lambda g: (lambda c: c if c.ok else None)(solve_sos(exact, 2, gamma=g, scale=scale))
+
+    def probe(g: Fraction) -> SosCandidate | None:
+        c = solve_sos(exact, 2, gamma=g, scale=scale)
+        return c if c.ok else None
+
     first = probe(hi)
     if first is None:
         return hi, identity(len(exact[0]))
     floor = round_digits(max(lower, float(hi) * 1e-9), GAMMA_DIGITS)
     g, _, found, _ = bisect(hi, floor, probe, rel_width=rel_width, digits=GAMMA_DIGITS, midpoint="arithmetic")
-    return g, dyadic_balancing((found or first).Q)
+    Q = (found or first).Q
+    if Q is None:  # an ok candidate has its Q
+        raise AssertionError("a candidate with a positive margin has no Q")
+    return g, dyadic_balancing(Q)
 
 
-def _starting_gamma(exact, degree: int, scale: Fraction, lower: float):
+def _starting_gamma(
+    exact: Sequence[ExactMatrix], degree: int, scale: Fraction, lower: float
+) -> tuple[Fraction | None, tuple[PolynomialCertificate, PolynomialVerification] | None, ExactMatrix, int]:
     """(gamma, (certificate, verification), R, probes): a gamma just above the quadratic bound, proved exactly
     at ``degree`` (the degree-2d class contains the quadratic one), or (None, None, R, probes)."""
     gamma2, R = quadratic_bound(exact, scale, lower)
@@ -133,15 +152,23 @@ def jsr_upper_bound_sos(
     exact = exact_matrices(matrices)
     s = parse_exact(scale, "scale")
     lower = max(float(max(abs(np.linalg.eigvals(np.array(A, dtype=float))))) for A in exact)
-    done = lambda g, best, bracket, steps: JsrUpperBound(
-        g,
-        None if best is None else best[0],
-        None if best is None else best[1],
-        lower,
-        bracket,
-        steps,
-        time.perf_counter() - start,
-    )
+
+    def done(
+        g: Fraction | None,
+        best: tuple[PolynomialCertificate, PolynomialVerification] | None,
+        bracket: tuple[Fraction, Fraction] | None,
+        steps: int,
+    ) -> JsrUpperBound:
+        return JsrUpperBound(
+            g,
+            None if best is None else best[0],
+            None if best is None else best[1],
+            lower,
+            bracket,
+            steps,
+            time.perf_counter() - start,
+        )
+
     if gamma is not None:
         g = parse_exact(gamma, "gamma")
         best = certify_jsr_sos(exact, degree, g, scale=s)

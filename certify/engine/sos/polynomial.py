@@ -34,7 +34,7 @@ def monomial_basis(variables: int, degree: int) -> tuple[Exponent, ...]:
         raise ValueError(f"a monomial basis needs variables >= 1 and degree >= 0, got {variables}, {degree}")
     if variables == 1:
         return ((degree,),)
-    out = []
+    out: list[Exponent] = []
     for first in range(degree, -1, -1):
         out.extend((first,) + rest for rest in monomial_basis(variables - 1, degree - first))
     return tuple(out)
@@ -82,7 +82,10 @@ def multiply(p: Mapping[Exponent, Fraction], q: Mapping[Exponent, Fraction]) -> 
 def _linear_forms(A: Sequence[Sequence[Fraction]]) -> tuple[Form, ...]:
     """Row k of A as the linear form (A x)_k."""
     n = len(A)
-    unit = lambda j: tuple(int(i == j) for i in range(n))
+
+    def unit(j: int) -> Exponent:
+        return tuple(int(i == j) for i in range(n))
+
     return tuple({unit(j): Fraction(A[k][j]) for j in range(n) if A[k][j]} for k in range(n))
 
 

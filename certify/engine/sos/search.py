@@ -40,6 +40,7 @@ from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.decide import certify_interval
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.interval import IntervalSearch
+from certify.engine.linalg import ExactMatrix
 from certify.engine.sos.candidate import SosAttempt, lifted_certificate, paper_scaling, sos_attempt
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.check import PolynomialVerification, check_polynomial_certificate
@@ -93,7 +94,7 @@ BALANCING_SHRINK = Fraction(4, 5)
 @functools.lru_cache(
     maxsize=64
 )  # deterministic (no warm start); sos4, sos6 and sos8 of one ladder balance the same box
-def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12):
+def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12) -> ExactMatrix:
     """Dyadic R from the max-margin quadratic (degree-2) candidate on the largest interval [lo, h], h = lo +
     0.8^k (hi - lo), where that candidate has a positive margin.
 
@@ -112,7 +113,7 @@ def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries:
         h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
         if not h > lo:
             break
-    return identity(3) if last is None else dyadic_balancing(last.Q)
+    return identity(3) if last is None or last.Q is None else dyadic_balancing(last.Q)  # last: a Q
 
 
 def system_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> SosAttempt:
@@ -129,7 +130,10 @@ def system_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: in
     )
 
 
-def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int):
+Proved = tuple[PolynomialCertificate, PolynomialVerification]
+
+
+def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> Proved | None:
     """(certificate, verification) if the SOS attempt on [lo, hi] passes the exact check, else None."""
     cert = system_attempt(system, lo, hi, degree).certificate
     if cert is None:
@@ -138,7 +142,7 @@ def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int
     return (cert, check) if check.valid else None
 
 
-def lifted_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int):
+def lifted_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> Proved | None:
     """(certificate, verification) of V = (x^T P x)^d if (lmi) certifies [lo, hi] exactly, else None."""
     quadratic = certify_interval(system, lo, hi, refute=False)
     if quadratic.certificate is None:
@@ -207,11 +211,13 @@ def _steer(system: SampledSystem, lo: Fraction, degree: int) -> Callable[[Fracti
     return lambda hi: system_attempt(system, lo, hi, degree).certificate
 
 
-def _start(system: SampledSystem, lo: Fraction, degree: int, cap: float, budget: Budget | None = None):
+def _start(
+    system: SampledSystem, lo: Fraction, degree: int, cap: float, budget: Budget | None = None
+) -> tuple[Fraction | None, Any, Fraction, int]:
     """(good, best, bad, iterations): the quadratic engine's verified end lifted to degree 2d, else an outward
     bracket of exact SOS attempts from lo (the certifiable range may be very short)."""
     quadratic = quadratic_interval.max_upper(system, lo, rho_hi_max=cap, budget=budget)
-    if quadratic.certified:
+    if quadratic.certified and quadratic.certificate is not None:
         cert = lifted_certificate(quadratic.certificate, degree)
         check = check_polynomial_certificate(cert)
         if check.valid:
@@ -262,7 +268,16 @@ def max_upper_sos(
         )
 
 
-def _bisect_sos(system, lo, degree, state, width, limit, start, budget) -> IntervalSearch:
+def _bisect_sos(
+    system: SampledSystem,
+    lo: Fraction,
+    degree: int,
+    state: tuple[Fraction, Any, Fraction, int],
+    width: float,
+    limit: float,
+    start: float,
+    budget: Budget | None,
+) -> IntervalSearch:
     """The steered bisection of :func:`max_upper_sos` from its verified start ``state`` = (good, best, bad, steps)."""
     good, best, bad, steps = state
     g, b, cert, steps = bisect(

@@ -178,13 +178,15 @@ class SosProblem:
         for parameter, D in zip(self.D, operators):
             parameter.value = D
         self.tie.value = tie
-        best = None
+        best: _Solution | None = None
         for number, options in enumerate(SOLVER_ATTEMPTS, 1):
             solution = self._solve_once(options, number)
             if best is None or solution.exhibited > best.exhibited:
                 best = solution
             if solution.status == "optimal" and solution.exhibited > 0 and solution.exhibited >= 0.5 * solution.t_hat:
                 break
+        if best is None:  # SOLVER_ATTEMPTS is not empty
+            raise AssertionError("no solver attempt ran")
         return best
 
     def _solve_once(self, options: dict[str, Any], number: int) -> _Solution:
@@ -210,18 +212,22 @@ class SosProblem:
             status = str(self.problem.status)
         except cp.error.SolverError as exc:  # the variables still hold the previous solve's values: no candidate
             return _Solution(f"solver_error: {exc}", -math.inf, -math.inf, None, None, number)
-        Q, t = self.Q.value, self.t.value
-        grams = [S.value for S in self.S]
+        t = self.t.value
+        values = [self.Q.value] + [S.value for S in self.S]
         # whatever the status, finite matrices are a candidate (the exact check decides); cvxpy itself clears the
         # values after an infeasible or unbounded stop
-        if t is None or not np.isfinite(t) or any(G is None or not np.all(np.isfinite(G)) for G in [Q] + grams):
+        matrices = [G for G in values if G is not None and np.all(np.isfinite(G))]
+        if t is None or not np.isfinite(t) or len(matrices) < len(values):
             return _Solution(status, -math.inf, -math.inf, None, None, number)
-        symmetric = [(G + G.T) / 2 for G in [Q] + grams]
+        symmetric = [(G + G.T) / 2 for G in matrices]
         # the margin the returned matrices really have (S^_i >= t^ I and Q >= tie t^ I are imposed, scaled monomials)
         eigenvalues = [float(np.linalg.eigvalsh(G)[0]) for G in symmetric]
-        tie = float(self.tie.value)
+        tie = float(np.asarray(self.tie.value))  # a parameter: set above
         exhibited = min([float(t)] + eigenvalues[1:] + ([eigenvalues[0] / tie] if tie > 0 else []))
-        plain = lambda G: self.weights[:, None] * G * self.weights[None, :]
+
+        def plain(G: np.ndarray) -> np.ndarray:
+            return np.asarray(self.weights[:, None] * G * self.weights[None, :])
+
         return _Solution(status, float(t), exhibited, plain(symmetric[0]), [plain(G) for G in symmetric[1:]], number)
 
 

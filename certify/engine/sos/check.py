@@ -32,12 +32,13 @@ import math
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.engine.linalg import ExactMatrix, is_positive_definite, min_eig_estimate, min_eig_lower_bound
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.gram import decrease_form, gram_mismatch
 from certify.engine.sos.polynomial import gram_form, monomial_basis
-from certify.numbers import format_exact
+from certify.numbers import format_exact, format_optional
 
 
 @dataclass(frozen=True)
@@ -76,8 +77,8 @@ class PolynomialVerification:
         root = float(self.decay_upper) ** (1.0 / self.degree)
         return math.nextafter(math.nextafter(root, math.inf), math.inf)
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),
@@ -119,10 +120,14 @@ def _gershgorin_upper(M: ExactMatrix) -> Fraction:
 
 def _vertex_reasons(cert: PolynomialCertificate) -> tuple[list[str], list[float]]:
     """Step 4: the exact decrease identity and S_i > 0 for every vertex."""
-    reasons, margins = [], []
+    reasons: list[str] = []
+    margins: list[float] = []
     V = gram_form(cert.Q, cert.basis)
     gamma_power = cert.gamma**cert.degree
-    for i, (A, S) in enumerate(zip(cert.transformed_matrices(), cert.S)):
+    transformed = cert.transformed_matrices()
+    if transformed is None:  # T singular: step 1 says so
+        return ["the coordinate matrix R S is singular"], []
+    for i, (A, S) in enumerate(zip(transformed, cert.S)):
         target = decrease_form(V, A, gamma_power, cert.scale)
         wrong = gram_mismatch(S, cert.basis, target)
         if wrong:

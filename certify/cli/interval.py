@@ -26,6 +26,7 @@ from certify.atomic import check_output_file
 from certify.cli import interval_system
 from certify.cli.arguments import add_force, seconds
 from certify.console import log
+from certify.engine.affine import AffineSystem
 from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
 from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.family import System, is_family
@@ -218,7 +219,9 @@ def _search_budget(budget: Budget) -> SearchBudget:
     return SearchBudget(seconds=max(0.01, min(20.0, budget.remaining())))
 
 
-def _search_upper(system: System, rho_lo: Fraction, frozen: FrozenInterval, args, budget: Budget):
+def _search_upper(
+    system: System, rho_lo: Fraction, frozen: FrozenInterval | interval_system.FamilyFrozen, args, budget: Budget
+):
     if not frozen_schur_exact(system, rho_lo):
         return {
             "mode": "search",
@@ -294,7 +297,7 @@ def _rate_assumption(delta: Fraction, system: System) -> dict:
     }
 
 
-def _rate_row(rate, frozen: FrozenInterval, rho_lo: Fraction, system: System) -> dict:
+def _rate_row(rate, frozen: FrozenInterval | interval_system.FamilyFrozen, rho_lo: Fraction, system: System) -> dict:
     """The rate class's row: refuted from the frozen limit (the constant sequence is admissible at every rate)."""
     cls, search = rate
     limit = Fraction(frozen.upper) if frozen.upper is not None and _is_rational(frozen.upper) else None
@@ -303,7 +306,9 @@ def _rate_row(rate, frozen: FrozenInterval, rho_lo: Fraction, system: System) ->
     return row
 
 
-def _rate_only(system: System, rho_lo: Fraction, frozen: FrozenInterval, rate, budget: Budget):
+def _rate_only(
+    system: System, rho_lo: Fraction, frozen: FrozenInterval | interval_system.FamilyFrozen, rate, budget: Budget
+):
     cls, search = rate
     row = _rate_row(rate, frozen, rho_lo, system)
     out = {
@@ -375,7 +380,11 @@ def _search_lower(system: System, rho_hi: Fraction, args, budget: Budget):
     refutation, note = None, ""
     if not args.no_refute and search.rho_lo is not None and not budget.expired():
         log("certify interval: searching switching witnesses below rho_L* (long blocks: this can take a minute)")
-        stop = interval_system.lower_stop(system, search.rho_lo, rho_hi) if is_family(system) else search.rho_lo / 100
+        stop = (
+            interval_system.lower_stop(system, search.rho_lo, rho_hi)
+            if isinstance(system, AffineSystem)
+            else search.rho_lo / 100
+        )
         if not is_family(system) and stop < PARAMETER_MIN:  # a derived end past the supported range: say so
             stop = PARAMETER_MIN
             note = "the switching search below rho_L* stops at rho = 1e-9, the end of the supported range [1e-9, 1e9]"
@@ -433,8 +442,11 @@ def run(args) -> int:
     if args.out:
         check_output_file(Path(args.out), "--out", args.force)  # before any search: a bad --out costs nothing
     budget = Budget(args.budget, label="certify interval", report=True)
-    frozen = interval_system.frozen(system, rho_lo) if is_family(system) else frozen_interval(system)
-    described = interval_system.system_json(system) if is_family(system) else system.as_dict()
+    frozen: FrozenInterval | interval_system.FamilyFrozen
+    if isinstance(system, AffineSystem):
+        frozen, described = interval_system.frozen(system, rho_lo), interval_system.system_json(system)
+    else:
+        frozen, described = frozen_interval(system), system.as_dict()
     out: dict = {"system": described, "rho_L": format_exact(rho_lo), "frozen_interval": frozen.to_json()}
     with budget.bounding():  # one budget for the whole command: every search, solve and witness proof reads it
         if args.lower and rho_hi is not None:  # rho_hi None was refused above

@@ -97,11 +97,11 @@ def frozen(system: AffineSystem, rho_lo: Fraction) -> FamilyFrozen:
     piece = frozen_set(system).piece_containing(rho_lo)
     if piece is None:
         return FamilyFrozen((), (), None, None, True)
-    lo, hi = piece
-    floats = (-math.inf if lo is None else float(lo), math.inf if hi is None else float(hi))
-    upper = None if hi is None else format_exact(hi.hi)
+    left, right = piece
+    floats = (-math.inf if left is None else float(left), math.inf if right is None else float(right))
+    upper = None if right is None else format_exact(right.hi)
     return FamilyFrozen(
-        ((_end_text(lo, "-"), _end_text(hi, "")),), (floats,), upper, None if hi is None else floats[1], True
+        ((_end_text(left, "-"), _end_text(right, "")),), (floats,), upper, None if right is None else floats[1], True
     )
 
 

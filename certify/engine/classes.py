@@ -27,12 +27,12 @@ from typing import Any
 
 from certify.engine import decide, interval
 from certify.engine.budget import Budget
+from certify.engine.family import System
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
 from certify.engine.rate import decide as rate_decide
 from certify.engine.rate import interval as rate_interval
 from certify.engine.sos import search as sos_search
-from certify.engine.system import SampledSystem
 from certify.engine.witness.block_search import SearchBudget
 from certify.engine.witness.refutation import refute_structured
 from certify.errors import ParameterError
@@ -45,8 +45,8 @@ class CertificateClass:
 
     name: str
     title: str
-    decide: Callable[[SampledSystem, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
-    max_upper: Callable[[SampledSystem, Fraction, Budget | None], IntervalSearch]
+    decide: Callable[[System, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
+    max_upper: Callable[[System, Fraction, Budget | None], IntervalSearch]
     delta: Fraction | None = None  # the rate bound the class assumes (None: arbitrary switching)
 
 
@@ -119,7 +119,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
 
 def certifier(
     names: str | None = "quadratic,sos4,sos6", refute: bool = False
-) -> Callable[[SampledSystem, Fraction, Fraction], Any]:
+) -> Callable[[System, Fraction, Fraction], Any]:
     """A ``certifier(system, lo, hi)`` that tries the classes in order and returns the first certified result
     (else the last one), for the routines that take one (:mod:`certify.engine.region.clip`).
 
@@ -128,7 +128,7 @@ def certifier(
     """
     chosen = select(names)
 
-    def certify(system: SampledSystem, lo: Fraction, hi: Fraction) -> Any:
+    def certify(system: System, lo: Fraction, hi: Fraction) -> Any:
         result = None
         for cls in chosen:
             result = cls.decide(system, lo, hi)
@@ -155,7 +155,7 @@ class Refuted:
     verification: None = None
 
 
-def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Refuted | None:
+def _refutation(system: System, lo: Fraction, hi: Fraction) -> Refuted | None:
     for end in (lo, hi):
         if not frozen_schur_exact(system, end):
             return Refuted(

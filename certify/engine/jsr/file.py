@@ -54,7 +54,7 @@ def parse_matrix(value: Any, where: str) -> ExactMatrix:
     return tuple(rows)
 
 
-def _matrices(obj: dict) -> MatrixSet:
+def _matrices(obj: dict[str, Any]) -> MatrixSet:
     mats = obj["matrices"]
     if not isinstance(mats, list) or not mats:
         raise JsrInputError(f"matrices must be a non-empty list of matrices, got {_shape(mats)}")
@@ -69,7 +69,7 @@ def _matrices(obj: dict) -> MatrixSet:
     return MatrixSet(tuple(parsed))
 
 
-def _affine(obj: dict, source: str) -> MatrixSet:
+def _affine(obj: dict[str, Any], source: str) -> MatrixSet:
     try:
         return _vertices(parse_system(obj, source))
     except SystemFileError as exc:
@@ -110,7 +110,7 @@ def loads_matrix_set(text: str, source: str = "input") -> MatrixSet:
     return parse_matrix_set(obj, source)
 
 
-def load_matrix_set(path: str | os.PathLike) -> MatrixSet:
+def load_matrix_set(path: str | os.PathLike[str]) -> MatrixSet:
     """Read and parse an input file (``.toml``: a system file); unreadable or malformed files raise JsrInputError."""
     if str(path).lower().endswith(".toml"):
         try:

@@ -25,11 +25,12 @@ from fractions import Fraction
 from typing import Any
 
 from certify.engine.linalg import is_positive_definite, min_eig_lower_bound
+from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.decrease import affine_dynamics, decrease_matrix
 from certify.engine.rate.definite import proved_margin
 from certify.engine.rate.parametrisation import Parametrisation
 from certify.engine.rate.pieces import decrease_pieces
-from certify.numbers import format_exact, format_lower_bound
+from certify.numbers import format_exact, format_lower_bound, format_optional
 
 
 @dataclass(frozen=True)
@@ -55,8 +56,8 @@ class RateVerification:
     sha256_matches: bool | None
     seconds: float
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "valid": self.valid,
             "reasons": list(self.reasons),
@@ -71,7 +72,7 @@ class RateVerification:
         }
 
     def __repr__(self) -> str:
-        if not self.valid:
+        if not self.valid or self.scaled_margin_lower is None:  # valid: the margin is proved
             return f"<RateVerification INVALID: {'; '.join(self.reasons)}>"
         return (
             f"<RateVerification VALID: {self.pieces} pieces, Tc-scaled decrease margin >= "
@@ -139,7 +140,7 @@ def check_parametrisation(
     )
 
 
-def check_rate_certificate(cert) -> RateVerification:
+def check_rate_certificate(cert: RateCertificate) -> RateVerification:
     """Exact re-verification of a :class:`certify.engine.rate.certificate.RateCertificate` (no solver)."""
     return check_parametrisation(cert.system, cert.rho, cert.delta, cert.parametrisation, cert.sha256_matches)
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from certify.engine.family import frozen_test_name, matrix_name, rho_interval
+from certify.engine.family import System, frozen_test_name, matrix_name, rho_interval
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.check import RateVerification, check_rate_certificate
@@ -33,7 +33,7 @@ from certify.verdict import Verdict
 MAX_STATES = 8
 
 
-def accepts(system: Any) -> bool:
+def accepts(system: System) -> bool:
     """Can the rate class run on ``system`` (the paper's loop, or a family of at most MAX_STATES states)?"""
     return system.n <= MAX_STATES
 
@@ -62,7 +62,7 @@ class RateResult:
         return head + (f": {self.reason}>" if self.reason else ">")
 
 
-def _frozen_refutation(system: Any, rho, delta) -> RateResult | None:
+def _frozen_refutation(system: System, rho: tuple[Fraction, Fraction], delta: Fraction) -> RateResult | None:
     for r in rho:
         if not frozen_schur_exact(system, r):
             return RateResult(
@@ -79,7 +79,9 @@ def _frozen_refutation(system: Any, rho, delta) -> RateResult | None:
     return None
 
 
-def attempt(system: Any, rho: tuple[Fraction, Fraction], delta: Fraction, cells: int = DEFAULT_CELLS):
+def attempt(
+    system: System, rho: tuple[Fraction, Fraction], delta: Fraction, cells: int = DEFAULT_CELLS
+) -> tuple[RateSolution, RateCertificate | None, RateVerification | None]:
     """(solution, certificate or None, verification or None): one solve, rounded and checked exactly."""
     solution = solve_rate_lmi(system, rho[0], rho[1], delta, cells)
     if not solution.ok:

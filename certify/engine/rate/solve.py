@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -43,7 +44,7 @@ import numpy as np
 
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import rationalize_symmetric
-from certify.engine.family import is_family, rho_interval
+from certify.engine.family import System, is_family, rho_interval
 from certify.engine.lmi import scaled_generator, to_original
 from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.parametrisation import AFFINE, PIECEWISE_AFFINE, uniform_grid, vertex_weights
@@ -92,7 +93,7 @@ def vertex_maps(system: Any) -> tuple[np.ndarray, ...]:
     G0 = np.array(G_one, dtype=float) - G1
     J = np.array(system.solver_coordinates[2], dtype=float)
     n, n2 = system.n, system.n**2
-    maps = (
+    maps: tuple[Callable[[np.ndarray], np.ndarray], ...] = (
         lambda Q: (Q - J @ Q @ J) / Tc,
         lambda Q: J @ Q @ J,
         lambda Q: -(G0.T @ Q @ J + J @ Q @ G0) - Tc * (G0.T @ Q @ G0),
@@ -103,7 +104,9 @@ def vertex_maps(system: Any) -> tuple[np.ndarray, ...]:
     return tuple(np.column_stack([f(E).reshape(n2, order="F") for E in basis]) for f in maps)
 
 
-def piece_maps(system: Any, grid, piece: DecreasePiece, maps) -> list[dict[int, np.ndarray]]:
+def piece_maps(
+    system: System, grid: Sequence[Fraction], piece: DecreasePiece, maps: Sequence[np.ndarray]
+) -> list[dict[int, np.ndarray]]:
     """For s^0..s^3 (rho = a + (b - a) s): {vertex j: n^2 x n^2 map K} with vec(C_m) = sum_j K_mj vec(Q_j).
 
     The weights are exact on the piece: w_j(rho) = alpha_j + beta_j s, w_j(rho') = gamma_j + eps_j s,
@@ -165,7 +168,7 @@ class _Equations:
         self.rhs.append(rhs)
 
 
-def _coefficient_terms(maps_of_power: dict, i: int, j: int, n: int) -> dict[int, float]:
+def _coefficient_terms(maps_of_power: dict[int, np.ndarray], i: int, j: int, n: int) -> dict[int, float]:
     """Entry (i, j) of the symmetrised coefficient matrix sum_v K_v vec(Q_v), as {column: value}."""
     terms: dict[int, float] = {}
     n2 = n * n
@@ -183,7 +186,7 @@ def _minus(terms: dict[int, float], *entries: tuple[int, float]) -> dict[int, fl
     return out
 
 
-def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> None:
+def _piece_equations(eq: _Equations, coefficients: list[dict[int, np.ndarray]], point: bool) -> None:
     """C(s) - t I = s Z^T F Z + (1 - s) Z^T G Z (Markov-Lukacs), or C0 - t I = H for a point piece."""
     n = eq.n
     if point:
@@ -192,8 +195,13 @@ def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> N
             eq.add(_minus(_coefficient_terms(coefficients[0], i, j, n), (eq.t, float(i == j)), (H + i + n * j, 1.0)))
         return
     F, G = eq.block(2 * n), eq.block(2 * n)
-    f = lambda r, c: F + r + 2 * n * c
-    g = lambda r, c: G + r + 2 * n * c
+
+    def f(r: int, c: int) -> int:  # column of F[r, c]
+        return F + r + 2 * n * c
+
+    def g(r: int, c: int) -> int:  # column of G[r, c]
+        return G + r + 2 * n * c
+
     for i, j in _upper(n):
         c0, c1, c2, c3 = (_coefficient_terms(coefficients[m], i, j, n) for m in range(4))
         eq.add(_minus(c0, (eq.t, float(i == j)), (g(i, j), 1.0)))
@@ -211,7 +219,7 @@ def _piece_equations(eq: _Equations, coefficients: list[dict], point: bool) -> N
         eq.add(_minus(c3, (f(n + i, n + j), 1.0), (g(n + i, n + j), -1.0)))
 
 
-def _build(system: Any, grid, pieces) -> tuple[Any, list, Any]:
+def _build(system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePiece]) -> tuple[Any, list[Any], Any]:
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
     from scipy import sparse
 
@@ -279,13 +287,17 @@ class _BudgetSpent(Exception):
     """The command's budget was spent before the solve could start."""
 
 
-def candidate_certificate(system: Any, solution: RateSolution, meta: dict | None = None) -> RateCertificate:
+def candidate_certificate(
+    system: System, solution: RateSolution, meta: dict[str, Any] | None = None
+) -> RateCertificate:
     """Round the solver's vertex values to decimals, map to xi exactly (P = S^T P~ S): an unverified certificate."""
     lo, hi = solution.rho
+    if solution.vertices_scaled is None:
+        raise ValueError("no candidate to round: the solve returned no vertex values (check .ok first)")
     if solution.kind == AFFINE:
         V0, V1 = solution.vertices_scaled
         slope = (V1 - V0) / float(hi - lo)  # P~(rho) = P0~ + rho P1~
-        scaled = (V0 - float(lo) * slope, slope)
+        scaled: tuple[np.ndarray, ...] = (V0 - float(lo) * slope, slope)
     else:
         scaled = solution.vertices_scaled
     matrices = tuple(to_original(rationalize_symmetric(M, ROUND_DIGITS), system) for M in scaled)

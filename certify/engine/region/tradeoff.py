@@ -33,7 +33,7 @@ class TradeoffPoint:
     regime_jump: Fraction  # own optimum (exactly checked)
     dwell_samples: int | None  # of the balanced certificate at DEFAULT_CONTRACTION c_max
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         f = format_exact
         return {
             "margin": f(self.margin),
@@ -59,7 +59,7 @@ def default_margins(widest: Any, points: int = 6) -> list[Fraction]:
 
 
 def tradeoff(
-    system: SampledSystem, domain: Domain, margins: Sequence[Any], dwell_budget: tuple | None = None
+    system: SampledSystem, domain: Domain, margins: Sequence[Any], dwell_budget: tuple[Any, ...] | None = None
 ) -> list[TradeoffPoint]:
     """One point per margin M (see the module docstring); ``dwell_budget`` (J, A) defaults to a mass of the d-range
     width with every a-change it admits (A = None, :func:`certify.engine.region.certificate.dwell_masses`)."""
@@ -75,17 +75,18 @@ def tradeoff(
         step = region_lmi.solve_region(system, dom, "reference_step", contraction=small)
         jump = region_lmi.solve_region(system, dom, "regime_jump", contraction=small)
         main = region_lmi.solve_region(system, dom, "balanced", dwell_budget=budget, c_max=c_max)
-        if not (step.valid and jump.valid):
+        step_cert, jump_cert = step.certificate, jump.certificate
+        if not (step.valid and jump.valid) or step_cert is None or jump_cert is None:
             continue
-        dwell = main.certificate.claims.dwell if main.valid else None
+        dwell = main.certificate.claims.dwell if main.valid and main.certificate is not None else None
         out.append(
             TradeoffPoint(
                 M,
                 dom.clip,
                 dom.rho_box,
                 c_max,
-                step.certificate.claims.reference_step,
-                jump.certificate.claims.regime_jump,
+                step_cert.claims.reference_step,
+                jump_cert.claims.regime_jump,
                 None if dwell is None else dwell.samples,
             )
         )

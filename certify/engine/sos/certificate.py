@@ -191,7 +191,10 @@ class PolynomialCertificate:
 
     def __post_init__(self) -> None:
         n = self._validate_vertices()
-        setattr_ = lambda name, value: object.__setattr__(self, name, value)
+
+        def setattr_(name: str, value: Any) -> None:
+            object.__setattr__(self, name, value)
+
         setattr_("degree", _integer(self.degree, "degree", 2, MAX_DEGREE))
         if self.degree % 2:
             raise CertificateFormatError(f"degree must be even (V = z^T Q z has degree 2d), got {self.degree}")
@@ -245,7 +248,7 @@ class PolynomialCertificate:
 
     @property
     def vertex_count(self) -> int:
-        return 2 if self.system is not None else len(self.matrices)
+        return 2 if self.system is not None else len(self._stored())
 
     @property
     def coverage(self) -> str:
@@ -256,8 +259,20 @@ class PolynomialCertificate:
     def vertex_matrices(self) -> tuple[ExactMatrix, ...]:
         """The exact vertex matrices in x: A_d(rho_L), A_d(rho_U) of (Ad), or the stored matrices."""
         if self.system is not None:
-            return tuple(self.system.A_exact(r) for r in self.rho)
+            return tuple(self.system.A_exact(r) for r in self._interval())
+        return self._stored()
+
+    def _stored(self) -> tuple[ExactMatrix, ...]:
+        """``matrices`` of a certificate without a system (``__post_init__`` requires one of the two)."""
+        if self.matrices is None:
+            raise AssertionError("a polynomial certificate holds matrices or a system")
         return self.matrices
+
+    def _interval(self) -> tuple[Fraction, Fraction]:
+        """``rho`` of a system certificate (``__post_init__`` requires it with a system)."""
+        if self.rho is None:
+            raise AssertionError("a system certificate holds its interval")
+        return self.rho
 
     def coordinates(self) -> tuple[ExactMatrix, ExactMatrix | None]:
         """(T, T^{-1}) with T = R S (T^{-1} None if T is singular)."""
@@ -272,17 +287,17 @@ class PolynomialCertificate:
         return tuple(transform(T, T_inverse, A) for A in self.vertex_matrices())
 
     # JSON ----------------------------------------------------------------
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads (plus the fixed coverage)."""
         out: dict[str, Any] = {"schema": SCHEMA}
         if isinstance(self.system, AffineSystem):
             out["family"] = family_json(self.system)
-            out["rho"] = [format_exact(r) for r in self.rho]
+            out["rho"] = [format_exact(r) for r in self._interval()]
         elif self.system is not None:
             out["system"] = self.system.as_dict()
-            out["rho"] = [format_exact(r) for r in self.rho]
+            out["rho"] = [format_exact(r) for r in self._interval()]
         else:
-            out["matrices"] = [_text(A) for A in self.matrices]
+            out["matrices"] = [_text(A) for A in self._stored()]
         out.update(
             {
                 "coordinates": {"scaling": _text(self.scaling), "balancing": _text(self.balancing)},
@@ -297,7 +312,7 @@ class PolynomialCertificate:
         )
         return out
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The file content: :meth:`core`, its ``sha256`` (compared by ``certify verify``) and ``meta``."""
         out = self.core()
         out["sha256"] = self.sha256()
@@ -353,7 +368,7 @@ class PolynomialCertificate:
         object.__setattr__(cert, "stored_sha256", stored)
         return cert
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
@@ -387,13 +402,13 @@ def from_decoded(obj: Any) -> PolynomialCertificate:
     return PolynomialCertificate.from_json(obj)
 
 
-def load(path: str | os.PathLike) -> PolynomialCertificate:
+def load(path: str | os.PathLike[str]) -> PolynomialCertificate:
     """Read and parse a polynomial certificate file; unreadable or malformed files raise CertificateFormatError."""
     text = read_certificate_text(path)
     return loads(text, str(path))
 
 
-def dump(cert: PolynomialCertificate, path: str | os.PathLike, force: bool = False) -> None:
+def dump(cert: PolynomialCertificate, path: str | os.PathLike[str], force: bool = False) -> None:
     cert.dump(path, force=force)
 
 

@@ -56,7 +56,7 @@ class StructuredWitness(SwitchingWitness):
         letters = {self.rho[0]: 0, self.rho[1]: 1}
         return tuple((letters[r], n) for r, n in self.blocks if r in letters)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = super().to_json()
         for key in ("spectral_radius", "growth_per_step"):  # JSON has no infinity
             out[key] = out[key] if isinstance(out[key], float) and math.isfinite(out[key]) else None
@@ -110,7 +110,7 @@ class StructuredWitness(SwitchingWitness):
         )
 
 
-def _system_json(system: SampledSystem | AffineSystem) -> dict:
+def _system_json(system: SampledSystem | AffineSystem) -> dict[str, Any]:
     """The system a witness is about: {"system": {k1, k2, Tc}} for the paper's loop, {"family": {A0, A1}} else."""
     if isinstance(system, AffineSystem):
         return {"family": family_json(system)}

@@ -420,7 +420,7 @@ case(
     needles=("--rho-lo", "-2000000000", "1e9"),
 )
 case(
-    "interval--system-rho-reversed",
+    "interval--system-flag-rho-reversed",
     "interval",
     "--system",
     "s.json",

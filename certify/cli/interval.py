@@ -424,7 +424,9 @@ def _system(args) -> tuple[System, tuple[Fraction, Fraction | None]]:
     if args.system is not None:
         found = interval_system.load(args)
         return found.system, interval_system.ends(found.system, found.rho, args)
-    gains = {flag: getattr(args, flag) or PAPER_GAINS[flag] for flag in ("k1", "k2", "Tc")}
+    gains = {
+        flag: PAPER_GAINS[flag] if getattr(args, flag) is None else getattr(args, flag) for flag in ("k1", "k2", "Tc")
+    }
     system = SampledSystem(*(parameter(gains[flag], f"--{flag}") for flag in ("k1", "k2", "Tc")))
     return system, _ends(args)
 

@@ -27,7 +27,7 @@ from typing import Any
 
 from certify.engine import decide, interval
 from certify.engine.budget import Budget
-from certify.engine.family import System
+from certify.engine.family import System, frozen_test_name, matrix_name
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
 from certify.engine.rate import decide as rate_decide
@@ -159,7 +159,9 @@ def _refutation(system: System, lo: Fraction, hi: Fraction) -> Refuted | None:
     for end in (lo, hi):
         if not frozen_schur_exact(system, end):
             return Refuted(
-                (lo, hi), f"A_d({end}) is not Schur stable (exact Jury test)", {"kind": "frozen", "rho": str(end)}
+                (lo, hi),
+                f"{matrix_name(system)}({end}) is not Schur stable ({frozen_test_name(system)})",
+                {"kind": "frozen", "rho": str(end)},
             )
     witness = refute_structured(system, lo, hi, SearchBudget(seconds=5.0))
     if witness is None:

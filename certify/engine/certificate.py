@@ -43,7 +43,7 @@ import os
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.atomic import atomic_write_text
 from certify.engine.affine import MAX_STATES, AffineSystem
@@ -55,6 +55,9 @@ from certify.input_files import read_text
 from certify.numbers import MAX_DIGITS, check_parsed_size, decimal_text, format_exact, parse_exact
 from certify.numbers import check_size as _check_text_size
 from certify.tolerances import ROUND_DIGITS
+
+if TYPE_CHECKING:  # numpy only for P_float
+    import numpy as np
 
 SCHEMA = "certify.certificate/1"
 DIMENSION = 3
@@ -162,7 +165,7 @@ class Certificate:
     # JSON ----------------------------------------------------------------
     def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the verifier reads."""
-        if self.is_family:
+        if isinstance(self.system, AffineSystem):  # is_family
             where: tuple[str, Any] = ("family", family_json(self.system))
         else:
             where = ("system", self.system.as_dict())
@@ -235,7 +238,7 @@ class Certificate:
     def load(cls, path: str | os.PathLike[str]) -> Certificate:
         return load(path)
 
-    def P_float(self):
+    def P_float(self) -> np.ndarray:
         import numpy as np
 
         return np.array([[float(x) for x in row] for row in self.P], dtype=float)
@@ -278,7 +281,8 @@ def read_family(value: Any, where: str = "family") -> AffineSystem:
             [[_exact_field(x, f"{where}.{key}[{i}][{j}]") for j, x in enumerate(r)] for i, r in enumerate(rows)]
         )
     try:
-        return AffineSystem(*matrices)
+        A0, A1 = (tuple(tuple(row) for row in M) for M in matrices)
+        return AffineSystem(A0, A1)
     except CertifyError as exc:
         raise CertificateFormatError(f"{where}: {exc}") from None
 
@@ -356,7 +360,7 @@ def rationalize(value: float, digits: int | None = None) -> Fraction:
     return Fraction(f"{value:.{d - 1}e}")
 
 
-def rationalize_symmetric(P, digits: int | None = None) -> ExactMatrix:
+def rationalize_symmetric(P: Any, digits: int | None = None) -> ExactMatrix:
     """Round the upper triangle of a float matrix to decimals and mirror it (exactly symmetric)."""
     n = len(P)
     upper = {(i, j): rationalize(float(P[i][j] + P[j][i]) / 2, digits) for i in range(n) for j in range(i, n)}

@@ -18,8 +18,10 @@ The result is a candidate, like cvxpy's: the exact check decides (:func:`certify
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from scipy import sparse
@@ -92,7 +94,7 @@ def layout(n: int) -> Layout:
     return Layout(n, entries, scale, tuple(basis), fixed, b, q)
 
 
-def _svec(M: np.ndarray, entries, scale: np.ndarray) -> np.ndarray:
+def _svec(M: np.ndarray, entries: Sequence[tuple[int, int]], scale: np.ndarray) -> np.ndarray:
     return np.asarray(np.array([M[i, j] for i, j in entries]) * scale)
 
 
@@ -118,7 +120,9 @@ def endpoint_block(K: np.ndarray, contraction: float) -> np.ndarray:
     return np.column_stack(columns)
 
 
-def conic_data(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float):
+def conic_data(
+    K_lo: np.ndarray, K_hi: np.ndarray, contraction: float
+) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix, np.ndarray]:
     """(P, q, A, b) of the problem above for the endpoint maps K_lo, K_hi (P = 0: a linear objective)."""
     lay = layout(math.isqrt(len(K_lo)))
     A = np.vstack([lay.fixed_rows, endpoint_block(K_lo, contraction), endpoint_block(K_hi, contraction)])
@@ -126,13 +130,15 @@ def conic_data(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float):
     return sparse.csc_matrix((m, m)), lay.q, sparse.csc_matrix(A), lay.b
 
 
-def status_name(status) -> str:
+def status_name(status: Any) -> str:
     """The name of a Clarabel status (:data:`STATUS_NAMES`); one this table lacks keeps Clarabel's own name."""
     raw = str(status).split(".")[-1]
     return STATUS_NAMES.get(raw, f"clarabel_{raw}")
 
 
-def solve(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float, eps: float, max_iter: int = 200, **settings):
+def solve(
+    K_lo: np.ndarray, K_hi: np.ndarray, contraction: float, eps: float, max_iter: int = 200, **settings: Any
+) -> tuple[np.ndarray | None, float | None, str]:
     """(P~ or None, t or None, status name) from one Clarabel solve; ``settings`` override Clarabel's defaults.
 
     P~ is None only when Clarabel's x is not finite: whatever the status, a finite x is a candidate.  The solve is
@@ -158,7 +164,7 @@ def solve(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float, eps: float, ma
     lay = layout(n)
     if x.shape != (lay.size + 1,) or not np.all(np.isfinite(x)):
         return None, None, status
-    P_scaled = sum(p * E for p, E in zip(x[: lay.size], lay.basis))
+    P_scaled = np.asarray(sum(p * E for p, E in zip(x[: lay.size], lay.basis)))
     return P_scaled, float(x[lay.size]), status
 
 

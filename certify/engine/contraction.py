@@ -41,9 +41,9 @@ from certify import derived
 from certify.engine import exact, lmi
 from certify.engine.budget import solver_options
 from certify.engine.certificate import Certificate, rationalize_symmetric
-from certify.engine.exact import gamma_estimate
+from certify.engine.exact import ExactVerification, gamma_estimate
 from certify.engine.frozen import spectral_radius
-from certify.engine.linalg import min_eig_estimate
+from certify.engine.linalg import Matrix, min_eig_estimate
 from certify.engine.lmi import SCALING, EndpointProblem, to_original
 from certify.engine.system import SampledSystem
 from certify.numbers import format_exact, interval, nonnegative, positive
@@ -103,14 +103,14 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
     start = time.perf_counter()
     rho = _rho(rho_interval)
     lo, hi = 0.0, _c_cap(system, rho)
-    best = None
+    best: tuple[float, Certificate, ExactVerification, Fraction] | None = None  # (c, P, its check, its gamma^2)
     n = 0
     base = lmi.solve_endpoint_lmi(system, rho[0], rho[1])
     if base.ok and base.margin > 0:
         cert = lmi.candidate_certificate(system, base)
         check = exact.verify(cert)
         if check.valid and check.gamma_squared_upper is not None:
-            best = (0.0, cert, check)
+            best = (0.0, cert, check, check.gamma_squared_upper)
     if best is None:
         return None
     while n < iterations and hi - lo > 1e-6 * hi:
@@ -123,16 +123,19 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
             check = exact.verify(cert)
             if check.valid and check.gamma_squared_upper is not None:
                 accepted = True
-                if check.gamma_squared_upper < best[2].gamma_squared_upper:
-                    best = (mid, cert, check)
+                if check.gamma_squared_upper < best[3]:
+                    best = (mid, cert, check, check.gamma_squared_upper)
         if accepted:
             lo = mid
         else:
             hi = mid
-    c, cert, check = best
+    c, cert, check, g2 = best
+    gamma = check.gamma_upper
+    if gamma is None:  # never: best keeps only checks with a gamma^2 bound
+        raise AssertionError("a kept check has no gamma bound")
     return GammaResult(
-        gamma=check.gamma_upper,
-        gamma_squared=check.gamma_squared_upper,
+        gamma=gamma,
+        gamma_squared=g2,
         c=c,
         bracket=(lo, hi),
         certificate=cert,
@@ -143,8 +146,9 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
 
 
 # ISS ---------------------------------------------------------------------------------
-def _upper(P) -> tuple[Any, ...]:
-    return tuple(P[i][j] for i in range(3) for j in range(i, 3))
+def _upper(P: Matrix) -> tuple[Fraction, Fraction, Fraction, Fraction, Fraction, Fraction]:
+    """P_11, P_12, P_13, P_22, P_23, P_33: the upper triangle, row by row."""
+    return P[0][0], P[0][1], P[0][2], P[1][1], P[1][2], P[2][2]
 
 
 def iss_constant(system: SampledSystem, rho_interval: Any, P: Any) -> float | None:
@@ -160,7 +164,7 @@ def iss_constant(system: SampledSystem, rho_interval: Any, P: Any) -> float | No
     return math.sqrt(float(K2))
 
 
-def proved_iss_constant(verification, P) -> float | None:
+def proved_iss_constant(verification: ExactVerification, P: Matrix) -> float | None:
     """An upper bound on the (iss) constant of P from the exact bounds (lambda_min lower, gamma upper).
 
     K^2 of (iss) grows with gamma and falls with lambda_min, so evaluating it exactly
@@ -169,7 +173,7 @@ def proved_iss_constant(verification, P) -> float | None:
     if verification.gamma_squared_upper is None or verification.lambda_min_P_lower <= 0:
         return None
     gamma_up = verification.gamma_upper
-    if not gamma_up < 1:
+    if gamma_up is None or not gamma_up < 1:
         return None
     K2 = derived.iss_gain_squared(*_upper(P), verification.lambda_min_P_lower, Fraction(gamma_up))
     # float() rounds to nearest: two ulps up on the square root keep it an upper bound
@@ -194,7 +198,7 @@ class IssProblem:
         self.problem = cp.Problem(cp.Minimize(SB @ P @ SB), constraints)
         assert self.problem.is_dpp()
 
-    def solve(self, rho: tuple[Fraction, Fraction], c: float):
+    def solve(self, rho: tuple[Fraction, Fraction], c: float) -> np.ndarray | None:
         import warnings
 
         import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
@@ -220,7 +224,7 @@ class IssProblem:
             return None
         if self.problem.status not in cp.settings.SOLUTION_PRESENT or t.P.value is None:
             return None
-        return (t.P.value + t.P.value.T) / 2
+        return np.asarray((t.P.value + t.P.value.T) / 2)
 
 
 @lru_cache(maxsize=16)
@@ -267,7 +271,7 @@ def best_iss(system: SampledSystem, rho_interval: Any, evaluations: int = 30) ->
     problem = _iss_problem(system)
     cache: dict[float, tuple[float, Any]] = {}
 
-    def evaluate(c: float):
+    def evaluate(c: float) -> tuple[float, Any]:
         if c in cache:
             return cache[c]
         Ps = problem.solve(rho, c)

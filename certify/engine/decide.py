@@ -65,7 +65,7 @@ class CertifyResult:
     def __repr__(self) -> str:
         lo, hi = self.rho
         head = f"<CertifyResult {self.verdict.value} on [{decimal_text(lo)}, {decimal_text(hi)}]"
-        if self.verdict is Verdict.CERTIFIED:
+        if self.verdict is Verdict.CERTIFIED and self.verification is not None:  # certified: a verification
             return head + f": lambda_min(P) >= {format_lower_bound(self.verification.lambda_min_P_lower, 6)}>"
         return head + (f": {self.reason}>" if self.reason else ">")
 

@@ -24,11 +24,11 @@ import math
 import time
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from certify.engine.family import matrix_name
+from certify.engine.family import System, matrix_name
 from certify.engine.linalg import (
     ExactMatrix,
     Matrix,
@@ -40,15 +40,16 @@ from certify.engine.linalg import (
     subtract,
     to_float,
 )
-from certify.engine.system import SampledSystem
 from certify.numbers import format_exact, format_lower_bound, format_upper_bound
 
+if TYPE_CHECKING:  # the certificate module's loaders use this checker
+    from certify.engine.certificate import Certificate
 
-def endpoint_matrices(
-    system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix
-) -> tuple[ExactMatrix, ExactMatrix]:
+
+def endpoint_matrices(system: System, rho: tuple[Fraction, Fraction], P: Matrix) -> tuple[ExactMatrix, ExactMatrix]:
     """P - A_d(rho_i)^T P A_d(rho_i) at rho_L and rho_U (the two LMIs of (lmi)), exactly."""
-    return tuple(subtract(P, congruence(system.A_exact(r), P)) for r in rho)  # type: ignore[return-value]
+    lo, hi = (subtract(P, congruence(system.A_exact(r), P)) for r in rho)
+    return lo, hi
 
 
 @dataclass(frozen=True)
@@ -109,9 +110,7 @@ class ExactVerification:
             return f"<ExactVerification INVALID: {'; '.join(self.reasons)}>"
         ends = ", ".join(format_lower_bound(m, 6) for m in self.endpoint_margin_lower)
         gamma = (
-            f"; gamma <= {format_upper_bound(self.gamma_upper_exact, 10)}"
-            if self.gamma_squared_upper is not None
-            else ""
+            f"; gamma <= {format_upper_bound(self.gamma_upper_exact, 10)}" if self.gamma_upper_exact is not None else ""
         )
         return f"<ExactVerification VALID: lambda_min(P) >= {format_lower_bound(self.lambda_min_P_lower, 6)}, endpoint margins >= {ends}{gamma}>"
 
@@ -123,7 +122,7 @@ def _finite_or_none(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
 
-def gamma_estimate(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> float | None:
+def gamma_estimate(system: System, rho: tuple[Fraction, Fraction], P: Matrix) -> float | None:
     """Smallest gamma with A_i^T P A_i <= gamma^2 P at both endpoints (float; None if P is not > 0).
 
     gamma^2 = max_i lambda_max(P^{-1} A_i^T P A_i), a generalised symmetric eigenproblem, solved
@@ -145,7 +144,7 @@ def gamma_estimate(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Mat
 
 
 def gamma_squared_upper_bound(
-    system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix, estimate: float
+    system: System, rho: tuple[Fraction, Fraction], P: Matrix, estimate: float
 ) -> Fraction | None:
     """A rational g2 with g2 P - A_i^T P A_i > 0 proved exactly at both endpoints, or None."""
     APA = [congruence(system.A_exact(r), P) for r in rho]
@@ -168,7 +167,7 @@ class ExactDecision:
     endpoint: tuple[ExactMatrix, ExactMatrix]  # P - A_d(rho_i)^T P A_d(rho_i), exactly
 
 
-def decide(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactDecision:
+def decide(system: System, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactDecision:
     """The decision of (lmi): P symmetric, P > 0 and both endpoint matrices > 0, exactly.
 
     What :func:`check_matrix` reports as ``valid``; a search calls it alone on its probes (a quarter of
@@ -192,7 +191,7 @@ def decide(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> 
     return ExactDecision(not reasons, tuple(reasons), P_pd, endpoint)
 
 
-def check_matrix(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactVerification:
+def check_matrix(system: System, rho: tuple[Fraction, Fraction], P: Matrix) -> ExactVerification:
     """Exact check of (lmi) for a given exact symmetric P on [rho_L, rho_U]: :func:`decide` and the bounds."""
     start = time.perf_counter()
     decision = decide(system, rho, P)
@@ -211,7 +210,7 @@ def check_matrix(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matri
     )
 
 
-def verify(cert) -> ExactVerification:
+def verify(cert: Certificate) -> ExactVerification:
     """Exact re-verification of a :class:`certify.certificate.Certificate`. Pure Fractions, no solver."""
     return check_matrix(cert.system, cert.rho, cert.P)
 

@@ -189,8 +189,8 @@ def frozen_interval(system: SampledSystem) -> FrozenInterval:
     rho = sp.Symbol("rho", positive=True)
     # the shipped Jury conditions (certify.derived) are field arithmetic: on sympy Rationals and a symbol
     # they give the exact polynomials in rho of this system
-    exact = [sp.Rational(x.numerator, x.denominator) for x in (system.k1, system.k2, system.Tc)]
-    conditions = [sp.expand(c) for c in derived.frozen_jury(*exact, rho)]
+    k1, k2, Tc = (sp.Rational(x.numerator, x.denominator) for x in (system.k1, system.k2, system.Tc))
+    conditions = [sp.expand(c) for c in derived.frozen_jury(k1, k2, Tc, rho)]
     roots = _positive_roots(conditions, rho)
     # one rational sample point strictly inside each piece between consecutive roots (exact, from the
     # disjoint isolating intervals): 0 < p_0 < r_1 <= b_1 < p_1 < a_2 <= r_2 < ... < r_n <= b_n < p_n

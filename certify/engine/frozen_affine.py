@@ -20,9 +20,11 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -32,13 +34,14 @@ from certify.engine.schur import is_schur_matrix
 from certify.numbers import format_exact
 
 
-def determinant(M: list[list[Fraction]]) -> Fraction:
+def determinant(M: Sequence[Sequence[Fraction | int]]) -> Fraction:
     """det M exactly: each row scaled to integers, then Bareiss's fraction-free elimination in Python integers
     (every division is exact), about ten times faster than Fraction elimination on the 28 x 28 C_2 of n = 8."""
-    rows, scale = [], Fraction(1)
+    rows: list[list[int]] = []
+    scale = Fraction(1)
     for row in M:
         if all(isinstance(x, int) for x in row):
-            rows.append(list(row))
+            rows.append([int(x) for x in row])
             continue
         common = math.lcm(*(Fraction(x).denominator for x in row)) if row else 1
         rows.append([int(Fraction(x) * common) for x in row])
@@ -60,7 +63,7 @@ def determinant(M: list[list[Fraction]]) -> Fraction:
     return sign * rows[n - 1][n - 1] * scale if n else Fraction(1)
 
 
-def second_compound(M: ExactMatrix) -> list[list[Fraction]]:
+def second_compound(M: Sequence[Sequence[Any]] | np.ndarray) -> list[list[Any]]:
     """C_2(M): the 2x2 minors of M, rows and columns indexed by the pairs i < j in lexicographic order."""
     pairs = list(itertools.combinations(range(len(M)), 2))
     return [[M[i][k] * M[j][m] - M[i][m] * M[j][k] for k, m in pairs] for i, j in pairs]
@@ -206,7 +209,10 @@ def guardian_roots_float(system: AffineSystem) -> list[float]:
         roots += _finite_real(eigvals(eye - A0, A1))
         roots += _finite_real(eigvals(eye + A0, -A1))
         if n > 1:
-            C = lambda M: np.array(second_compound(M), dtype=float)  # float minors of a float matrix
+
+            def C(M: np.ndarray) -> np.ndarray:  # float minors of a float matrix
+                return np.array(second_compound(M), dtype=float)
+
             C0, C2 = C(A0), C(A1)
             C1 = C(A0 + A1) - C0 - C2
             m = len(C0)

@@ -35,7 +35,9 @@ from typing import Any
 from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
-from certify.engine.family import frozen_lower_cap, frozen_upper_cap, is_family, rho_point
+from certify.engine.certificate import Certificate
+from certify.engine.exact import ExactVerification
+from certify.engine.family import System, frozen_lower_cap, frozen_upper_cap, is_family, rho_point
 from certify.engine.frozen import frozen_schur_exact, frozen_upper_float
 from certify.engine.system import SampledSystem
 from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_optional, format_value, positive
@@ -104,7 +106,11 @@ class IntervalSearch:
         return repr(self)[1:-1]
 
 
-def _exactly_valid(cert) -> bool:
+Best = tuple[Certificate, ExactVerification | None]  # a search's end: its certificate, verified in full or not yet
+IntervalOf = Callable[[Fraction], tuple[Fraction, Fraction]]
+
+
+def _exactly_valid(cert: Certificate) -> bool:
     """The decision of :func:`certify.engine.exact.verify` without its bounds (lambda_min, gamma).
 
     The search's probes need only the decision; the one end it reports is verified in full
@@ -113,12 +119,12 @@ def _exactly_valid(cert) -> bool:
     return exact.decide(cert.system, cert.rho, cert.P).valid
 
 
-def _verified(best):
-    """(certificate, full exact verification) of a search's end (None stays None)."""
-    return None if best is None else (best[0], exact.verify(best[0]))
+def _verified(best: Best) -> tuple[Certificate, ExactVerification]:
+    """(certificate, full exact verification) of a search's end."""
+    return best[0], exact.verify(best[0])
 
 
-def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
+def _attempt(system: System, lo: Fraction, hi: Fraction) -> Best | None:
     """(certificate, None) if [lo, hi] is exactly certified by a maximised-margin P, else None.
 
     Near the edge the solver's margin is of its own accuracy and may come out negative for an interval
@@ -126,18 +132,21 @@ def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
     margin, and the retries of :func:`certify.engine.lmi.solve_until` run when the direct one fails without a
     clean convergence (``retry_converged=False``: a search's probes past the edge fail by design).
     """
-    check = lambda solution: _exact_candidate(system, solution)
+
+    def check(solution: lmi.LmiSolution) -> tuple[bool, Certificate]:
+        return _exact_candidate(system, solution)
+
     tried = lmi.solve_until(system, lo, hi, check, retry_converged=False)
     return (tried.outcome, None) if tried.accepted else None
 
 
-def _exact_candidate(system: SampledSystem, solution):
+def _exact_candidate(system: System, solution: lmi.LmiSolution) -> tuple[bool, Certificate]:
     """(exactly valid, certificate) of a solver's candidate (the decision only, see :func:`_exactly_valid`)."""
     cert = lmi.candidate_certificate(system, solution)
     return _exactly_valid(cert), cert
 
 
-def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
+def _candidate(system: System, lo: Fraction, hi: Fraction) -> Certificate | None:
     """The rationalised maximised-margin P for [lo, hi] if the solver reports a positive margin (a hint only).
 
     The first finite candidate of :func:`certify.engine.lmi.solve_until` is taken, whatever its status (the
@@ -150,8 +159,12 @@ def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
 
 
 def _bracket(
-    system: SampledSystem, candidates: Sequence[Fraction], interval_of, missing: Fraction, budget: Budget | None
-):
+    system: System,
+    candidates: Sequence[Fraction],
+    interval_of: IntervalOf,
+    missing: Fraction,
+    budget: Budget | None,
+) -> tuple[Fraction | None, Best | None, Fraction, int]:
     """``bracket_outwards`` steered by the solver's margin, with the exact check on the last success only.
 
     Returns (exactly verified end or None, (certificate, verification), first failure, probes).  If that end's
@@ -168,10 +181,10 @@ def _bracket(
 
 
 def _search(
-    system: SampledSystem,
-    interval_of: Callable[[Fraction], tuple[Fraction, Fraction]],
+    system: System,
+    interval_of: IntervalOf,
     good: Fraction,
-    best,
+    best: Best,
     bad: Fraction,
     *,
     width: float,
@@ -179,7 +192,7 @@ def _search(
     midpoint: str,
     steps: int,
     budget: Budget | None = None,
-):
+) -> tuple[Fraction, Fraction, Best, int]:
     """Bisect between ``good`` (exactly verified, ``best`` = (certificate, verification)) and ``bad``.
 
     The bisection is steered by the solver's margin; the exact check runs once, on the end it reaches.
@@ -221,10 +234,10 @@ def _search(
 
 
 def _push_exactly(
-    system: SampledSystem,
-    interval_of,
+    system: System,
+    interval_of: IntervalOf,
     good: Fraction,
-    best,
+    best: Best,
     bad: Fraction,
     *,
     width: float,
@@ -233,7 +246,7 @@ def _push_exactly(
     steps: int,
     budget: Budget | None,
     doublings: int = 6,
-):
+) -> tuple[Fraction, Fraction, Best, int]:
     """Past the solver's edge: exact probes at the failed end and beyond (doubling the step), then an exact bisection.
 
     The solver's margin stops the steered bisection where it becomes of solver accuracy, which can be short of
@@ -243,7 +256,8 @@ def _push_exactly(
     Every end reported is exactly verified.
     """
     geometric = midpoint == "geometric"
-    origin, failed, up = good, [], bad > good
+    origin, up = good, bad > good
+    failed: list[Fraction] = []
     for k in range(doublings):
         if budget is not None and budget.expired("the exact continuation"):
             break
@@ -280,7 +294,7 @@ def _farther(x: Fraction, good: Fraction, up: bool) -> bool:
     return x > good if up else x < good
 
 
-def _before_limit(system: Any, interval_of, x: Fraction) -> bool:
+def _before_limit(system: Any, interval_of: IntervalOf, x: Fraction) -> bool:
     """Is [lo, hi] of this probe inside the frozen-stable range (past it no certificate exists)?"""
     lo, hi = interval_of(x)
     if is_family(system):
@@ -323,7 +337,7 @@ def max_upper(
     steps += [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
     candidates = [h for h in (round_digits(float(lo) + step, RHO_DIGITS + 4) for step in sorted(steps)) if lo < h < cap]
     good, best, bad, iterations = _bracket(system, candidates, lambda hi: (lo, hi), Fraction(cap), budget)
-    if good is None:
+    if good is None or best is None:  # best comes with good
         return IntervalSearch(
             "upper", lo, None, None, None, None, iterations, limit, time.perf_counter() - start, _stopped(budget)
         )
@@ -396,13 +410,14 @@ def min_lower(
     else:
         candidates = [c for c in (round_digits(float(hi * frac), RHO_DIGITS + 4) for frac in fractions) if c < hi]
     good, best, bad, iterations = _bracket(system, candidates, lambda lo: (lo, hi), fl, budget)
-    if good is None:
+    if good is None or best is None:  # best comes with good
         return IntervalSearch(
             "lower", None, hi, None, None, None, iterations, limit, time.perf_counter() - start, _stopped(budget)
         )
     if bad == fl:  # every bracketing point was certified: try the floor itself
         iterations += 1
-        if (result := _verified(_attempt(system, fl, hi))) is not None:
+        if (found := _attempt(system, fl, hi)) is not None:
+            result = _verified(found)
             return IntervalSearch(
                 "lower", fl, hi, result[0], result[1], (fl, Fraction(0)), iterations, limit, time.perf_counter() - start
             )

@@ -80,7 +80,7 @@ SCALING_INV = ((1, 0, 0), (0, 1, 0), (0, 1, -1))  # S is an involution: S S = I
 SHIFT_LIMIT = ((1, 0, 0), (0, 1, 0), (0, 0, 0))
 
 
-def _exact_matrix(rows) -> ExactMatrix:
+def _exact_matrix(rows: Any) -> ExactMatrix:
     return tuple(tuple(Fraction(x) for x in row) for row in rows)
 
 
@@ -151,13 +151,14 @@ def endpoint_maps(system: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     G0 = np.array(G_one, dtype=float) - G1
     J = np.array(system.solver_coordinates[2], dtype=float)
     Jt = J.T
-    maps = (
+    maps: tuple[Callable[[np.ndarray], np.ndarray], ...] = (
         lambda P: (P - Jt @ P @ J) / h - (G0.T @ P @ J + Jt @ P @ G0) - h * (G0.T @ P @ G0),
         lambda P: -(G1.T @ P @ J + Jt @ P @ G1) - h * (G0.T @ P @ G1 + G1.T @ P @ G0),
         lambda P: -h * (G1.T @ P @ G1),
     )
     basis = [np.eye(n * n)[j].reshape(n, n, order="F") for j in range(n * n)]
-    return tuple(np.column_stack([f(E).reshape(n * n, order="F") for E in basis]) for f in maps)  # type: ignore[return-value]
+    K0, K1, K2 = (np.column_stack([f(E).reshape(n * n, order="F") for E in basis]) for f in maps)
+    return K0, K1, K2
 
 
 class EndpointProblem:
@@ -221,8 +222,8 @@ class EndpointProblem:
 
 
 def _solution(
-    Ps,
-    t,
+    Ps: np.ndarray | None,
+    t: Any,
     status: str,
     present: bool,
     seconds: float,
@@ -246,7 +247,8 @@ def cached_maps(system: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def endpoint_values(system: Any, lo: Fraction, hi: Fraction) -> tuple[np.ndarray, np.ndarray]:
     """K(rho_L), K(rho_U): the endpoint maps of :func:`endpoint_maps` at the two ends."""
     K0, K1, K2 = cached_maps(system)
-    return tuple(K0 + rf * K1 + (rf * rf) * K2 for rf in (float(lo), float(hi)))  # type: ignore[return-value]
+    K_lo, K_hi = (K0 + rf * K1 + (rf * rf) * K2 for rf in (float(lo), float(hi)))
+    return K_lo, K_hi
 
 
 @lru_cache(maxsize=4)
@@ -265,10 +267,18 @@ def solve_endpoint_lmi(system: Any, rho_lo: Any, rho_hi: Any, contraction: float
     return _direct(lo, hi, endpoint_values(system, lo, hi), contraction, "direct", coordinates_float(system))
 
 
-def _direct(lo: Fraction, hi: Fraction, maps, contraction: float, attempt: str, S: np.ndarray) -> LmiSolution:
+def _direct(
+    lo: Fraction,
+    hi: Fraction,
+    maps: tuple[np.ndarray, np.ndarray],
+    contraction: float,
+    attempt: str,
+    S: np.ndarray,
+) -> LmiSolution:
     start = time.perf_counter()
+    K_lo, K_hi = maps
     try:
-        Ps, t, status = clarabel_form.solve(*maps, float(contraction), LMI_SOLVER_EPS)
+        Ps, t, status = clarabel_form.solve(K_lo, K_hi, float(contraction), LMI_SOLVER_EPS)
     except (ValueError, RuntimeError, OverflowError) as exc:  # Clarabel refuses non-finite data: no candidate
         Ps, t, status = None, None, f"solver_error: {exc}"
     present = status in clarabel_form.SOLUTION_PRESENT
@@ -287,7 +297,8 @@ def solve_rescaled(system: Any, rho_lo: Any, rho_hi: Any, contraction: float = 0
     n = system.n
     maps = [K - float(contraction) * np.eye(n * n) for K in endpoint_values(system, lo, hi)]
     weights = [1.0 / max(float(np.abs(K).max()), 1.0) for K in maps]
-    weighted = _direct(lo, hi, [w * K for w, K in zip(weights, maps)], 0.0, "rescaled", coordinates_float(system))
+    w_lo, w_hi = (w * K for w, K in zip(weights, maps))
+    weighted = _direct(lo, hi, (w_lo, w_hi), 0.0, "rescaled", coordinates_float(system))
     if weighted.P_scaled is None:
         return dataclasses.replace(weighted, contraction=float(contraction))
     margin = min(_block_margin(K, weighted.P_scaled) for K in maps)
@@ -347,7 +358,8 @@ def solve_until(
     Nothing accepted: the first attempt with a finite candidate is reported (else the first).
     """
     lo, hi = rho_interval(system, rho_lo, rho_hi)
-    reported, history = None, []
+    reported: Tried | None = None
+    history: list[tuple[str, str]] = []
     for name in attempts:
         solution = solve_attempt(name, system, lo, hi, contraction)
         history.append((name, solution.status))
@@ -358,6 +370,8 @@ def solve_until(
             reported = Tried(solution, outcome, False, ())
         if not retry_converged and solution.ok and solution.status == "optimal":
             break
+    if reported is None:  # attempts is empty
+        raise ValueError("solve_until needs at least one attempt")
     return dataclasses.replace(reported, history=tuple(history))
 
 
@@ -369,7 +383,7 @@ INTERFACES = {
 }
 
 
-def candidate_certificate(system: Any, solution: LmiSolution):
+def candidate_certificate(system: Any, solution: LmiSolution) -> Certificate:
     """Round the solver's P~ to decimals, map to the state exactly, and wrap it as a Certificate."""
     import clarabel  # deferred on purpose (see EndpointProblem): the version goes into the certificate's meta
 

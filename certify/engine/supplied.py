@@ -27,8 +27,8 @@ import numpy as np
 
 from certify.engine.certificate import Certificate, loads
 from certify.engine.exact import ExactVerification, check_matrix
+from certify.engine.family import System
 from certify.engine.linalg import congruence, to_float
-from certify.engine.system import SampledSystem
 from certify.numbers import interval
 
 #: the half-width of the printing rounding of (Pnum): 0.5e-4 * 1e6
@@ -69,7 +69,7 @@ def _min_eigvec(M: np.ndarray) -> tuple[float, np.ndarray]:
 
 
 def rounding_sensitivity(
-    system: SampledSystem, rho: tuple[Fraction, Fraction], P: Any, half_width: Fraction
+    system: System, rho: tuple[Fraction, Fraction], P: Any, half_width: Fraction
 ) -> dict[str, float]:
     """First-order bounds on how much entrywise rounding |E_ij| <= half_width moves each audited number.
 
@@ -103,7 +103,7 @@ def rounding_sensitivity(
     return out
 
 
-def audit_matrix(system: SampledSystem, rho_interval: Any, P: Any, rounding: Fraction | None = None) -> MatrixAudit:
+def audit_matrix(system: System, rho_interval: Any, P: Any, rounding: Fraction | None = None) -> MatrixAudit:
     """Run the appendix audit on an exact (or exactly parseable) P; ``rounding`` is the printing half-width."""
     rho = interval(rho_interval[0], rho_interval[1], "rho")
     cert = Certificate(system=system, rho=rho, P=P)  # validates shape, symmetry, exactness
@@ -144,7 +144,10 @@ def matches_printed(value: float, printed: str) -> bool:
     from decimal import Decimal
 
     d = Decimal(printed)
-    quantum = Decimal(1).scaleb(d.as_tuple().exponent)
+    exponent = d.as_tuple().exponent
+    if not isinstance(exponent, int):  # "n", "N", "F": a NaN or an infinity prints no precision
+        return False
+    quantum = Decimal(1).scaleb(exponent)
     return Decimal(repr(float(value))).quantize(quantum) == d.quantize(quantum)
 
 

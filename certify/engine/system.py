@@ -38,8 +38,15 @@ PAPER_COORDINATES = (
     ((1, 0, 0), (0, 1, 0), (0, 0, 0)),
 )
 
-_PAPER_COORDINATES_EXACT: tuple[ExactMatrix, ExactMatrix, ExactMatrix] = tuple(  # type: ignore[assignment]
-    tuple(tuple(Fraction(x) for x in row) for row in M) for M in PAPER_COORDINATES
+
+def _exact3x3(M: tuple[tuple[int, ...], ...]) -> ExactMatrix:
+    return tuple(tuple(Fraction(x) for x in row) for row in M)
+
+
+_PAPER_COORDINATES_EXACT: tuple[ExactMatrix, ExactMatrix, ExactMatrix] = (
+    _exact3x3(PAPER_COORDINATES[0]),
+    _exact3x3(PAPER_COORDINATES[1]),
+    _exact3x3(PAPER_COORDINATES[2]),
 )
 
 #: The paper's gains and sample period (Section 6), as exact decimal text: the one place they are typed.
@@ -103,7 +110,7 @@ class SampledSystem:
             states=("e", "w", "w_prev"),
             name=f"(Ad) k1={decimal_text(self.k1)} k2={decimal_text(self.k2)} Tc={decimal_text(self.Tc)}",
             scale=self.Tc,
-            coordinates=PAPER_COORDINATES,
+            coordinates=_PAPER_COORDINATES_EXACT,
         )
 
     # the interface every system of the engine offers (certify.engine.affine.AffineSystem offers the same) ------

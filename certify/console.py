@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sized
 from typing import TypeVar
 
 T = TypeVar("T")
@@ -20,9 +20,9 @@ def log(message: str) -> None:
 
 def progress(items: Iterable[T], total: int | None = None, desc: str = "", enabled: bool = True) -> Iterator[T]:
     """Yield ``items`` while reporting progress on stderr."""
-    if total is None:
+    if total is None and isinstance(items, Sized):
         try:
-            total = len(items)  # type: ignore[arg-type]
+            total = len(items)
         except TypeError:
             total = None
     if not enabled:

@@ -14,11 +14,10 @@ looked up on the module at call time, so the verdict rests on that call alone.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, TypeVar
+from typing import Any, Generic, TypeVar, overload
 
 from certify.auditing.config import AuditConfig
 from certify.deployed_loop import DeployedLoopResult, deployed_loop
@@ -63,25 +62,39 @@ THEOREM_CHAIN = (
 )
 
 
-def engine_result(method: Callable[[Any], T]) -> T:
+class engine_result(Generic[T]):
     """A read-only property computed once; a raised non-input exception is remembered and re-raised."""
-    name = method.__name__
 
-    @functools.wraps(method)
-    def get(self):
-        if name not in self._memo:
+    def __init__(self, method: Callable[[Any], T]) -> None:
+        self.method = method
+        self.name = method.__name__
+        self.__doc__ = method.__doc__  # as property shows its getter's
+
+    @overload
+    def __get__(self, obj: None, owner: type | None = None) -> engine_result[T]: ...
+
+    @overload
+    def __get__(self, obj: object, owner: type | None = None) -> T: ...
+
+    def __get__(self, obj: Any, owner: type | None = None) -> engine_result[T] | T:
+        if obj is None:
+            return self
+        memo = obj._memo
+        if self.name not in memo:
             try:
-                self._memo[name] = (True, method(self))
+                memo[self.name] = (True, self.method(obj))
             except CertifyError:
                 raise
             except Exception as exc:
-                self._memo[name] = (False, exc)
-        ok, value = self._memo[name]
+                memo[self.name] = (False, exc)
+        ok, value = memo[self.name]
         if not ok:
             raise value
-        return value
+        result: T = value
+        return result
 
-    return property(get)  # type: ignore[return-value]
+    def __set__(self, obj: object, value: object) -> None:
+        raise AttributeError(f"property {self.name!r} of {type(obj).__name__!r} object has no setter")
 
 
 @dataclass(frozen=True)
@@ -169,7 +182,8 @@ class AuditContext:
     @engine_result
     def frozen_ends(self) -> tuple[bool, bool]:
         """Exactly: is A_d Schur at rho_L, at rho_U?"""
-        return tuple(frozen.frozen_schur_exact(self.system, r) for r in self.rho)  # type: ignore[return-value]
+        lo, hi = (frozen.frozen_schur_exact(self.system, r) for r in self.rho)
+        return lo, hi
 
     @engine_result
     def witness(self) -> SwitchingWitness | None:

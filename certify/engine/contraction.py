@@ -57,7 +57,8 @@ def _rho(rho_interval: Any) -> tuple[Fraction, Fraction]:
 @cache
 def forcing_vector() -> tuple[Fraction, Fraction, Fraction]:
     """B of (forced), exactly, from the derivation."""
-    return tuple(Fraction(x) for x in derived.forcing_B())  # type: ignore[return-value]
+    b1, b2, b3 = (Fraction(x) for x in derived.forcing_B())
+    return b1, b2, b3
 
 
 # gamma --------------------------------------------------------------------------

@@ -95,7 +95,8 @@ def corner_margins(system: SampledSystem, domain: Domain, P: Matrix) -> tuple[Fr
 
 def lyapunov_holds(system: SampledSystem, rho: tuple[Fraction, Fraction], P: Matrix) -> tuple[bool, bool]:
     """P - A_d(rho_i)^T P A_d(rho_i) > 0 at rho_L, rho_U (exact)."""
-    return tuple(is_positive_definite(subtract(P, congruence(system.A_exact(r), P))) for r in rho)  # type: ignore[return-value]
+    lo, hi = (is_positive_definite(subtract(P, congruence(system.A_exact(r), P))) for r in rho)
+    return lo, hi
 
 
 def contraction_holds(

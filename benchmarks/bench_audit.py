@@ -6,8 +6,8 @@ measured in the same run (the baseline: build the problem from scratch and solve
 Prints seconds and the ratio to the baseline for: one audit of the paper
 config (cold: first in the process, and warm), one maximal-interval search
 (rho_L = 0.1, paper gains), and a sweep of the 100 configurations of
-audits/sweep-example.toml, then each goal of GOALS (issue 20) with its measured value and whether
-it is met.  Not a test: numbers depend on the machine and load.
+audits/sweep-example.toml, then each goal of GOALS (issue 20) with its measured value and
+PASS or MISS.  Not a test: numbers depend on the machine and load.
 """
 
 from __future__ import annotations
@@ -120,15 +120,17 @@ def main() -> None:
 
 
 def print_goals(rows, baseline: float) -> None:
-    """Each goal of GOALS against the row measured in this run (a goal whose row was skipped is not printed)."""
+    """Each goal of GOALS against the row measured in this run, PASS or MISS (a goal whose row was skipped: not run)."""
     measured = {what: secs for what, secs, _ in rows}
     print("\ngoals (issue 20), against the baseline of this run:")
     for what, limit, unit in GOALS:
         if what not in measured:
+            print(f"  {what}: not run (goal <= {limit:g}{unit})")
             continue
         value = measured[what] / baseline if unit == "x" else measured[what]
-        verdict = "met" if value <= limit else "NOT met"
+        verdict = "PASS" if value <= limit else "MISS"
         print(f"  {what}: {value:.1f}{unit} (goal <= {limit:g}{unit}): {verdict}")
+    print("  make mutation: <= 15 min with the same mutants and score: timed by `make mutation` itself, not here")
 
 
 LARGE_GRID = """title = "1000 points of the sweep-example kind: k2 x Tc at k1 = 10, rho_L = 0.1"

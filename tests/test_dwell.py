@@ -8,7 +8,7 @@ from fractions import Fraction as F
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from certify.engine import rational
@@ -146,19 +146,16 @@ def test_comparison_bound_hand_cases(cert):
     assert dwell.schedule_value(0.5 - 0.4) == F(1, 10)
 
 
-SCHEDULE = st.fractions(F(-9), F(9), max_denominator=10**12)  # held a, d values as decimals read back
+# what the recursion meets: schedule values read back as 12-digit decimals, levels and gamma as 16-digit decimals
+SCHEDULE = st.integers(-9 * 10**12, 9 * 10**12).map(lambda n: F(n, 10**12))
+LEVEL = st.integers(0, 3 * 10**16).map(lambda n: F(n, 10**16))  # below and past 1 (only min(S, 1) enters X)
+GAMMA = st.integers(5 * 10**15, 10**16).map(lambda n: F(n, 10**16))  # up to 1
 
 
 @settings(max_examples=300, deadline=None)
-@given(
-    st.fractions(F(0), F(3), max_denominator=10**16),  # S_(k-1): below and past 1 (only min(S, 1) enters X)
-    st.fractions(F(1, 2), F(1), max_denominator=10**16),  # gamma, up to 1
-    SCHEDULE.filter(lambda x: x != 0),
-    SCHEDULE,
-    SCHEDULE,
-    SCHEDULE,
-    st.sampled_from([1, 6, 16]),
-)
+@given(LEVEL, GAMMA, SCHEDULE.filter(lambda x: x != 0), SCHEDULE, SCHEDULE, SCHEDULE, st.sampled_from([1, 6, 16]))
+@example(F(1), F(1), F(1, 10), F(1, 10), F(0), F(0), 16)  # S = 1, nothing changes: S gamma alone
+@example(F(1) + F(1, 10**16), F(9, 10), F(-1, 2), F(1, 2), F(-8), F(8), 6)  # S just past 1, a_(k-1) < 0
 def test_one_comparison_step_is_the_fraction_expression_rounded_up(S, gamma, akm, ak, dk, dkm, digits):
     """The integer form of a comparison step is the value of its Fraction expression, rounded up once."""
     norms = dwell.JumpNorms(F(3, 7) + F(1, 10**15), F(2, 3), F(5, 11), F(1, 3), F(7, 9))

@@ -114,6 +114,22 @@ def test_the_ladder_certifies_a_short_interval_and_verify_rechecks_it(tmp_path, 
     assert code == 0 and checked["valid"] is True and checked["system"]["A1"] == FOUR.to_json()["A1"]
 
 
+def test_an_sos_certificate_past_the_quadratic_reach_is_written_and_rechecked(tmp_path, capsys):
+    # [0, 0.66]: past the quadratic reach 0.635 from 0, below the switching witness from 0.6907
+    path, cert = _write(tmp_path, FOUR, "f.json"), str(tmp_path / "s.json")
+    code, out = _run(capsys, "interval", "--system", path, "--rho", "0", "0.66", "--out", cert)
+    assert code == 0 and out["class"] == "sos4"
+    assert [row["class"] for row in out["classes"]] == ["quadratic", "sos4"]
+    written = json.loads(Path(cert).read_text())
+    assert written["schema"] == "certify.polynomial/1" and "family" in written
+    code, checked = _run(capsys, "verify", cert)
+    assert code == 0 and checked["valid"] is True
+    written["rho"] = ["0", "0.7"]  # into the refuted range: the same Gram matrices cannot hold there
+    Path(cert).write_text(json.dumps(written))
+    code, checked = _run(capsys, "verify", cert)
+    assert code == 1 and checked["valid"] is False
+
+
 def test_the_golden_pair_is_refuted_with_a_proved_witness(tmp_path, capsys):
     code, out = _run(capsys, "interval", "--system", _write(tmp_path, FOUR, "f.json"), "--rho", "0", "1",
                      "--class", "quadratic,sos4")  # fmt: skip

@@ -139,9 +139,9 @@ def _f(x: Fraction | None) -> str | None:
 def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
     """Each class in order until one certifies [lo, hi]; else a proved witness refutes it.
 
-    For a family the witness search runs right after the first switching class that does not certify (the SOS
-    classes cost far more at n states than the search), and a witness found skips the other switching classes:
-    it refutes every one of them (the rate class, a different statement, is still tried)."""
+    For a family a short witness search runs right after the first switching class that does not certify (the
+    SOS classes cost far more at n states than the search), and a witness found skips the other switching
+    classes: it refutes every one of them (the rate class, a different statement, is still tried)."""
     result, tried, last, witness, searched = None, [], None, None, False
     for cls in select(args.classes, args.delta):
         if witness is not None and cls.name != RATE:
@@ -162,7 +162,7 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         if result.verdict is not Verdict.INCONCLUSIVE:
             break
         if is_family(system) and cls.name != RATE and not searched and not args.no_refute:
-            witness, searched = refute_structured(system, lo, hi, _search_budget(budget)), True
+            witness, searched = refute_structured(system, lo, hi, _early_budget(budget)), True
     if result is None:  # the budget was spent before the first class
         result = Stopped(budget.reason())
     out = {
@@ -179,7 +179,7 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         if isinstance(out["refutation"], SwitchingWitness):
             out["refutation"] = {**out["refutation"].to_json(), "kind": "switching"}
     elif result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
-        if not searched:
+        if witness is None:  # the full search (a family's early one had a few seconds only)
             witness = refute_structured(system, lo, hi, _search_budget(budget))
         if witness is not None:
             out.update(
@@ -211,6 +211,15 @@ def _solver_record(result) -> dict:
     if not attempts:
         return {}
     return {"solver_status": result.status, "attempt": result.attempt, "attempts": [list(a) for a in attempts]}
+
+
+#: the seconds of a family's witness search between the classes (the golden pair's took 0.5 s, the 6-state
+#: family's 2.6 s); when it finds nothing the full search runs after the last class, as for the paper's loop
+EARLY_WITNESS_SECONDS = 3.0
+
+
+def _early_budget(budget: Budget) -> SearchBudget:
+    return SearchBudget(seconds=max(0.01, min(EARLY_WITNESS_SECONDS, budget.remaining())))
 
 
 def _search_budget(budget: Budget) -> SearchBudget:

@@ -304,3 +304,13 @@ def test_the_paper_plant_discretisation_is_control_sample_system():
     assert np.allclose(paper[:, 3], zoh.B[:, 1], rtol=0, atol=1e-15)
     assert paper[1, 2] == pytest.approx(zoh.B[1, 0], abs=1e-15) and paper[0, 2] == 0
     assert zoh.B[0, 0] == pytest.approx(a * Tc**2 / 2, rel=1e-9)
+
+
+def test_the_jsr_engine_takes_either_system_through_the_family_interface():
+    from certify.engine.jsr.ladder import jsr_ladder
+    from certify.engine.jsr.matrix_set import MatrixSet
+
+    result = jsr_ladder(MatrixSet.of_system(FOUR, 0, 1), seconds=5)
+    assert result.lower <= F(FOUR_JSR_01) * (1 + F(1, 10**12)) and F(FOUR_JSR_01) * (1 - F(1, 10**12)) <= result.upper
+    paper = SampledSystem.paper()
+    assert MatrixSet.of_system(paper, "0.1", "4").matrices == (paper.A_exact("0.1"), paper.A_exact(4))

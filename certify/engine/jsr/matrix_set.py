@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from certify.engine.family import as_family
 from certify.engine.linalg import ExactMatrix, Matrix, to_float
 from certify.errors import ParameterError
 from certify.numbers import format_exact, parse_exact
@@ -65,6 +66,13 @@ class MatrixSet:
         vertices = [tuple(tuple(a + r * b for a, b in zip(r0, r1)) for r0, r1 in zip(A0, A1)) for r in (lo, hi)]
         unique = vertices[:1] if lo == hi else vertices
         return cls(tuple(unique), {"kind": "affine", "rho": [format_exact(lo), format_exact(hi)]})
+
+    @classmethod
+    def of_system(cls, system: Any, lo: Any, hi: Any) -> MatrixSet:
+        """The vertex set {A(lo), A(hi)} of any system of :mod:`certify.engine.family` on [lo, hi]: the paper's
+        A_d(rho) of (Ad) or an affine family A0 + rho A1 (``system.A0``, ``system.A1``, exact)."""
+        family = as_family(system)
+        return cls.affine(family.A0, family.A1, lo, hi)
 
     @property
     def dimension(self) -> int:

@@ -13,6 +13,10 @@ loop adds three facts that :func:`deployed_loop` settles, each by exact rational
    the post-switch envelope, sustained drift rates, the ultimate bound with (g) residuals; which
    scenarios of Section 7 lie inside the theorem (:mod:`certify.sim.scenario_coverage`).
 
+When the given clip's box has no quadratic certificate (the paper's clip (0.5, 12)), (2) and (3) for the given
+clip come from the unit ball of a convex norm (:mod:`certify.deployed_convex`, ``certify.convex-region/1``); the
+ellipsoid analysis then runs on the recommended clip, beside it.
+
 Falsification in simulation (:mod:`certify.sim.falsify`) is evidence, never a proof: it tries to
 break every claim at 0.99 of its bound and reports the conservatism ratio.
 """
@@ -23,6 +27,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from certify import deployed_convex
 from certify.engine.classes import class_of
 from certify.engine.rational import round_down
 from certify.engine.region import certificate as region_file
@@ -36,6 +41,7 @@ from certify.numbers import format_exact, format_lower_bound, format_upper_bound
 from certify.sim import falsify as falsify_mod
 from certify.sim import scenario_coverage
 from certify.sim.schedules import A_RATE, D_RATE
+from certify.verdict import Verdict
 
 #: fractions of the admissible regime jump at which the dwell curve N*(J) is reported
 DWELL_CURVE = (Fraction(1, 4), Fraction(1, 2), Fraction(3, 4), Fraction(9, 10))
@@ -67,6 +73,8 @@ class DeployedLoopResult:
     scenarios: tuple = ()
     falsification: falsify_mod.FalsificationSummary | None = None
     tradeoff: tuple = ()
+    convex: deployed_convex.ConvexRegion | None = None  # the given clip's convex region (no quadratic box)
+    convex_falsification: falsify_mod.FalsificationSummary | None = None
     proved: tuple = ()
     not_proved: tuple = ()
     evidence: tuple = ()
@@ -74,6 +82,11 @@ class DeployedLoopResult:
     @property
     def certificate(self):
         return None if self.region is None else self.region.certificate
+
+    @property
+    def convex_certificate(self):
+        """The given clip's ``certify.convex-region/1`` certificate, exactly valid, or None."""
+        return None if self.convex is None else self.convex.certificate
 
     def __repr__(self) -> str:
         box = "certified" if self.box.certified else "not certified"
@@ -109,6 +122,8 @@ class DeployedLoopResult:
             "analysed_reason": self.analysed_reason,
             "region": None if self.region is None else self.region.to_json(),
             "region_certificate": None if cert is None else cert.to_json(),
+            "convex_region": None if self.convex is None else self.convex.to_json(),
+            "convex_falsification": None if self.convex_falsification is None else self.convex_falsification.to_json(),
             "own_optima": {k: v.to_json() for k, v in self.own_optima.items()},
             "dwell": None if self.dwell is None else self.dwell.to_json(),
             "dwell_curve": [d.to_json() for d in self.dwell_curve],
@@ -139,7 +154,7 @@ def _analysed_clip(box, recommended, region_clip):
         return box.clip, "the given clip: its rho box has a quadratic certificate"
     if recommended.clip is not None:
         return recommended.clip, (
-            "the recommended clip: the regional certificate needs a quadratically certified "
+            "the recommended clip: the ellipsoid needs a quadratically certified "
             "box, and the given clip's rho box has no quadratic certificate"
         )
     return None, "no certified clip contains [1/a_max, 1/a_min]: no regional analysis"
@@ -183,6 +198,7 @@ def deployed_loop(
     box_certifier: clip_mod.Certifier | None = None,
     region_clip: Any = None,
     dwell_jump: Any = None,
+    convex_region: bool = True,
     scenarios: bool = True,
     falsify: bool = True,
     greedy: bool = True,
@@ -196,7 +212,9 @@ def deployed_loop(
     certificate (its E is an ellipsoid); ``box_certifier`` (default: ``certifier``) decides assumption (1)
     alone and may be stronger (e.g. :func:`certify.engine.classes.certifier`: quadratic, then SOS).
     ``residuals``: None or (nu_bar, eps_u_bar) of (g).  ``region_clip`` overrides the clip the regional
-    analysis uses (default: the given clip if its box is certified, else the recommended clip).  The
+    analysis uses (default: the given clip if its box is certified, else the recommended clip).
+    ``convex_region``: when the given clip's box has no quadratic certificate (and is not refuted), solve the
+    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 10 s).  The
     remaining switches skip parts (scenario classification, falsification, the trade-off curve, the own
     optima) or bound the work of the protected-range chain (links each way; 0 skips it).
     """
@@ -223,6 +241,14 @@ def deployed_loop(
     )
     uniform = clip_mod.uniform_a_range(system, domain.clip, domain.a_range[1], certifier)
     analysed, reason = _analysed_clip(quadratic_box, recommended, region_clip)
+    convex = None
+    if convex_region and not quadratic_box.certified and box.result.verdict is not Verdict.REFUTED:
+        convex = deployed_convex.solve(system, domain)
+    convex_falsification = (
+        falsify_mod.falsify(convex.certificate, greedy=greedy)
+        if falsify and convex is not None and convex.valid
+        else None
+    )
     base = dict(
         system=system,
         domain=domain,
@@ -234,6 +260,8 @@ def deployed_loop(
         uniform_a_range=uniform,
         analysed_clip=analysed,
         analysed_reason=reason,
+        convex=convex,
+        convex_falsification=convex_falsification,
     )
     if analysed is None:
         return _finish(DeployedLoopResult(region=None, **base))
@@ -331,19 +359,36 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
             f"The recommended clip ({f(c[0])}, {f(c[1])}) contains [1/a_max, 1/a_min] and its box is certified "
             f"(balanced margin M = {f(r.recommended.margin)}, the widest the search certified)."
         )
+    if r.convex is not None:
+        _convex_statements(r, proved, not_proved, evidence)
     cert = r.certificate
     if cert is None:
         not_proved.append("No saturation and regime changes: no regional certificate (" + r.analysed_reason + ").")
         return proved, not_proved, evidence
     _region_statements(r, cert, proved, not_proved, f)
     if r.falsification is not None:
-        broken = r.falsification.broken
-        evidence.append(
-            f"Falsification: {len(r.falsification.trials)} trials at 0.99 of the bounds against open-loop and "
-            f"greedy alphahat adversaries, {len(broken)} saturated or diverged"
-            + (" -- A PROOF BUG: investigate." if broken else ".")
-        )
+        evidence.append(_falsification_sentence(r.falsification, "", False))  # its ratios: certify region's line
     return proved, not_proved, evidence
+
+
+def _falsification_sentence(summary: falsify_mod.FalsificationSummary, what: str, with_ratios: bool) -> str:
+    broken = summary.broken
+    ratios = ", ".join(f"{c.claim} {c.ratio:.3g}" for c in summary.conservatism if c.ratio is not None and with_ratios)
+    return (
+        f"Falsification{what}: {len(summary.trials)} trials at 0.99 of the bounds against open-loop and greedy "
+        f"alphahat adversaries, {len(broken)} saturated or diverged"
+        + (" -- A PROOF BUG: investigate." if broken else ".")
+        + (f" Smallest saturating size / proved bound: {ratios}." if ratios else "")
+    )
+
+
+def _convex_statements(r: DeployedLoopResult, proved: list, not_proved: list, evidence: list) -> None:
+    """The given clip's convex region: its sentences (:func:`certify.deployed_convex.statements`) and evidence."""
+    more, less = deployed_convex.statements(r.convex)
+    proved += more
+    not_proved += less
+    if r.convex_falsification is not None:
+        evidence.append(_falsification_sentence(r.convex_falsification, " of the convex region (B)", True))
 
 
 def _region_statements(r: DeployedLoopResult, cert, proved: list, not_proved: list, f) -> None:

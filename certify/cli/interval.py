@@ -24,7 +24,7 @@ from certify.atomic import check_output_file
 from certify.cli.arguments import add_force, seconds
 from certify.console import log
 from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
-from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
+from certify.engine.classes import CLASSES, LADDER, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
 from certify.engine.interval import min_lower
 from certify.engine.rate import decide as rate_decide
@@ -87,8 +87,9 @@ def add_arguments(parser) -> None:
         dest="classes",
         default=None,
         metavar="NAMES",
-        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: all, cheapest "
-        f"first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the budget is spent)",
+        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: "
+        f"{', '.join(LADDER)}, cheapest first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the "
+        "budget is spent; the convex classes, whose level sets are invariant for every rho, only when named)",
     )
     parser.add_argument(
         "--delta",

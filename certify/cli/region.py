@@ -3,7 +3,8 @@
 The deployed loop on the config's declared domain ([plant], [student] clip, [actuator] u_max),
 each of Theorem 1's three assumptions proved or refuted (:func:`certify.deployed_loop.deployed_loop`):
 the rho box of the clip and whether it is certified, the recommended clip, the regional
-certificate (admissible reference step, regime jumps, initial set), the dwell time, which
+certificate (admissible reference step, regime jumps, initial set; on the unit ball of a convex norm
+when the clip's box has no quadratic certificate), the dwell time, which
 scenarios of Section 7 lie inside the theorem, and the falsification in simulation with its
 conservatism ratios.  Exit 0 when all three assumptions are proved for the given clip, 1 when the
 box is refuted, 3 otherwise, 2 on bad input.
@@ -18,6 +19,7 @@ from pathlib import Path
 from certify.atomic import atomic_dir, check_output_dir
 from certify.auditing.config import PlantDomain, StudentConfig, load_audit_config
 from certify.cli.arguments import add_force
+from certify import deployed_convex
 from certify.console import log
 from certify.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.engine import classes
@@ -49,8 +51,8 @@ def add_arguments(parser) -> None:
         "--region-clip",
         nargs=2,
         metavar=("LO", "HI"),
-        help="clip of the regional analysis (default: the given clip if its box has a quadratic "
-        "certificate, else the recommended clip)",
+        help="clip of the ellipsoid's regional analysis (default: the given clip if its box has a quadratic "
+        "certificate, else the recommended clip, beside the convex region of the given clip)",
     )
     parser.add_argument(
         "--fast", action="store_true", help="skip the falsification in simulation and the trade-off curve"
@@ -59,8 +61,8 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--out",
         metavar="DIR",
-        help="write region.json (the regional certificate), deployed_loop.json and "
-        "the trade-off figure to DIR (atomically)",
+        help="write region.json (the ellipsoid's regional certificate), convex_region.json (the convex one), "
+        "deployed_loop.json and the trade-off figure to DIR (atomically)",
     )
     add_force(parser)
 
@@ -131,10 +133,17 @@ def _verdict(result: DeployedLoopResult) -> tuple[Verdict, str]:
     given = result.analysed_clip is not None and tuple(result.analysed_clip) == tuple(result.domain.clip)
     if result.box.result.verdict is Verdict.REFUTED:
         return Verdict.REFUTED, "the rho box of the clip is refuted: some rho sequence in it diverges"
+    convex = result.convex
+    if convex is not None and convex.dwell_proved:  # its norm certifies the box too (contraction at every rho)
+        return Verdict.CERTIFIED, (
+            "rho coverage, no saturation from B (the unit ball of a convex norm) and the dwell time are proved for "
+            "the given clip"
+        )
     if not result.box.certified:
         return Verdict.INCONCLUSIVE, "the rho box of the clip is not certified"
     if result.certificate is None or not given:
-        return Verdict.INCONCLUSIVE, f"no regional certificate for the given clip ({result.analysed_reason})"
+        why = result.analysed_reason if convex is None else deployed_convex.summary(convex)
+        return Verdict.INCONCLUSIVE, f"no regional certificate for the given clip ({why})"
     if result.dwell is None or result.dwell.samples is None:
         return Verdict.INCONCLUSIVE, "no dwell time for the declared regime changes"
     return Verdict.CERTIFIED, "rho coverage, no saturation from E and the dwell time are proved for the given clip"
@@ -161,6 +170,7 @@ def region_document(result: DeployedLoopResult) -> dict:
         "conservatism": None if falsification is None else falsification["conservatism"],
         "certificate": full["region_certificate"],
         "certificate_reason": None if cert is not None else result.analysed_reason,
+        "convex_region": full["convex_region"],
         "proved": full["proved"],
         "not_proved": full["not_proved"],
         "evidence": full["evidence"],
@@ -173,6 +183,8 @@ def _write(result: DeployedLoopResult, doc: dict, out: Path, Tc: float, force: b
         (tmp / "deployed_loop.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
         if result.certificate is not None:
             result.certificate.dump(tmp / "region.json")
+        if result.convex_certificate is not None:
+            result.convex_certificate.dump(tmp / "convex_region.json")
         if result.tradeoff:
             tradeoff_figure(result.tradeoff, tmp / "deployed_tradeoff.png", Tc=Tc)
     log(f"certify region: written to {out}")

@@ -6,10 +6,18 @@ For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting):
 | --- | --- | --- | --- |
 | ``quadratic`` | common quadratic xi^T P xi (lmi) | :func:`certify.engine.decide.certify_interval` | :func:`certify.engine.interval.max_upper` |
 | ``sos4``, ``sos6``, ``sos8`` | homogeneous polynomial of degree 4, 6, 8 | :func:`certify.engine.sos.search.certify_switching_sos` | :func:`certify.engine.sos.search.max_upper_sos` |
+| ``convex4``, ``convex6``, ``convex8`` | sos-convex polynomial norm of degree 4, 6, 8 (``certify.convex/1``) | :func:`certify.engine.convex.search.decide` | :func:`certify.engine.convex.search.max_interval` |
 
 A certificate of a lower class is one of every higher class (V = (x^T P x)^d, so the
 higher classes never lose an interval); each class's verdict is exact.  A proved
 switching witness refutes every class (no Lyapunov function of any kind exists).
+
+The convex classes are named, not tried by default (:data:`LADDER`): a degree-2d sos-convex norm is a
+degree-2d SOS certificate, so ``convex2d`` never reaches further than ``sos2d`` (measured from rho_L = 0.1:
+79.22 / 85.19 / 87.03 against 79.22 / 99.74 / 100.017).  What they add is invariance: every level set of a
+convex norm is invariant for every rho of the interval, which the regional certificate needs, and on that
+ladder (quadratic, convex4, convex6, convex8) each rung reaches further than the one before it (from
+rho_L = 0.05: 0.563, 3.52, 37.59, 55.54; docs/convex.md).
 
 Under a declared rate bound |rho_{k+1} - rho_k| <= delta (per sample) there is one more class,
 made by :func:`rate_class`: ``rate``, a parameter-dependent P(rho)
@@ -29,6 +37,8 @@ from certify.engine import decide, interval
 from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
+from certify.engine.convex import search as convex_search
+from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.rate import decide as rate_decide
 from certify.engine.rate import interval as rate_interval
 from certify.engine.sos import search as sos_search
@@ -59,21 +69,46 @@ def _sos(degree: int) -> CertificateClass:
     )
 
 
-#: Every class, cheapest first (the order ``certify interval`` tries them in).
-CLASSES: dict[str, CertificateClass] = {
-    c.name: c
-    for c in (
-        CertificateClass(
-            "quadratic",
-            "common quadratic Lyapunov function (lmi)",
-            lambda system, lo, hi: decide.certify_interval(system, lo, hi, refute=False),
-            lambda system, lo, budget: interval.max_upper(system, lo, budget=budget),
-        ),
-        _sos(4),
-        _sos(6),
-        _sos(8),
+def _convex_reach(system: SampledSystem, lo: Fraction, budget: Budget | None, degree: int) -> IntervalSearch:
+    """:func:`certify.engine.convex.search.max_interval` as the IntervalSearch the other classes return."""
+    reach = convex_search.max_interval(system, lo, budget=budget, degree=degree)
+    return IntervalSearch(
+        "upper",
+        reach.lo,
+        reach.hi,
+        reach.certificate,
+        reach.verification,
+        reach.bracket,
+        reach.probes,
+        None,
+        reach.seconds,
+        reach.stopped,
     )
+
+
+def _convex(degree: int) -> CertificateClass:
+    return CertificateClass(
+        f"convex{degree}",
+        f"sos-convex polynomial norm of degree {degree}: every level set invariant for every rho",
+        lambda system, lo, hi: convex_search.decide(system, lo, hi, degree=degree),
+        lambda system, lo, budget: _convex_reach(system, lo, budget, degree),
+    )
+
+
+_QUADRATIC = CertificateClass(
+    "quadratic",
+    "common quadratic Lyapunov function (lmi)",
+    lambda system, lo, hi: decide.certify_interval(system, lo, hi, refute=False),
+    lambda system, lo, budget: interval.max_upper(system, lo, budget=budget),
+)
+
+#: Every class by name: the stability ladder cheapest first, then the convex (invariant level set) classes.
+CLASSES: dict[str, CertificateClass] = {
+    c.name: c for c in (_QUADRATIC, _sos(4), _sos(6), _sos(8), _convex(4), _convex(6), _convex(8))
 }
+
+#: The classes ``certify interval`` tries by default, in order: each reaches further than the one before it.
+LADDER: tuple[str, ...] = ("quadratic", "sos4", "sos6", "sos8")
 
 RATE = "rate"
 
@@ -99,7 +134,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
     ``rate`` needs the rate bound ``delta``; by default it is tried last when ``delta`` is given.
     """
     if names is None:
-        return list(CLASSES.values()) + ([rate_class(delta)] if delta is not None else [])
+        return [CLASSES[n] for n in LADDER] + ([rate_class(delta)] if delta is not None else [])
     chosen = []
     for name in (n.strip() for n in names.split(",")):
         if name == RATE:
@@ -172,10 +207,12 @@ def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Refuted | 
 
 
 def class_of(result: Any) -> str:
-    """The class whose certificate ``result`` carries ("quadratic", "sos6", ...)."""
+    """The class whose certificate ``result`` carries ("quadratic", "sos6", "convex6", ...)."""
     cert = getattr(result, "certificate", None)
     if getattr(result, "delta", None) is not None:
         return RATE
+    if isinstance(cert, ConvexCertificate):
+        return f"convex{cert.degree}"
     degree = getattr(cert, "degree", None)
     return "quadratic" if degree is None else f"sos{degree}"
 
@@ -191,6 +228,7 @@ def unknown_width(certified: Fraction | None, refuted: Fraction | None, rho_lo: 
 __all__ = [
     "CertificateClass",
     "CLASSES",
+    "LADDER",
     "RATE",
     "rate_class",
     "TIGHT_ENOUGH",

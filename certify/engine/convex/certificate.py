@@ -275,9 +275,10 @@ class ConvexCertificate:
         object.__setattr__(cert, "stored_sha256", stored)
         return cert
 
-    def dump(self, path: str | os.PathLike) -> None:
-        """Write the certificate atomically (nothing half-written)."""
-        atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag="certificate")
+    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "certificate") -> None:
+        """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
+        wrote it or with ``force`` (:func:`certify.atomic.check_output_file`)."""
+        atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
 
 
 def _rho(value: Any) -> tuple[Fraction, Fraction]:

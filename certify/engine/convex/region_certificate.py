@@ -150,8 +150,8 @@ class ConvexRegionCertificate:
     def sha256(self) -> str:
         return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
-    def dump(self, path: str | os.PathLike) -> None:
-        atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag="convex region certificate")
+    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "convex region certificate") -> None:
+        atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
 
     def lyapunov_float(self, xi):
         """V(T xi) in floats for states xi of shape (3, batch): the simulator's adversaries only, never a proof."""

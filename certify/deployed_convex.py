@@ -1,0 +1,125 @@
+"""The deployed loop's regional certificate on a convex invariant set, for a clip whose box has no quadratic one.
+
+The ellipsoid E of :mod:`certify.engine.region` needs a common quadratic Lyapunov function on the clip's rho box;
+the paper's clip (0.5, 12) puts rho in [0.05, 10.8], where the quadratic class stops at 0.563.  The unit ball
+B = {V <= 1} of an sos-convex norm (``certify.convex-region/1``, :mod:`certify.engine.convex.region_check`) is
+invariant for every rho of the box, so it carries the same claims as E: no saturation on B (cornerbound), the
+reference step (reststep), the regime jump, d- and a-steps (jumpdir), and the dwell time (dwell) for full-range
+d-changes.  This module solves it for the given clip (:func:`solve`), re-checks it exactly (only the check makes it
+valid), and words each claim from the certificate's fields (:func:`statements`); :mod:`certify.deployed_loop`
+calls it, ``certify region`` and the audit print it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from certify.engine.convex.region_certificate import ConvexRegionCertificate
+from certify.engine.convex.region_solve import ConvexRegionResult, solve_convex_region
+from certify.engine.region.certificate import dwell_statement
+from certify.engine.region.domain import Domain
+from certify.engine.system import SampledSystem
+from certify.numbers import format_exact, format_lower_bound, format_upper_bound, short_text
+
+#: the degree of the deployed loop's convex norm: the lowest that certifies the paper's clip box (degree 4 stops
+#: at rho_U = 3.52 from 0.05, docs/convex.md)
+DEGREE = 6
+#: the objective of the regional SDP: the admissible reference step (one SDP; ``balanced`` adds two own-optimum
+#: solves for 0.4% more step and 0.3% more jump on the paper's clip, docs/convex.md)
+OBJECTIVE = "reference_step"
+
+
+@dataclass(frozen=True)
+class ConvexRegion:
+    """The solve on the given clip and its exact check (``valid`` only from :func:`region_check.check`)."""
+
+    result: ConvexRegionResult
+
+    @property
+    def certificate(self) -> ConvexRegionCertificate | None:
+        return self.result.certificate if self.valid else None
+
+    @property
+    def valid(self) -> bool:
+        return self.result.valid  # the check solve_convex_region ran: region_check.check, exact
+
+    @property
+    def dwell_proved(self) -> bool:
+        cert = self.certificate
+        return cert is not None and cert.claims.dwell is not None
+
+    def to_json(self) -> dict:
+        r, cert = self.result, self.certificate
+        claims = None if cert is None else cert.claims.core()
+        return {
+            "schema": None if cert is None else cert.core()["schema"],
+            "valid": self.valid,
+            "degree": r.degree,
+            "objective": r.objective,
+            "contraction_c": r.contraction,
+            "status": r.status,
+            "seconds": round(r.seconds, 3),
+            "reference_step": None if claims is None else claims["reference_step"],
+            "jumps": None if claims is None else {k: claims[k] for k in ("regime_jump", "d_step", "a_step")},
+            "dwell": None if claims is None else claims["dwell"],
+            "certificate": None if cert is None else cert.to_json(),
+        }
+
+
+def solve(system: SampledSystem, domain: Domain, degree: int = DEGREE, objective: str = OBJECTIVE) -> ConvexRegion:
+    """The convex regional certificate on ``domain`` (its clip's rho box), solved and checked exactly."""
+    return ConvexRegion(solve_convex_region(system, domain, degree=degree, objective=objective))
+
+
+def statements(region: ConvexRegion) -> tuple[list[str], list[str]]:
+    """(proved, not proved) sentences of the convex region; every number read from the certificate's claims, sizes
+    rounded down and bounds up (``tests/test_printed_claims.py`` re-derives each from the certificate)."""
+    cert = region.certificate
+    if cert is None:
+        return [], [f"No saturation on a convex invariant set of the given clip: {region.result.status}."]
+    cl, dom, Tc = cert.claims, cert.domain, cert.system.Tc
+    low, up, f = (lambda x: format_lower_bound(x, 6)), (lambda x: format_upper_bound(x, 6)), short_text
+    lo, hi = dom.rho_box
+    proved = [
+        f"With clip ({f(dom.clip[0])}, {f(dom.clip[1])}): every trajectory starting in B = {{N(xi) <= 1}}, the unit "
+        f"ball of a degree-{cert.norm.degree} sos-convex norm contracting at every rho in [{f(lo)}, {f(hi)}], stays "
+        "in B and never saturates, for any alphahat sequence in the clip and a, d constant (convex regional "
+        "certificate, exact).",
+        f"At rest, into B: reference steps |Delta r| <= {low(cl.reference_step)}, regime changes |Delta w| <= "
+        f"{low(cl.regime_jump)} along h = [-Tc, 1, 1], d-steps |Delta d| <= {low(cl.d_step)}"
+        + ("" if cl.a_step is None else f", a-steps |Delta a| <= {low(cl.a_step)} at the worst rest x2")
+        + " never saturate.",
+        f"On B: |x2| <= {up(cl.x2_bound)}, |e| <= {up(cl.error_bound)}, |u| <= {up(cl.action_bound)}.",
+    ]
+    not_proved = []
+    if cl.dwell is not None:
+        d = cl.dwell
+        proved.append(dwell_statement(d.samples, d.jump_mass, d.gain_mass, cl.x2_bound, Tc, "B"))
+    else:
+        not_proved.append("Regime changes on B: no dwell time keeps xi in B for the declared jump budget.")
+    return proved, not_proved
+
+
+def dwell_seconds(cert: ConvexRegionCertificate) -> Fraction | None:
+    """N* Tc of the certificate's dwell claim (exact), None without one."""
+    d = cert.claims.dwell
+    return None if d is None else d.samples * cert.system.Tc
+
+
+def summary(region: ConvexRegion) -> str:
+    """One line for a verdict: the kind and the claims (decimals on their safe side)."""
+    cert = region.certificate
+    if cert is None:
+        return f"no convex regional certificate ({region.result.status})"
+    cl = cert.claims
+    dwell = "" if cl.dwell is None else f", N* = {cl.dwell.samples} samples ({format_exact(dwell_seconds(cert))} s)"
+    return (
+        f"convex regional certificate (degree {cert.norm.degree}): steps <= {format_lower_bound(cl.reference_step, 6)}, "
+        f"jumps <= {format_lower_bound(cl.regime_jump, 6)}"
+        + ("" if cl.a_step is None else f", a-steps <= {format_lower_bound(cl.a_step, 6)}")
+        + dwell
+    )
+
+
+__all__ = ["DEGREE", "OBJECTIVE", "ConvexRegion", "solve", "statements", "dwell_seconds", "summary"]

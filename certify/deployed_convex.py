@@ -21,10 +21,13 @@ from certify.engine.region.certificate import dwell_statement
 from certify.engine.region.domain import Domain
 from certify.engine.system import SampledSystem
 from certify.numbers import format_exact, format_lower_bound, format_upper_bound, short_text
+from certify.sim import falsify as falsify_mod
 
 #: the degree of the deployed loop's convex norm: the lowest that certifies the paper's clip box (degree 4 stops
 #: at rho_U = 3.52 from 0.05, docs/convex.md)
 DEGREE = 6
+#: the multiple of every bound at which the falsification must saturate (evidence that the bounds are not vacuous)
+BREAK_FACTOR = 3.0
 #: the objective of the regional SDP: the admissible reference step (one SDP; ``balanced`` adds two own-optimum
 #: solves for 0.4% more step and 0.3% more jump on the paper's clip, docs/convex.md)
 OBJECTIVE = "reference_step"
@@ -70,6 +73,49 @@ class ConvexRegion:
 def solve(system: SampledSystem, domain: Domain, degree: int = DEGREE, objective: str = OBJECTIVE) -> ConvexRegion:
     """The convex regional certificate on ``domain`` (its clip's rho box), solved and checked exactly."""
     return ConvexRegion(solve_convex_region(system, domain, degree=degree, objective=objective))
+
+
+@dataclass(frozen=True)
+class ConvexEvidence:
+    """Falsification in simulation of the convex region's claims: evidence, never proof.  ``near`` at 0.99 of every
+    bound (with the conservatism ratios), ``far`` at :data:`BREAK_FACTOR` times them (which should saturate)."""
+
+    near: falsify_mod.FalsificationSummary
+    far: falsify_mod.FalsificationSummary
+    greedy: bool
+
+    def to_json(self) -> dict:
+        return {
+            "greedy": self.greedy,
+            "near": self.near.to_json(),
+            "far": {"factor": BREAK_FACTOR, **self.far.to_json()},
+        }
+
+    def sentence(self) -> str:
+        near, far = self.near, self.far
+        adversaries = "open-loop and greedy alphahat adversaries" if self.greedy else "open-loop alphahat adversaries"
+        ratios = ", ".join(f"{c.claim} {c.ratio:.3g}" for c in near.conservatism if c.ratio is not None)
+        return (
+            f"Falsification of the convex region (B): {len(near.trials)} trials at 0.99 of the bounds against "
+            f"{adversaries}, {len(near.broken)} saturated or diverged"
+            + (" -- A PROOF BUG: investigate" if near.broken else "")
+            + f"; at {BREAK_FACTOR:g} times the bounds {len(far.broken)} of {len(far.trials)} saturate"
+            + (f"; smallest saturating size / proved bound: {ratios}." if ratios else ".")
+        )
+
+
+def falsify(region: ConvexRegion, greedy: bool = False) -> ConvexEvidence | None:
+    """Try to break every claim of a valid convex region in simulation (:func:`certify.sim.falsify.falsify`).
+
+    ``greedy`` adds the greedy-u and greedy-V adversaries; greedy-V evaluates the certificate's V in Python at
+    every sample (measured on the paper's clip: 76 s with them, 7.6 s without; the same verdicts and ratios).
+    """
+    cert = region.certificate
+    if cert is None:
+        return None
+    near = falsify_mod.falsify(cert, greedy=greedy)
+    far = falsify_mod.falsify(cert, factor=BREAK_FACTOR, greedy=False, ratios=False)
+    return ConvexEvidence(near, far, greedy)
 
 
 def statements(region: ConvexRegion) -> tuple[list[str], list[str]]:
@@ -122,4 +168,15 @@ def summary(region: ConvexRegion) -> str:
     )
 
 
-__all__ = ["DEGREE", "OBJECTIVE", "ConvexRegion", "solve", "statements", "dwell_seconds", "summary"]
+__all__ = [
+    "DEGREE",
+    "OBJECTIVE",
+    "BREAK_FACTOR",
+    "ConvexRegion",
+    "ConvexEvidence",
+    "solve",
+    "falsify",
+    "statements",
+    "dwell_seconds",
+    "summary",
+]

@@ -74,7 +74,7 @@ class DeployedLoopResult:
     falsification: falsify_mod.FalsificationSummary | None = None
     tradeoff: tuple = ()
     convex: deployed_convex.ConvexRegion | None = None  # the given clip's convex region (no quadratic box)
-    convex_falsification: falsify_mod.FalsificationSummary | None = None
+    convex_falsification: deployed_convex.ConvexEvidence | None = None
     proved: tuple = ()
     not_proved: tuple = ()
     evidence: tuple = ()
@@ -199,6 +199,7 @@ def deployed_loop(
     region_clip: Any = None,
     dwell_jump: Any = None,
     convex_region: bool = True,
+    convex_greedy: bool = False,
     scenarios: bool = True,
     falsify: bool = True,
     greedy: bool = True,
@@ -214,7 +215,8 @@ def deployed_loop(
     ``residuals``: None or (nu_bar, eps_u_bar) of (g).  ``region_clip`` overrides the clip the regional
     analysis uses (default: the given clip if its box is certified, else the recommended clip).
     ``convex_region``: when the given clip's box has no quadratic certificate (and is not refuted), solve the
-    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 10 s).  The
+    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 7 s);
+    ``convex_greedy`` adds the greedy adversaries to its falsification (about 70 s more on the paper's clip).  The
     remaining switches skip parts (scenario classification, falsification, the trade-off curve, the own
     optima) or bound the work of the protected-range chain (links each way; 0 skips it).
     """
@@ -241,14 +243,8 @@ def deployed_loop(
     )
     uniform = clip_mod.uniform_a_range(system, domain.clip, domain.a_range[1], certifier)
     analysed, reason = _analysed_clip(quadratic_box, recommended, region_clip)
-    convex = None
-    if convex_region and not quadratic_box.certified and box.result.verdict is not Verdict.REFUTED:
-        convex = deployed_convex.solve(system, domain)
-    convex_falsification = (
-        falsify_mod.falsify(convex.certificate, greedy=greedy)
-        if falsify and convex is not None and convex.valid
-        else None
-    )
+    wanted = convex_region and not quadratic_box.certified and box.result.verdict is not Verdict.REFUTED
+    convex = deployed_convex.solve(system, domain) if wanted else None
     base = dict(
         system=system,
         domain=domain,
@@ -261,7 +257,7 @@ def deployed_loop(
         analysed_clip=analysed,
         analysed_reason=reason,
         convex=convex,
-        convex_falsification=convex_falsification,
+        convex_falsification=deployed_convex.falsify(convex, greedy=convex_greedy) if falsify and convex else None,
     )
     if analysed is None:
         return _finish(DeployedLoopResult(region=None, **base))
@@ -367,19 +363,13 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
         return proved, not_proved, evidence
     _region_statements(r, cert, proved, not_proved, f)
     if r.falsification is not None:
-        evidence.append(_falsification_sentence(r.falsification, "", False))  # its ratios: certify region's line
+        broken = r.falsification.broken
+        evidence.append(
+            f"Falsification: {len(r.falsification.trials)} trials at 0.99 of the bounds against open-loop and "
+            f"greedy alphahat adversaries, {len(broken)} saturated or diverged"
+            + (" -- A PROOF BUG: investigate." if broken else ".")
+        )
     return proved, not_proved, evidence
-
-
-def _falsification_sentence(summary: falsify_mod.FalsificationSummary, what: str, with_ratios: bool) -> str:
-    broken = summary.broken
-    ratios = ", ".join(f"{c.claim} {c.ratio:.3g}" for c in summary.conservatism if c.ratio is not None and with_ratios)
-    return (
-        f"Falsification{what}: {len(summary.trials)} trials at 0.99 of the bounds against open-loop and greedy "
-        f"alphahat adversaries, {len(broken)} saturated or diverged"
-        + (" -- A PROOF BUG: investigate." if broken else ".")
-        + (f" Smallest saturating size / proved bound: {ratios}." if ratios else "")
-    )
 
 
 def _convex_statements(r: DeployedLoopResult, proved: list, not_proved: list, evidence: list) -> None:
@@ -388,7 +378,7 @@ def _convex_statements(r: DeployedLoopResult, proved: list, not_proved: list, ev
     proved += more
     not_proved += less
     if r.convex_falsification is not None:
-        evidence.append(_falsification_sentence(r.convex_falsification, " of the convex region (B)", True))
+        evidence.append(r.convex_falsification.sentence())
 
 
 def _region_statements(r: DeployedLoopResult, cert, proved: list, not_proved: list, f) -> None:

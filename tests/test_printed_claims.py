@@ -17,6 +17,7 @@ import json
 import math
 import re
 from fractions import Fraction as F
+from importlib import resources
 
 import pytest
 
@@ -151,6 +152,59 @@ class Region:
         return beta < 1 and gamma_n <= 1 - beta
 
 
+def _root_up(x: F, n: int) -> F:
+    """A rational >= x^(1/n) (x >= 0), from an integer n-th root at DIGITS digits (Newton in integers)."""
+    scale = 10**DIGITS
+    target = -((-x.numerator * scale**n) // x.denominator)  # ceil(x scale^n)
+    r = 1 << ((target.bit_length() + n - 1) // n)  # >= the root
+    while True:
+        s = ((n - 1) * r + target // r ** (n - 1)) // n
+        if s >= r:
+            break
+        r = s
+    while r**n < target:
+        r += 1
+    return F(r, scale)
+
+
+class ConvexRegion:
+    """The fields of a certify.convex-region/1 document, as Fractions: V(x) = z(T x)^T Q z(T x) of degree 2d."""
+
+    def __init__(self, doc: dict):
+        self.doc = doc
+        s, d, norm = doc["system"], doc["domain"], doc["norm"]
+        self.k2, self.Tc = F(s["k2"]), F(s["Tc"])
+        self.a_range = tuple(F(x) for x in d["a_range"])
+        self.d_range = tuple(F(x) for x in d["d_range"])
+        self.clip = tuple(F(x) for x in d["clip"])
+        self.u_max = F(d["u_max"])
+        self.n = int(norm["degree"])  # the degree 2d of V
+        self.T, self.Q, self.decay = _mat(norm["coordinates"]), _mat(norm["Q"]), F(norm["decay"])
+        self.rho = tuple(F(x) for x in norm["rho"])
+        self.claims = doc["claims"]
+        self.bounds = {k: F(doc["bounds"][k]["M"]) for k in ("error", "w")}
+        self.corners = [F(c["M"]) for c in doc["bounds"]["corners"]]
+        self.h = [-self.Tc, F(1), F(1)]  # (jumpdir)
+        self.box = (self.a_range[0] * self.clip[0], self.a_range[1] * self.clip[1])
+        # the monomials of degree d in 3 variables, the order of certify's bases (graded, exponents descending)
+        d2 = self.n // 2
+        self.basis = [(i, j, d2 - i - j) for i in range(d2, -1, -1) for j in range(d2 - i, -1, -1)]
+
+    def V(self, x) -> F:
+        y = [sum(self.T[i][j] * F(x[j]) for j in range(3)) for i in range(3)]
+        z = [y[0] ** a * y[1] ** b * y[2] ** c for a, b, c in self.basis]
+        return sum(z[i] * self.Q[i][j] * z[j] for i in range(len(z)) for j in range(len(z)))
+
+    def inside(self, size: F, x) -> bool:
+        """size x lies in B = {V <= 1}: size^(2d) V(x) <= 1."""
+        return F(size) ** self.n * self.V(x) <= 1
+
+    def dwell_holds(self, samples: int, jump_mass: F) -> bool:
+        """(dwell) on B for d-changes: beta = J N(h) < 1 and decay^N <= (1 - beta)^(2d), N(h) bounded above."""
+        beta = jump_mass * _root_up(self.V(self.h), self.n)
+        return beta < 1 and _pow_up(self.decay, samples) <= (1 - beta) ** self.n
+
+
 def _checked(cert_doc: dict) -> object:
     """A certificate of any kind, re-read strictly and checked by certify's exact checker (the trust base)."""
     cert = kinds.KINDS[cert_doc["schema"]].from_json(json.loads(json.dumps(cert_doc)))
@@ -186,6 +240,39 @@ def _dwell_d_line(m, out):
     r = out["region"]
     J, N, seconds = F(m[1]), int(m[2]), F(m[3])
     assert seconds >= N * r.Tc and r.dwell_holds(N, J, F(0))
+
+
+def _convex_clip_line(m, out):
+    """B is invariant and unsaturated: certify's exact checker (the trust base) on the printed clip and box; the
+    norm's interval is the printed rho interval, which is the clip's box."""
+    b = out["convex"]
+    _checked(b.doc)
+    c0, c1, degree, lo, hi = F(m[1]), F(m[2]), int(m[3]), F(m[4]), F(m[5])
+    assert (c0, c1) == b.clip and degree == b.n and (lo, hi) == b.rho == b.box and b.decay < 1
+
+
+def _convex_rest_line(m, out):
+    b = out["convex"]
+    step, J, Dd = F(m[1]), F(m[2]), F(m[3])
+    assert b.inside(step, [1, 0, 0]) and b.inside(J, b.h) and b.inside(Dd, b.h)  # (reststep), (jumpdir)
+    if m[4] is not None:  # an a-step at the worst rest x2 = -d/a enters along h with |Delta w| = |Delta a| max|d|/a_min
+        worst = max(abs(x) for x in b.d_range) / b.a_range[0]
+        assert b.inside(F(m[4]) * worst, b.h)
+
+
+def _convex_bounds_line(m, out):
+    """|x2| <= X: (a_min X - max|d|)^(2d) >= M_w; |e| <= E: E^(2d) >= M_e; |u| <= U: U^(2d) >= k2^(2d) M_c."""
+    b = out["convex"]
+    X, E, U = F(m[1]), F(m[2]), F(m[3])
+    room = b.a_range[0] * X - max(abs(x) for x in b.d_range)
+    assert room >= 0 and room**b.n >= b.bounds["w"] and E**b.n >= b.bounds["error"]
+    assert U <= b.u_max and all(U**b.n >= b.k2**b.n * M for M in b.corners)
+
+
+def _convex_dwell_line(m, out):
+    b = out["convex"]
+    J, N, seconds = F(m[1]), int(m[2]), F(m[3])
+    assert seconds >= N * b.Tc and b.dwell_holds(N, J)
 
 
 def _box_line(m, out):
@@ -300,6 +387,34 @@ TEMPLATES = (
     ),
     (r"(\d+) of (\d+) scenario cases lie inside the theorem \(with the analysed clip\)\.", _scenario_line),
     (r"With the \(g\) residuals of the config, .*", _residual_line),
+    (
+        r"With clip \(" + NUMBER + ", " + NUMBER + r"\): every trajectory starting in B = \{N\(xi\) <= 1\}, the unit "
+        r"ball of a degree-(\d+) sos-convex norm contracting at every rho in \[" + NUMBER + ", " + NUMBER + r"\], "
+        r"stays in B and never saturates, for any alphahat sequence in the clip and a, d constant \(convex regional "
+        r"certificate, exact\)\.",
+        _convex_clip_line,
+    ),
+    (
+        r"At rest, into B: reference steps \|Delta r\| <= "
+        + NUMBER
+        + r", regime changes \|Delta w\| <= "
+        + NUMBER
+        + r" along h = \[-Tc, 1, 1\], d-steps \|Delta d\| <= "
+        + NUMBER
+        + r"(?:, a-steps \|Delta a\| <= "
+        + NUMBER
+        + r" at the worst rest x2)? never saturate\.",
+        _convex_rest_line,
+    ),
+    (r"On B: \|x2\| <= " + NUMBER + r", \|e\| <= " + NUMBER + r", \|u\| <= " + NUMBER + r"\.", _convex_bounds_line),
+    (
+        r"Changes of d of sum \|Delta d\| <= "
+        + NUMBER
+        + r", a held constant, per window of N\* = (\d+) samples \("
+        + NUMBER
+        + r" s\) from rest keep xi in B: no saturation\.",
+        _convex_dwell_line,
+    ),
 )
 
 
@@ -327,6 +442,9 @@ def _context(doc: dict) -> dict:
     dom = full["domain"]
     return {
         "region": None if doc["certificate"] is None else Region(doc["certificate"]),
+        "convex": None
+        if not (doc["convex_region"] or {}).get("valid")
+        else ConvexRegion(doc["convex_region"]["certificate"]),
         "domain": {k: tuple(F(x) for x in dom[k]) for k in ("clip", "a_range")},
         "box": full["rho_box"],
         "protected": full["protected_a_range"],
@@ -337,7 +455,8 @@ def _context(doc: dict) -> dict:
 
 @pytest.fixture(scope="module")
 def paper_region() -> dict:
-    return _region_json()  # the paper's clip (0.5, 12): sos6 box, regional analysis on the recommended clip
+    # the paper's clip (0.5, 12): sos6 box, the convex region on the given clip, the ellipsoid on the recommended clip
+    return _region_json()
 
 
 @pytest.fixture(scope="module")
@@ -350,6 +469,31 @@ def test_every_proved_sentence_of_certify_region_is_implied_by_a_certificate_in_
     doc = request.getfixturevalue(which)
     assert doc["proved"] and doc["certificate"] is not None
     _check_proved(doc["proved"], _context(doc))
+
+
+def test_the_paper_clip_is_certified_on_a_convex_invariant_set_and_every_sentence_of_it_is_derived(paper_region):
+    """The verdict for the paper's own clip rests on the convex region; each of its four sentences is printed and
+    re-derived (a missing sentence or a printed size above the certificate's fails)."""
+    doc = paper_region
+    assert doc["exit_code"] == 0 and doc["verdict"] == "certified" and "B (the unit ball" in doc["reason"]
+    convex = _context(doc)["convex"]
+    assert convex is not None and convex.clip == (F(1, 2), F(12))
+    printed = [line for line in doc["proved"] if "into B" in line or "in B" in line or line.startswith("On B")]
+    assert len(printed) == 4
+    claims = doc["convex_region"]["certificate"]["claims"]
+    assert doc["convex_region"]["reference_step"] == claims["reference_step"]
+    assert doc["convex_region"]["dwell"]["samples"] == claims["dwell"]["samples"]
+
+
+def test_the_convex_templates_refuse_a_size_the_certificate_does_not_prove(paper_region):
+    """The re-derivations can fail: the printed reference step raised by 1% (the claims have 6 digits and sit within
+    1e-5 of their exact limits, rounded down), a dwell time one sample short of the one the check needs."""
+    out = _context(paper_region)
+    b = out["convex"]
+    step = F(b.claims["reference_step"])
+    assert b.inside(step, [1, 0, 0]) and not b.inside(step * F(101, 100), [1, 0, 0])
+    N = b.claims["dwell"]["samples"]
+    assert b.dwell_holds(N, F(8)) and not b.dwell_holds(N * 99 // 100, F(8))
 
 
 def test_the_dwell_claim_budgets_the_a_changes_its_sentence_admits(tight_region):
@@ -376,10 +520,57 @@ def paper_audit():
 
 
 def test_the_audit_deployed_loop_items_are_implied_by_the_certificates(paper_audit):
+    """The paper's clip (0.5, 12): (2) and (3) from the convex regional certificate, each number re-derived."""
     deployed = paper_audit.engine.deployed
+    assert paper_audit.deployment == "deployed loop: certified on the declared domain"
+    convex = ConvexRegion(deployed.convex_certificate.to_json())
+    _checked(convex.doc)
+    out = {"convex": convex}
+    saturation = paper_audit.item("assumption.saturation").detail
+    m = re.search(
+        r"never saturates \(\|u\| <= " + NUMBER + r"\); at rest: reference steps <= " + NUMBER + r", regime jumps "
+        r"\|Delta w\| <= "
+        + NUMBER
+        + r" along \[-Tc, 1, 1\], d-steps <= "
+        + NUMBER
+        + r", a-steps <= "
+        + NUMBER
+        + r" \(convex regional certificate certify.convex-region/1, exact\)",
+        saturation,
+    )
+    assert m is not None, saturation
+    assert F(m[1]) == convex.u_max and convex.clip == deployed.domain.clip
+    _convex_rest_line([None, m[2], m[3], m[4], m[5]], out)
+    regimes = paper_audit.item("assumption.regimes").detail
+    sentence = re.search(r"changes of d .*? from rest keep xi in B: no saturation", regimes)
+    assert sentence is not None, regimes
+    line = "C" + sentence[0][1:] + "."
+    m = re.fullmatch(TEMPLATES[-1][0], line)
+    assert m is not None, line
+    _convex_dwell_line(m, out)
+    rho = paper_audit.item("assumption.rho").detail
+    m = re.search(r"puts rho = a alphahat in \[" + NUMBER + ", " + NUMBER + r"\]", rho)
+    box = deployed.box
+    assert m is not None and (F(m[1]), F(m[2])) == box.box == convex.box  # exact: "that box is certified" follows
+    cert = _checked(box.result.certificate.to_json())
+    assert cert.rho[0] <= box.box[0] and box.box[1] <= cert.rho[1]
+    assert f"({'quadratic' if getattr(cert, 'degree', None) is None else f'sos{cert.degree}'}, exact)" in rho
+
+
+def test_the_audit_of_a_quadratic_box_states_the_ellipsoid_claims(tmp_path):
+    """A clip whose box has a quadratic certificate: (2) and (3) from the ellipsoid E, each number re-derived."""
+    paper = (resources.files("certify.audits") / "paper.toml").read_text(encoding="utf-8")
+    assert 'clip = ["0.5", "12"]' in paper
+    for name in ("paper_P.json",):  # the files the config names, beside it
+        (tmp_path / name).write_text((resources.files("certify.audits") / name).read_text(encoding="utf-8"))
+    config = tmp_path / "tight.toml"
+    config.write_text(paper.replace('clip = ["0.5", "12"]', 'clip = ["10/9", "10"]'), encoding="utf-8")
+    result = certify.audit(config)
+    assert result.deployment == "deployed loop: certified on the declared domain"
+    deployed = result.engine.deployed
     region = Region(deployed.certificate.to_json())
     out = {"region": region}
-    saturation = paper_audit.item("assumption.saturation").detail
+    saturation = result.item("assumption.saturation").detail
     m = re.search(
         r"never saturates \(\|u\| <= " + NUMBER + r"\); at rest: reference steps <= " + NUMBER + r", regime jumps "
         r"\|Delta w\| <= " + NUMBER + r" along \[-Tc, 1, 1\], d-steps <= " + NUMBER + r" \(regional certificate",
@@ -388,20 +579,12 @@ def test_the_audit_deployed_loop_items_are_implied_by_the_certificates(paper_aud
     assert m is not None, saturation
     assert F(m[1]) == region.u_max and region.invariant_and_unsaturated()
     _rest_line([None, m[2], m[3], m[4], None], out)
-    regimes = paper_audit.item("assumption.regimes").detail
+    regimes = result.item("assumption.regimes").detail
     sentence = re.search(r"regime changes of mass .*? from rest keep xi in E: no saturation", regimes)
     assert sentence is not None, regimes
-    line = "R" + sentence[0][1:] + "."
-    m = re.fullmatch(TEMPLATES[2][0], line)
-    assert m is not None, line
+    m = re.fullmatch(TEMPLATES[2][0], "R" + sentence[0][1:] + ".")
+    assert m is not None
     _dwell_mass_line(m, out)
-    rho = paper_audit.item("assumption.rho").detail
-    m = re.search(r"puts rho = a alphahat in \[" + NUMBER + ", " + NUMBER + r"\]", rho)
-    box = deployed.box
-    assert m is not None and (F(m[1]), F(m[2])) == box.box  # exact: "that box is certified" follows
-    cert = _checked(box.result.certificate.to_json())
-    assert cert.rho[0] <= box.box[0] and box.box[1] <= cert.rho[1]
-    assert f"({'quadratic' if getattr(cert, 'degree', None) is None else f'sos{cert.degree}'}, exact)" in rho
 
 
 def test_a_dwell_claim_prints_only_the_budget_it_proves():

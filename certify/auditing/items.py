@@ -19,6 +19,7 @@ from certify.auditing.config import REPORTING_ITEMS
 from certify.auditing.context import THEOREM_CHAIN, AuditContext
 from certify.engine.classes import class_of
 from certify.engine.rate.deployed import CONSTANT_GAIN_CAVEAT
+from certify.engine.region.certificate import dwell_statement
 from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value, short_text
 from certify.sim import scenario_coverage
 from certify.tolerances import AUDIT_FROZEN_NEAR, AUDIT_MIN_COVERAGE
@@ -338,10 +339,34 @@ def _analysed_is_given(d) -> bool:
     return d.analysed_clip is not None and tuple(d.analysed_clip) == tuple(d.domain.clip)
 
 
+def _convex_saturation(d) -> Finding:
+    """(2) for the given clip from the unit ball B of a convex norm (certify.convex-region/1)."""
+    cert = d.convex_certificate
+    cl, low = cert.claims, lambda x: format_lower_bound(x, 6)
+    claims = (
+        f"from any state in B = {{N(xi) <= 1}} (a degree-{cert.norm.degree} sos-convex norm, invariant for every rho "
+        f"of the box) the actuator never saturates (|u| <= {format_value(d.domain.u_max)}); at rest: reference steps "
+        f"<= {low(cl.reference_step)}, regime jumps |Delta w| <= {low(cl.regime_jump)} along [-Tc, 1, 1], d-steps <= "
+        f"{low(cl.d_step)}"
+        + ("" if cl.a_step is None else f", a-steps <= {low(cl.a_step)}")
+        + " (convex regional certificate certify.convex-region/1, exact)"
+    )
+    data = {
+        "clip": d.domain.clip,
+        "reference_step": cl.reference_step,
+        "regime_jump": cl.regime_jump,
+        "d_step": cl.d_step,
+        "a_step": cl.a_step,
+    }
+    return Finding(Status.PASS, claims, data)
+
+
 def assumption_saturation(ctx: AuditContext) -> Finding:
     d = ctx.deployed
     if d is None:
         return Finding(Status.SKIP, _NOT_DECLARED)
+    if d.convex_certificate is not None:
+        return _convex_saturation(d)
     cert = d.certificate
     if cert is None:
         return Finding(Status.INCONCLUSIVE, f"no regional certificate: {d.analysed_reason}")
@@ -367,10 +392,26 @@ def assumption_saturation(ctx: AuditContext) -> Finding:
     )
 
 
+def _convex_regimes(d) -> Finding:
+    """(3) for the given clip from the dwell claim of the convex regional certificate (its sentence, nothing wider)."""
+    cert = d.convex_certificate
+    claim = cert.claims.dwell
+    if claim is None:
+        return Finding(Status.INCONCLUSIVE, "no dwell-time theorem: no dwell time keeps the state in B")
+    statement = dwell_statement(
+        claim.samples, claim.jump_mass, claim.gain_mass, cert.claims.x2_bound, cert.system.Tc, "B"
+    )
+    text = f"{statement[0].lower()}{statement[1:].rstrip('.')} (dwell on a convex norm's unit ball, exact)"
+    data = {"dwell_samples": claim.samples, "jump_mass": claim.jump_mass, "gain_mass": claim.gain_mass}
+    return Finding(Status.PASS, text, data)
+
+
 def assumption_regimes(ctx: AuditContext) -> Finding:
     d = ctx.deployed
     if d is None:
         return Finding(Status.SKIP, _NOT_DECLARED)
+    if d.convex_certificate is not None:
+        return _convex_regimes(d)
     claim = None if d.certificate is None else d.certificate.claims.dwell
     if d.dwell is None or d.dwell.samples is None or claim is None:
         why = d.analysed_reason if d.certificate is None else "no dwell time keeps the state in E for the jump budget"
@@ -504,7 +545,7 @@ ITEMS: tuple[Item, ...] = (
     ),
     Item(
         "assumption.saturation",
-        "deployed loop (2): no saturation from the regional certificate's ellipsoid",
+        "deployed loop (2): no saturation from the regional certificate's invariant set (ellipsoid, or a convex norm's ball)",
         _deployment_required,
         FIG_TRADEOFF,
         assumption_saturation,

@@ -16,10 +16,10 @@ import json
 from fractions import Fraction
 from pathlib import Path
 
+from certify import deployed_convex
 from certify.atomic import atomic_dir, check_output_dir
 from certify.auditing.config import PlantDomain, StudentConfig, load_audit_config
 from certify.cli.arguments import add_force
-from certify import deployed_convex
 from certify.console import log
 from certify.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.engine import classes
@@ -117,6 +117,7 @@ def run(args) -> int:
         box_certifier=classes.certifier(refute=True),
         region_clip=region_clip,
         falsify=not args.fast,
+        convex_greedy=True,  # certify region is the full evidence: greedy-u and greedy-V on B too (about 70 s)
         tradeoff_points=0 if args.fast else 6,
     )
     doc = region_document(result)

@@ -35,10 +35,10 @@ from typing import Any
 
 from certify.engine import decide, interval
 from certify.engine.budget import Budget
-from certify.engine.frozen import frozen_schur_exact
-from certify.engine.interval import IntervalSearch
 from certify.engine.convex import search as convex_search
 from certify.engine.convex.certificate import ConvexCertificate
+from certify.engine.frozen import frozen_schur_exact
+from certify.engine.interval import IntervalSearch
 from certify.engine.rate import decide as rate_decide
 from certify.engine.rate import interval as rate_interval
 from certify.engine.sos import search as sos_search

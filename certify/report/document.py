@@ -195,6 +195,16 @@ def _reporting(result) -> Section:
     )
 
 
+#: the file of an audit folder holding the given clip's convex regional certificate
+CONVEX_REGION_FILE = "convex_region.json"
+
+
+def convex_region_certificate(result):
+    """The deployed loop's exactly valid ``certify.convex-region/1`` certificate of the given clip, or None."""
+    deployed = result.engine.deployed if result.engine is not None else None
+    return None if deployed is None else deployed.convex_certificate
+
+
 def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert_doc: dict | None) -> Document:
     """The report of one audit.
 
@@ -219,10 +229,23 @@ def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert
     sections.append(Section("What is not proved", (BulletList(NOT_PROVED),)))
     deployed = result.engine.deployed if result.engine is not None else None
     if deployed is not None:
+        convex = convex_region_certificate(result)
+        file_note = (
+            ()
+            if convex is None
+            else (
+                Paragraph(
+                    f"The convex regional certificate of the given clip is `{CONVEX_REGION_FILE}` "
+                    f"(certify.convex-region/1, sha256 {convex.sha256()[:16]}); check it with "
+                    f"`certify verify {CONVEX_REGION_FILE}`."
+                ),
+            )
+        )
         sections.append(
             Section(
                 "The deployed loop (Theorem 1's three assumptions on the declared domain)",
                 (
+                    *file_note,
                     Paragraph("Proved (exact arithmetic):"),
                     BulletList(deployed.proved),
                     Paragraph("Not proved:"),
@@ -240,6 +263,8 @@ def build_document(result, figures: dict[str, tuple[str | None, str, str]], cert
 
 
 __all__ = [
+    "CONVEX_REGION_FILE",
+    "convex_region_certificate",
     "Document",
     "Section",
     "Paragraph",

@@ -1,4 +1,5 @@
-"""Write an audit report folder atomically: report.md, report.html, certificate.json, audit.json, PNGs.
+"""Write an audit report folder atomically: report.md, report.html, certificate.json, audit.json, PNGs, and
+convex_region.json when the deployed loop's given clip rests on a convex regional certificate.
 
 Everything is built in a temporary sibling folder and moved into place whole
 (:func:`certify.atomic.atomic_dir`), so a failure leaves the old report or none.
@@ -15,7 +16,7 @@ from certify.atomic import atomic_dir
 from certify.report import html, markdown
 from certify.report.audit_json import audit_document
 from certify.report.certificate_file import certificate_document
-from certify.report.document import build_document
+from certify.report.document import CONVEX_REGION_FILE, build_document, convex_region_certificate
 from certify.report.figures import draw_all
 
 #: the command named in the marker of an audit report folder
@@ -34,6 +35,9 @@ def write_report(result, out: str | Path, cert_doc: dict[str, Any] | None = None
         (tmp / "report.html").write_text(html.render_html(doc, tmp), encoding="utf-8")
         if cert_doc is not None:
             (tmp / "certificate.json").write_text(json.dumps(cert_doc, indent=2) + "\n", encoding="utf-8")
+        convex = convex_region_certificate(result)
+        if convex is not None:
+            convex.dump(tmp / CONVEX_REGION_FILE)
         (tmp / "audit.json").write_text(json.dumps(audit_document(result, cert_doc), indent=2) + "\n", encoding="utf-8")
     return Path(out)
 

@@ -967,6 +967,33 @@ ONE_OF_THEM = (
         "    for k, (bound, line) in enumerate(zip(cert.corners[-1:], _corner_lines(system, domain, norm)[-1:])):",
         ("tests/test_convex_region.py::test_tampering_any_field_makes_the_certificate_invalid_or_malformed",),
     ),
+    Mutant(
+        "deployed-convex-valid-by-the-solve",
+        "convex-region",
+        "certify/deployed_convex.py",
+        "        return self.result.valid  # the check solve_convex_region ran: region_check.check, exact",
+        "        return self.result.certificate is not None",
+        ("tests/test_deployed_convex.py::test_a_convex_region_is_valid_only_by_its_exact_check",),
+    ),
+    Mutant(
+        "region-verdict-without-the-convex-dwell-claim",
+        "convex-region",
+        "certify/cli/region.py",
+        "    if convex is not None and convex.dwell_proved:",
+        "    if convex is not None and convex.valid:",
+        ("tests/test_deployed_convex.py::test_certify_region_certifies_the_given_clip_only_with_the_dwell_claim",),
+    ),
+    Mutant(
+        "audit-regimes-without-the-convex-dwell-claim",
+        "convex-region",
+        "certify/auditing/items.py",
+        "    if claim is None:",
+        "    if False:",
+        (
+            "tests/test_deployed_convex.py::"
+            "test_the_audit_items_pass_on_the_convex_region_and_the_dwell_item_needs_its_claim",
+        ),
+    ),
 )
 MUTANTS = MUTANTS + ONE_OF_THEM
 

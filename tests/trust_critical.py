@@ -228,8 +228,13 @@ KINDS: tuple[Kind, ...] = (
             ),
             Module("certify/engine/convex/bounds.py"),  # exact SOS bounds of a linear form over {V <= 1}
             Module("certify/engine/convex/roots.py"),  # integer n-th roots: the claims' N = V^(1/2d)
+            # the deployed loop's use of it: valid only by the check, the verdict and the audit items need the dwell
+            # (its properties ConvexRegion.valid / .certificate / .dwell_proved: decorated, so guard rows only)
+            Module("certify/deployed_convex.py", only=("statements",)),
+            Module("certify/cli/region.py", only=("_verdict",)),
+            Module("certify/auditing/items.py", only=("_convex_saturation", "_convex_regimes")),
         ),
-        tests=("tests/test_convex_region.py", "tests/test_convex_exact.py"),
+        tests=("tests/test_convex_region.py", "tests/test_convex_exact.py", "tests/test_deployed_convex.py"),
     ),
     Kind(
         "certify.rate/1",  # parameter-dependent P(rho) under |rho_{k+1} - rho_k| <= delta

@@ -1,0 +1,105 @@
+"""The deployed loop's convex region (certify.deployed_convex): valid only by the exact check, the verdict of
+``certify region`` and the audit items only with a dwell claim, and every printed number read from the certificate."""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import json
+from fractions import Fraction as F
+from types import SimpleNamespace
+
+import pytest
+
+from certify import deployed_convex
+from certify.auditing import items
+from certify.auditing.checklist import Status
+from certify.cli.region import _verdict
+from certify.engine.convex import region_check
+from certify.engine.convex.region_certificate import from_json, loads
+from certify.engine.region.domain import Domain
+from certify.engine.system import SampledSystem
+from certify.numbers import format_lower_bound, format_upper_bound
+from certify.verdict import Verdict
+
+PAPER = SampledSystem.paper()
+DOMAIN = Domain.of(("0.1", "0.9"), ("0", "8"), ("0.5", "12"), "12000")  # the paper's clip: no quadratic box
+
+
+@pytest.fixture(scope="module")
+def region() -> deployed_convex.ConvexRegion:
+    solved = deployed_convex.solve(PAPER, DOMAIN)
+    assert solved.valid, solved.result.status
+    return solved
+
+
+def _tampered(region, edit) -> deployed_convex.ConvexRegion:
+    """The solve's result with its certificate edited (and rehashed) and the exact check of the edited one."""
+    obj = copy.deepcopy(region.certificate.to_json())
+    edit(obj)
+    obj["sha256"] = from_json({**obj, "sha256": "0" * 64}).sha256()
+    cert = loads(json.dumps(obj))
+    return deployed_convex.ConvexRegion(
+        dataclasses.replace(region.result, certificate=cert, check=region_check.check(cert))
+    )
+
+
+def test_the_paper_clip_gets_a_convex_region_with_a_dwell_claim(region):
+    cert = region.certificate
+    assert cert.domain.clip == (F(1, 2), F(12)) and cert.norm.rho == (F(1, 20), F(54, 5))
+    assert cert.norm.degree == deployed_convex.DEGREE and region.dwell_proved
+    assert region.to_json()["certificate"]["sha256"] == cert.sha256() and region.to_json()["valid"] is True
+
+
+def test_a_convex_region_is_valid_only_by_its_exact_check(region):
+    """A certificate claiming twice the reference step it proves: the solve's own word does not make it valid."""
+    doubled = _tampered(
+        region, lambda o: o["claims"].__setitem__("reference_step", str(2 * F(o["claims"]["reference_step"])))
+    )
+    assert doubled.result.certificate is not None and not doubled.valid and doubled.certificate is None
+    proved, not_proved = deployed_convex.statements(doubled)
+    assert proved == [] and len(not_proved) == 1
+
+
+def test_every_printed_number_is_the_certificates_claim_on_its_safe_side(region):
+    proved, not_proved = deployed_convex.statements(region)
+    cl = region.certificate.claims
+    text = "\n".join(proved)
+    assert not_proved == [] and len(proved) == 4
+    for size in (cl.reference_step, cl.regime_jump, cl.d_step, cl.a_step):
+        assert f"<= {format_lower_bound(size, 6)}" in text
+    for bound in (cl.x2_bound, cl.error_bound, cl.action_bound):
+        assert f"<= {format_upper_bound(bound, 6)}" in text
+    assert f"N* = {cl.dwell.samples} samples" in proved[-1] and "keep xi in B" in proved[-1]
+
+
+def _deployed(convex, dwell=True):
+    """What _verdict and the audit items read of a DeployedLoopResult (duck-typed)."""
+    if not dwell:
+        cert = convex.certificate
+        convex = _tampered(convex, lambda o: o["claims"].__setitem__("dwell", None))
+        assert convex.valid and cert.claims.dwell is not None and convex.certificate.claims.dwell is None
+    return SimpleNamespace(
+        analysed_clip=(F(8594, 10000), F(1293, 100)),
+        domain=DOMAIN,
+        box=SimpleNamespace(result=SimpleNamespace(verdict=Verdict.CERTIFIED), certified=True),
+        convex=convex,
+        convex_certificate=convex.certificate,
+        certificate=None,
+        analysed_reason="the recommended clip",
+        dwell=None,
+    )
+
+
+def test_certify_region_certifies_the_given_clip_only_with_the_dwell_claim(region):
+    assert _verdict(_deployed(region))[0] is Verdict.CERTIFIED
+    assert _verdict(_deployed(region, dwell=False))[0] is Verdict.INCONCLUSIVE
+
+
+def test_the_audit_items_pass_on_the_convex_region_and_the_dwell_item_needs_its_claim(region):
+    ctx = SimpleNamespace(deployed=_deployed(region))
+    saturation = items.assumption_saturation(ctx)
+    assert saturation.status is Status.PASS and "certify.convex-region/1" in saturation.detail
+    assert items.assumption_regimes(ctx).status is Status.PASS
+    undwelled = SimpleNamespace(deployed=_deployed(region, dwell=False))
+    assert items.assumption_regimes(undwelled).status is Status.INCONCLUSIVE

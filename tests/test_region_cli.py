@@ -35,10 +35,13 @@ def test_the_audit_proves_rho_coverage_of_the_papers_clip_by_construction():
     assert (
         rho.status is Status.PASS and "sos6" in rho.detail and rho.data["rho_box"] == (Fraction(1, 20), Fraction(54, 5))
     )
-    # the regional (ellipsoidal) certificate needs a quadratic box: proved for the recommended clip only
-    assert result.item("assumption.saturation").status is Status.INCONCLUSIVE
-    assert result.deployment.startswith("deployed loop: not certified: assumption.saturation")
-    assert result.verdict.value == "certified"  # Theorem 1's verdict is unchanged without require_deployment
+    # the ellipsoid needs a quadratic box; the unit ball of a convex norm does not: (2) and (3) for the given clip
+    saturation, regimes = result.item("assumption.saturation"), result.item("assumption.regimes")
+    assert saturation.status is Status.PASS and "certify.convex-region/1" in saturation.detail
+    assert saturation.data["clip"] == (Fraction(1, 2), 12)
+    assert regimes.status is Status.PASS and "keep xi in B" in regimes.detail
+    assert result.deployment == "deployed loop: certified on the declared domain"
+    assert result.verdict.value == "certified"  # Theorem 1's verdict, apart from the deployed loop's
 
 
 def test_require_deployment_makes_the_assumptions_required(tmp_path):
@@ -186,3 +189,19 @@ def test_a_refuted_box_is_refuted_not_inconclusive(tmp_path):
         cwd=tmp_path,
     )
     assert run.returncode == 1 and json.loads(run.stdout)["verdict"] == "refuted"
+
+
+def test_region_out_writes_the_convex_region_of_the_papers_clip_and_verify_checks_it(tmp_path, capsys):
+    """The paper's clip (0.5, 12): --out holds convex_region.json (certify.convex-region/1); certify verify re-checks
+    it exactly (exit 0), and the same file claiming a larger reference step is refused (exit 1)."""
+    out = tmp_path / "o"
+    assert main(["region", "--fast", "--out", str(out)]) == 0
+    capsys.readouterr()
+    kind, cert = kinds.read(out / "convex_region.json")
+    assert kind.schema == "certify.convex-region/1" and kind.check(cert).valid is True
+    assert cert.domain.clip == (Fraction(1, 2), 12)
+    assert main(["verify", str(out / "convex_region.json")]) == 0
+    tampered = json.loads((out / "convex_region.json").read_text())
+    tampered["claims"]["reference_step"] = str(2 * Fraction(tampered["claims"]["reference_step"]))
+    (tmp_path / "t.json").write_text(json.dumps(tampered))
+    assert main(["verify", str(tmp_path / "t.json")]) == 1

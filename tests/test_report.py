@@ -61,6 +61,21 @@ def test_report_files_and_certificate(paper_report, paper_result):
 
 
 @pytest.mark.slow  # slow: the paper's audit with figures and the deployed loop's falsification runs (about 30 s)
+def test_the_report_holds_and_renders_the_convex_region_of_the_papers_clip(paper_report, paper_result):
+    """The paper's clip (0.5, 12) rests on certify.convex-region/1: the folder holds it (re-checked exactly, no
+    solver), the markdown names it with its hash and lists its proved sentences and its falsification as evidence."""
+    from certify.engine import kinds
+
+    kind, cert = kinds.read(paper_report / "convex_region.json")
+    assert kind.schema == "certify.convex-region/1" and kind.check(cert).valid is True
+    assert cert.sha256() == paper_result.engine.deployed.convex_certificate.sha256()
+    md = (paper_report / "report.md").read_text(encoding="utf-8")
+    assert f"sha256 {cert.sha256()[:16]}" in md and "`certify verify convex_region.json`" in md
+    assert "- At rest, into B: reference steps" in md and "keep xi in B: no saturation." in md
+    assert "- Falsification of the convex region (B): 10 trials at 0.99 of the bounds" in md
+
+
+@pytest.mark.slow  # slow: the paper's audit with figures and the deployed loop's falsification runs (about 30 s)
 def test_html_is_self_contained_with_embedded_figures(paper_report):
     html = (paper_report / "report.html").read_text()
     sources = re.findall(r'src="([^"]*)"', html)

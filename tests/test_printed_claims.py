@@ -476,6 +476,7 @@ def test_the_paper_clip_is_certified_on_a_convex_invariant_set_and_every_sentenc
     re-derived (a missing sentence or a printed size above the certificate's fails)."""
     doc = paper_region
     assert doc["exit_code"] == 0 and doc["verdict"] == "certified" and "B (the unit ball" in doc["reason"]
+    assert doc["regional_kind"] == "certify.convex-region/1"
     convex = _context(doc)["convex"]
     assert convex is not None and convex.clip == (F(1, 2), F(12))
     printed = [line for line in doc["proved"] if "into B" in line or "in B" in line or line.startswith("On B")]

@@ -82,6 +82,7 @@ def test_region_command_json_and_certificate(tmp_path, capsys):
     ):
         assert key in doc
     assert code == 0 and doc["verdict"] == "certified" and doc["certificate"]["schema"] == "certify.region/1"
+    assert doc["regional_kind"] == "certify.region/1" and doc["convex_region"] is None  # a quadratic box: E
     kind, cert = kinds.read(out / "region.json")
     assert kind.check(cert).valid is True  # re-checked exactly, no solver
     tampered = json.loads((out / "region.json").read_text())

@@ -172,11 +172,21 @@ def region_document(result: DeployedLoopResult) -> dict:
         "certificate": full["region_certificate"],
         "certificate_reason": None if cert is not None else result.analysed_reason,
         "convex_region": full["convex_region"],
+        # the kind the verdict's claims (2) and (3) rest on: reference_step, jumps and dwell above are the
+        # ellipsoid's (of analysed_clip); a convex region's are under convex_region
+        "regional_kind": _regional_kind(result),
         "proved": full["proved"],
         "not_proved": full["not_proved"],
         "evidence": full["evidence"],
         "deployed_loop": full,
     }
+
+
+def _regional_kind(result: DeployedLoopResult) -> str | None:
+    if result.convex is not None and result.convex.dwell_proved:
+        return "certify.convex-region/1"
+    given = result.analysed_clip is not None and tuple(result.analysed_clip) == tuple(result.domain.clip)
+    return "certify.region/1" if given and result.certificate is not None else None
 
 
 def _write(result: DeployedLoopResult, doc: dict, out: Path, Tc: float, force: bool) -> None:

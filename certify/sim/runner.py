@@ -215,6 +215,7 @@ def run_region(dep: Deployment, factor: float = falsify_mod.FACTOR, greedy: bool
         tradeoff_points=0,
         own_optima=False,
         protected_links=0,
+        convex_region=False,  # this scenario falsifies the ellipsoid; the convex region's trials: certify region
     )
     cert = result.certificate
     summary = None if cert is None else falsify_mod.falsify(cert, factor, greedy)

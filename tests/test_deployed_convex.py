@@ -15,6 +15,7 @@ from certify import deployed_convex
 from certify.auditing import items
 from certify.auditing.checklist import Status
 from certify.cli.region import _verdict
+from certify.deployed_loop import DeployedLoopResult
 from certify.engine.convex import region_check
 from certify.engine.convex.region_certificate import from_json, loads
 from certify.engine.region.domain import Domain
@@ -84,7 +85,8 @@ def _deployed(convex, dwell=True):
         domain=DOMAIN,
         box=SimpleNamespace(result=SimpleNamespace(verdict=Verdict.CERTIFIED), certified=True),
         convex=convex,
-        convex_certificate=convex.certificate,
+        # the property of DeployedLoopResult itself, which the items and --out read
+        convex_certificate=DeployedLoopResult.convex_certificate.fget(SimpleNamespace(convex=convex)),
         certificate=None,
         analysed_reason="the recommended clip",
         dwell=None,
@@ -103,3 +105,16 @@ def test_the_audit_items_pass_on_the_convex_region_and_the_dwell_item_needs_its_
     assert items.assumption_regimes(ctx).status is Status.PASS
     undwelled = SimpleNamespace(deployed=_deployed(region, dwell=False))
     assert items.assumption_regimes(undwelled).status is Status.INCONCLUSIVE
+
+
+def test_an_invalid_convex_region_passes_no_audit_item_and_certifies_nothing(region):
+    """The solve returned a certificate, but its exact check fails: the items fall back to the ellipsoid (none
+    here), and certify region's verdict is not certified."""
+    doubled = _tampered(
+        region, lambda o: o["claims"].__setitem__("regime_jump", str(2 * F(o["claims"]["regime_jump"])))
+    )
+    assert doubled.result.certificate is not None and not doubled.valid
+    ctx = SimpleNamespace(deployed=_deployed(doubled))
+    assert items.assumption_saturation(ctx).status is Status.INCONCLUSIVE
+    assert items.assumption_regimes(ctx).status is Status.INCONCLUSIVE
+    assert _verdict(_deployed(doubled))[0] is Verdict.INCONCLUSIVE

@@ -984,6 +984,14 @@ ONE_OF_THEM = (
         ("tests/test_deployed_convex.py::test_certify_region_certifies_the_given_clip_only_with_the_dwell_claim",),
     ),
     Mutant(
+        "deployed-loop-convex-certificate-unchecked",
+        "convex-region",
+        "certify/deployed_loop.py",
+        "        return None if self.convex is None else self.convex.certificate",
+        "        return None if self.convex is None else self.convex.result.certificate",
+        ("tests/test_deployed_convex.py::test_an_invalid_convex_region_passes_no_audit_item_and_certifies_nothing",),
+    ),
+    Mutant(
         "audit-regimes-without-the-convex-dwell-claim",
         "convex-region",
         "certify/auditing/items.py",

@@ -229,8 +229,10 @@ KINDS: tuple[Kind, ...] = (
             Module("certify/engine/convex/bounds.py"),  # exact SOS bounds of a linear form over {V <= 1}
             Module("certify/engine/convex/roots.py"),  # integer n-th roots: the claims' N = V^(1/2d)
             # the deployed loop's use of it: valid only by the check, the verdict and the audit items need the dwell
-            # (its properties ConvexRegion.valid / .certificate / .dwell_proved: decorated, so guard rows only)
-            Module("certify/deployed_convex.py", only=("statements",)),
+            # their properties (ConvexRegion.valid / .certificate / .dwell_proved, DeployedLoopResult.convex_certificate)
+            # are decorated, so guard rows only; the sentences are re-derived by tests/test_printed_claims.py
+            Module("certify/deployed_convex.py", only=()),
+            Module("certify/deployed_loop.py", only=()),
             Module("certify/cli/region.py", only=("_verdict",)),
             Module("certify/auditing/items.py", only=("_convex_saturation", "_convex_regimes")),
         ),

@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
-from certify.engine.convex.region_certificate import ConvexRegionCertificate
+from certify.engine.convex.region_certificate import SCHEMA, ConvexRegionCertificate
 from certify.engine.convex.region_solve import ConvexRegionResult, solve_convex_region
 from certify.engine.region.certificate import dwell_statement
 from certify.engine.region.domain import Domain
@@ -29,7 +29,7 @@ DEGREE = 6
 #: the multiple of every bound at which the falsification must saturate (evidence that the bounds are not vacuous)
 BREAK_FACTOR = 3.0
 #: the objective of the regional SDP: the admissible reference step (one SDP; ``balanced`` adds two own-optimum
-#: solves for 0.4% more step and 0.3% more jump on the paper's clip, docs/convex.md)
+#: solves for 0.3% more step and jump on the paper's clip, 16.1 s against 7.1 s, docs/convex.md)
 OBJECTIVE = "reference_step"
 
 
@@ -56,7 +56,7 @@ class ConvexRegion:
         r, cert = self.result, self.certificate
         claims = None if cert is None else cert.claims.core()
         return {
-            "schema": None if cert is None else cert.core()["schema"],
+            "schema": None if cert is None else SCHEMA,
             "valid": self.valid,
             "degree": r.degree,
             "objective": r.objective,

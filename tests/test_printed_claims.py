@@ -515,11 +515,6 @@ def test_the_text_output_prints_the_same_proved_sentences(capsys, tight_region):
     assert text == tight_region["proved"]
 
 
-@pytest.fixture(scope="module")
-def paper_audit():
-    return certify.audit()
-
-
 def test_the_audit_deployed_loop_items_are_implied_by_the_certificates(paper_audit):
     """The paper's clip (0.5, 12): (2) and (3) from the convex regional certificate, each number re-derived."""
     deployed = paper_audit.engine.deployed

@@ -37,12 +37,12 @@ from certify.engine import decide, interval
 from certify.engine.budget import Budget
 from certify.engine.convex import search as convex_search
 from certify.engine.convex.certificate import ConvexCertificate
+from certify.engine.family import System, frozen_test_name, matrix_name
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
 from certify.engine.rate import decide as rate_decide
 from certify.engine.rate import interval as rate_interval
 from certify.engine.sos import search as sos_search
-from certify.engine.system import SampledSystem
 from certify.engine.witness.block_search import SearchBudget
 from certify.engine.witness.refutation import refute_structured
 from certify.errors import ParameterError
@@ -55,8 +55,8 @@ class CertificateClass:
 
     name: str
     title: str
-    decide: Callable[[SampledSystem, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
-    max_upper: Callable[[SampledSystem, Fraction, Budget | None], IntervalSearch]
+    decide: Callable[[System, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
+    max_upper: Callable[[System, Fraction, Budget | None], IntervalSearch]
     delta: Fraction | None = None  # the rate bound the class assumes (None: arbitrary switching)
 
 
@@ -69,7 +69,7 @@ def _sos(degree: int) -> CertificateClass:
     )
 
 
-def _convex_reach(system: SampledSystem, lo: Fraction, budget: Budget | None, degree: int) -> IntervalSearch:
+def _convex_reach(system: System, lo: Fraction, budget: Budget | None, degree: int) -> IntervalSearch:
     """:func:`certify.engine.convex.search.max_interval` as the IntervalSearch the other classes return."""
     reach = convex_search.max_interval(system, lo, budget=budget, degree=degree)
     return IntervalSearch(
@@ -154,7 +154,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
 
 def certifier(
     names: str | None = "quadratic,sos4,sos6", refute: bool = False
-) -> Callable[[SampledSystem, Fraction, Fraction], Any]:
+) -> Callable[[System, Fraction, Fraction], Any]:
     """A ``certifier(system, lo, hi)`` that tries the classes in order and returns the first certified result
     (else the last one), for the routines that take one (:mod:`certify.engine.region.clip`).
 
@@ -163,7 +163,7 @@ def certifier(
     """
     chosen = select(names)
 
-    def certify(system: SampledSystem, lo: Fraction, hi: Fraction) -> Any:
+    def certify(system: System, lo: Fraction, hi: Fraction) -> Any:
         result = None
         for cls in chosen:
             result = cls.decide(system, lo, hi)
@@ -190,11 +190,13 @@ class Refuted:
     verification: None = None
 
 
-def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Refuted | None:
+def _refutation(system: System, lo: Fraction, hi: Fraction) -> Refuted | None:
     for end in (lo, hi):
         if not frozen_schur_exact(system, end):
             return Refuted(
-                (lo, hi), f"A_d({end}) is not Schur stable (exact Jury test)", {"kind": "frozen", "rho": str(end)}
+                (lo, hi),
+                f"{matrix_name(system)}({end}) is not Schur stable ({frozen_test_name(system)})",
+                {"kind": "frozen", "rho": str(end)},
             )
     witness = refute_structured(system, lo, hi, SearchBudget(seconds=5.0))
     if witness is None:

@@ -119,7 +119,10 @@ class ConvexCertificate:
 
     def __post_init__(self) -> None:
         n = self._validate_vertices()
-        put = lambda name, value: object.__setattr__(self, name, value)
+
+        def put(name: str, value: Any) -> None:
+            object.__setattr__(self, name, value)
+
         put("degree", _integer(self.degree, "degree", 2, MAX_DEGREE))
         if self.degree % 2:
             raise CertificateFormatError(f"degree must be even (V = z^T Q z has degree 2d), got {self.degree}")
@@ -172,11 +175,23 @@ class ConvexCertificate:
         return hessian_basis(self._n(), self.degree // 2)
 
     def _n(self) -> int:
-        return len(self.family[0]) if self.family is not None else len(self.matrices[0])
+        return len(self.family[0]) if self.family is not None else len(self._stored()[0])
+
+    def _stored(self) -> tuple[ExactMatrix, ...]:
+        """``matrices`` of a certificate without a family (``__post_init__`` requires one of the two)."""
+        if self.matrices is None:
+            raise AssertionError("a convex certificate holds matrices or a family")
+        return self.matrices
+
+    def _interval(self) -> tuple[Fraction, Fraction]:
+        """``rho`` of a family certificate (``__post_init__`` requires it with a family)."""
+        if self.rho is None:
+            raise AssertionError("a family certificate holds its interval")
+        return self.rho
 
     @property
     def vertex_count(self) -> int:
-        return 2 if self.family is not None else len(self.matrices)
+        return 2 if self.family is not None else len(self._stored())
 
     @property
     def coverage(self) -> str:
@@ -185,9 +200,11 @@ class ConvexCertificate:
     def vertex_matrices(self) -> tuple[ExactMatrix, ...]:
         """A(rho_L), A(rho_U) of the family, or the stored matrices (exact, in x)."""
         if self.family is None:
-            return self.matrices
+            return self._stored()
         A0, A1 = self.family
-        return tuple(tuple(tuple(a + r * b for a, b in zip(r0, r1)) for r0, r1 in zip(A0, A1)) for r in self.rho)
+        return tuple(
+            tuple(tuple(a + r * b for a, b in zip(r0, r1)) for r0, r1 in zip(A0, A1)) for r in self._interval()
+        )
 
     def inverse_coordinates(self) -> ExactMatrix | None:
         return inverse(self.coordinates)
@@ -200,14 +217,14 @@ class ConvexCertificate:
         return tuple(transform(self.coordinates, T_inverse, A) for A in self.vertex_matrices())
 
     # JSON ----------------------------------------------------------------
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         """The mathematical content: what the hash covers and the checker reads (plus the fixed coverage)."""
         out: dict[str, Any] = {"schema": SCHEMA}
         if self.family is not None:
             out["family"] = {"A0": _text(self.family[0]), "A1": _text(self.family[1])}
-            out["rho"] = [format_exact(r) for r in self.rho]
+            out["rho"] = [format_exact(r) for r in self._interval()]
         else:
-            out["matrices"] = [_text(A) for A in self.matrices]
+            out["matrices"] = [_text(A) for A in self._stored()]
         out.update(
             {
                 "coordinates": _text(self.coordinates),
@@ -222,7 +239,7 @@ class ConvexCertificate:
         )
         return out
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         if self.meta:
@@ -275,7 +292,7 @@ class ConvexCertificate:
         object.__setattr__(cert, "stored_sha256", stored)
         return cert
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
@@ -299,7 +316,7 @@ def loads(text: str, source: str = "convex certificate") -> ConvexCertificate:
     return from_decoded(decode(text, source))
 
 
-def load(path: str | os.PathLike) -> ConvexCertificate:
+def load(path: str | os.PathLike[str]) -> ConvexCertificate:
     """Read and parse a convex certificate file; unreadable or malformed files raise CertificateFormatError."""
     try:
         text = Path(path).read_text(encoding="utf-8")

@@ -35,19 +35,30 @@ from fractions import Fraction
 from typing import Any
 
 from certify.engine import interval as quadratic_interval
+from certify.engine import lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.decide import certify_interval
+from certify.engine.family import (
+    System,
+    frozen_test_name,
+    frozen_upper_cap,
+    is_family,
+    matrix_name,
+    rho_interval,
+    rho_point,
+)
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
-from certify.engine.interval import IntervalSearch
-from certify.engine.sos.candidate import SosAttempt, lifted_certificate, paper_scaling, sos_attempt
+from certify.engine.interval import IntervalSearch, _magnitude
+from certify.engine.linalg import ExactMatrix
+from certify.engine.sos.candidate import SosAttempt, lifted_certificate, sos_attempt, system_scaling
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.check import PolynomialVerification, check_polynomial_certificate
 from certify.engine.sos.coordinates import dyadic_balancing, identity, transform
 from certify.engine.sos.solve import SosCandidate, solve_sos
-from certify.engine.system import SampledSystem
 from certify.engine.witness.refutation import refute_structured
-from certify.numbers import PARAMETER_MAX, format_exact, interval, positive
+from certify.errors import ParameterError
+from certify.numbers import PARAMETER_MAX, format_exact
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 from certify.verdict import Verdict
 
@@ -71,7 +82,7 @@ class SosResult:
         if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
             raise ValueError("a 'certified' result needs an exactly valid verification")
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "verdict": str(self.verdict),
             "rho": [format_exact(r) for r in self.rho],
@@ -88,48 +99,87 @@ class SosResult:
 
 #: the balancing's quadratic comes from [lo, lo + BALANCING_SHRINK^k (hi - lo)], the first k with a positive margin
 BALANCING_SHRINK = Fraction(4, 5)
+#: an (lmi) margin below -BALANCING_SCREEN (a thousand times the solver's tolerance LMI_SOLVER_EPS) shows that no
+#: degree-2 candidate has a positive margin on that interval, so its SOS solve is skipped
+BALANCING_SCREEN = 1e-6
+
+
+def _balancing_ends(lo: Fraction, hi: Fraction, tries: int) -> list[Fraction]:
+    """hi, then lo + 0.8 (h - lo) rounded, each while it stays above lo: the ends the balancing tries in turn."""
+    ends, h = [hi], hi
+    while len(ends) < tries:
+        h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
+        if not h > lo:
+            break
+        ends.append(h)
+    return ends
+
+
+def _quadratic_hopeless(system: System, lo: Fraction, h: Fraction) -> bool:
+    """Has (lmi) on [lo, h] a margin clearly below 0 (one direct solve, ~1 ms)?
+
+    The degree-2 SOS problem of :func:`interval_balancing` is (lmi) in the same coordinates with Q >= t I added:
+    a positive SOS margin t makes Q > 0, so (Q, t) is feasible for (lmi) and its margin is >= t.  An (lmi)
+    optimum below -BALANCING_SCREEN therefore leaves the SOS solve nothing positive to find.
+    """
+    try:
+        solution = lmi.solve_endpoint_lmi(system, lo, h)
+    except ParameterError:  # an interval (lmi) does not pose (e.g. empty): no screening, the SOS solve runs
+        return False
+    return solution.status == "optimal" and solution.margin < -BALANCING_SCREEN
 
 
 @functools.lru_cache(
     maxsize=64
 )  # deterministic (no warm start); sos4, sos6 and sos8 of one ladder balance the same box
-def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12):
+def interval_balancing(system: System, lo: Fraction, hi: Fraction, tries: int = 12) -> ExactMatrix:
     """Dyadic R from the max-margin quadratic (degree-2) candidate on the largest interval [lo, h], h = lo +
-    0.8^k (hi - lo), where that candidate has a positive margin.
+    0.8^k (hi - lo), where that candidate has a positive margin (else from the last candidate found).
 
     Past the quadratic class the max-margin quadratic of [lo, hi] itself is a poor balancing: with it the
     degree-6 margin on [0.1, 95] (Tc = 1e-4) was 1.5e-4 and Tc = 1e-6 stopped near rho_U = 7200 at degrees 6
     and 8; with the quadratic of a certifiable sub-interval the margin is 0.05 and Tc = 1e-6 reaches 8927
-    (degree 6) and 9898 (degree 8) (measured).
+    (degree 6) and 9898 (degree 8) (measured).  An end whose (lmi) margin is clearly negative
+    (:func:`_quadratic_hopeless`) gets no SOS solve (12 of them, 0.5 s, on the audit's clip box [0.05, 10.8]).
     """
-    S = paper_scaling()
-    h, last = hi, None
-    for _ in range(tries):
-        candidate = solve_sos([transform(S, S, system.A_exact(r)) for r in (lo, h)], 2, scale=system.Tc)
-        last = candidate if candidate.Q is not None else last
-        if candidate.ok:
-            break
-        h = round_digits(float(lo + (h - lo) * BALANCING_SHRINK), RHO_DIGITS)
-        if not h > lo:
-            break
-    return identity(3) if last is None else dyadic_balancing(last.Q)
+    S, S_inverse = system_scaling(system), system.solver_coordinates[1]
+    solved: dict[Fraction, SosCandidate] = {}
+
+    def solve(h: Fraction) -> SosCandidate:
+        solved[h] = solve_sos([transform(S, S_inverse, system.A_exact(r)) for r in (lo, h)], 2, scale=system.scale)
+        return solved[h]
+
+    ends = _balancing_ends(lo, hi, tries)
+    for h in ends:
+        if not _quadratic_hopeless(system, lo, h):
+            candidate = solve(h)
+            if candidate.ok and candidate.Q is not None:
+                return dyadic_balancing(candidate.Q)
+    for h in reversed(ends):  # none has a positive margin: the last end with a candidate, as if each was solved
+        candidate = solved[h] if h in solved else solve(h)
+        if candidate.Q is not None:
+            return dyadic_balancing(candidate.Q)
+    return identity(system.n)
 
 
-def system_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> SosAttempt:
-    """One SOS attempt on the vertices A_d(lo), A_d(hi), Tc-scaled (scale = Tc), in y = R S xi."""
+def system_attempt(system: System, lo: Fraction, hi: Fraction, degree: int) -> SosAttempt:
+    """One SOS attempt on the vertices A(lo), A(hi), scaled by the system's h (Tc for the paper), in y = R S xi."""
     rho = (lo, hi)
     return sos_attempt(
         [system.A_exact(r) for r in rho],
         degree,
-        scaling=paper_scaling(),
-        scale=system.Tc,
+        scaling=system_scaling(system),
+        scale=system.scale,
         system=system,
         rho=rho,
         balancing=interval_balancing(system, lo, hi),
     )
 
 
-def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int):
+Proved = tuple[PolynomialCertificate, PolynomialVerification]
+
+
+def exact_attempt(system: System, lo: Fraction, hi: Fraction, degree: int) -> Proved | None:
     """(certificate, verification) if the SOS attempt on [lo, hi] passes the exact check, else None."""
     cert = system_attempt(system, lo, hi, degree).certificate
     if cert is None:
@@ -138,7 +188,7 @@ def exact_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int
     return (cert, check) if check.valid else None
 
 
-def lifted_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int):
+def lifted_attempt(system: System, lo: Fraction, hi: Fraction, degree: int) -> Proved | None:
     """(certificate, verification) of V = (x^T P x)^d if (lmi) certifies [lo, hi] exactly, else None."""
     quadratic = certify_interval(system, lo, hi, refute=False)
     if quadratic.certificate is None:
@@ -148,7 +198,7 @@ def lifted_attempt(system: SampledSystem, lo: Fraction, hi: Fraction, degree: in
     return (cert, check) if check.valid else None
 
 
-def _frozen_refutation(system: SampledSystem, lo: Fraction, hi: Fraction, degree: int) -> SosResult | None:
+def _frozen_refutation(system: System, lo: Fraction, hi: Fraction, degree: int) -> SosResult | None:
     for r in (lo, hi):
         if not frozen_schur_exact(system, r):
             return SosResult(
@@ -158,21 +208,22 @@ def _frozen_refutation(system: SampledSystem, lo: Fraction, hi: Fraction, degree
                 None,
                 None,
                 None,
-                reason=f"A_d(rho) is not Schur stable at the endpoint rho = {format_exact(r)} (exact Jury test)",
+                reason=f"{matrix_name(system)}(rho) is not Schur stable at the endpoint rho = {format_exact(r)} "
+                f"({frozen_test_name(system)})",
                 refutation={"kind": "frozen", "rho": format_exact(r)},
             )
     return None
 
 
 def certify_switching_sos(
-    system: SampledSystem, rho_lo: Any, rho_hi: Any, degree: int = 6, *, refute: bool = True, lift: bool = True
+    system: System, rho_lo: Any, rho_hi: Any, degree: int = 6, *, refute: bool = True, lift: bool = True
 ) -> SosResult:
     """Decide [rho_lo, rho_hi] for arbitrary switching with a degree-``degree`` polynomial certificate.
 
     ``refute``: test the endpoints (exact Jury) and search switching witnesses when nothing is certified;
     ``lift``: fall back to the exact lift of an (lmi) certificate.
     """
-    lo, hi = interval(rho_lo, rho_hi, "rho")
+    lo, hi = rho_interval(system, rho_lo, rho_hi)
     if refute and (frozen := _frozen_refutation(system, lo, hi, degree)) is not None:
         return frozen
     attempt = system_attempt(system, lo, hi, degree)
@@ -202,29 +253,30 @@ def certify_switching_sos(
     return SosResult(Verdict.INCONCLUSIVE, (lo, hi), degree, None, None, attempt.candidate, reason=reason)
 
 
-def _steer(system: SampledSystem, lo: Fraction, degree: int) -> Callable[[Fraction], Any]:
+def _steer(system: System, lo: Fraction, degree: int) -> Callable[[Fraction], Any]:
     """Bisection probe: the (unchecked) candidate certificate on [lo, hi] if the solver margin is positive."""
     return lambda hi: system_attempt(system, lo, hi, degree).certificate
 
 
-def _start(system: SampledSystem, lo: Fraction, degree: int, cap: float, budget: Budget | None = None):
+def _start(
+    system: System, lo: Fraction, degree: int, cap: float, budget: Budget | None = None
+) -> tuple[Fraction | None, Any, Fraction, int]:
     """(good, best, bad, iterations): the quadratic engine's verified end lifted to degree 2d, else an outward
     bracket of exact SOS attempts from lo (the certifiable range may be very short)."""
     quadratic = quadratic_interval.max_upper(system, lo, rho_hi_max=cap, budget=budget)
-    if quadratic.certified:
+    if quadratic.certified and quadratic.certificate is not None:
         cert = lifted_certificate(quadratic.certificate, degree)
         check = check_polynomial_certificate(cert)
         if check.valid:
             return quadratic.rho_hi, (cert, check), Fraction(cap), quadratic.iterations
-    steps = sorted(
-        [float(lo) * f for f in (1e-6, 1e-4, 1e-2, 0.3)] + [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)]
-    )
+    m = _magnitude(lo)
+    steps = sorted([m * f for f in (1e-6, 1e-4, 1e-2, 0.3)] + [f * (cap - float(lo)) for f in (1e-3, 1e-2, 1e-1)])
     candidates = [h for h in (round_digits(float(lo) + s, RHO_DIGITS + 4) for s in steps) if lo < h < cap]
     return bracket_outwards(candidates, lambda hi: exact_attempt(system, lo, hi, degree), Fraction(cap))
 
 
 def max_upper_sos(
-    system: SampledSystem,
+    system: System,
     rho_lo: Any,
     degree: int = 6,
     rho_hi_max: Any | None = None,
@@ -237,12 +289,11 @@ def max_upper_sos(
     certificate is exactly verified; ``bracket`` = (certified, failed) where the bisection stopped.
     """
     start = time.perf_counter()
-    lo = positive(rho_lo, "rho_lo")
+    lo = rho_point(system, rho_lo, "rho_lo")
     width = BISECTION_REL_WIDTH if rel_width is None else rel_width
-    upper = frozen_interval(system).upper_float
-    limit = math.inf if upper is None else upper
-    cap = limit if rho_hi_max is None else min(limit, float(positive(rho_hi_max, "rho_hi_max")))
-    cap = cap if math.isfinite(cap) else 1e6 * float(lo)
+    limit = frozen_upper_cap(system, lo) if is_family(system) else _paper_limit(system)
+    cap = limit if rho_hi_max is None else min(limit, float(rho_point(system, rho_hi_max, "rho_hi_max")))
+    cap = cap if math.isfinite(cap) else float(lo) + 1e6 * _magnitude(lo)
     cap = min(cap, float(PARAMETER_MAX))  # past the supported range of rho nothing is searched
     if cap <= float(lo):
         return IntervalSearch("upper", lo, None, None, None, None, 0, limit, time.perf_counter() - start)
@@ -262,7 +313,16 @@ def max_upper_sos(
         )
 
 
-def _bisect_sos(system, lo, degree, state, width, limit, start, budget) -> IntervalSearch:
+def _bisect_sos(
+    system: System,
+    lo: Fraction,
+    degree: int,
+    state: tuple[Fraction, Any, Fraction, int],
+    width: float,
+    limit: float,
+    start: float,
+    budget: Budget | None,
+) -> IntervalSearch:
     """The steered bisection of :func:`max_upper_sos` from its verified start ``state`` = (good, best, bad, steps)."""
     good, best, bad, steps = state
     g, b, cert, steps = bisect(
@@ -296,6 +356,12 @@ def _bisect_sos(system, lo, degree, state, width, limit, start, budget) -> Inter
     return IntervalSearch(
         "upper", lo, good, best[0], best[1], (good, b), steps, limit, time.perf_counter() - start, _stopped(budget)
     )
+
+
+def _paper_limit(system: Any) -> float:
+    """The paper's frozen end as the exact frozen interval rounds it (the cap its searches have always used)."""
+    upper = frozen_interval(system).upper_float
+    return math.inf if upper is None else upper
 
 
 def _stopped(budget: Budget | None) -> str:

@@ -13,7 +13,7 @@ calls it, ``certify region`` and the audit print it.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
+from typing import Any, cast
 
 from certify.engine.convex.region_certificate import SCHEMA, ConvexRegionCertificate
 from certify.engine.convex.region_solve import ConvexRegionResult, solve_convex_region
@@ -110,9 +110,10 @@ def falsify(region: ConvexRegion, greedy: bool = False) -> ConvexEvidence | None
     ``greedy`` adds the greedy-u and greedy-V adversaries; greedy-V evaluates the certificate's V in Python at
     every sample (measured on the paper's clip: 76 s with them, 7.6 s without; the same verdicts and ratios).
     """
-    cert = region.certificate
-    if cert is None:
+    if region.certificate is None:
         return None
+    # falsify takes a convex regional certificate too (its adversaries read the certificate's own V, lyapunov_float)
+    cert = cast(Any, region.certificate)
     near = falsify_mod.falsify(cert, greedy=greedy)
     far = falsify_mod.falsify(cert, factor=BREAK_FACTOR, greedy=False, ratios=False)
     return ConvexEvidence(near, far, greedy)
@@ -147,19 +148,17 @@ def statements(region: ConvexRegion) -> tuple[list[str], list[str]]:
     return proved, not_proved
 
 
-def dwell_seconds(cert: ConvexRegionCertificate) -> Fraction | None:
-    """N* Tc of the certificate's dwell claim (exact), None without one."""
-    d = cert.claims.dwell
-    return None if d is None else d.samples * cert.system.Tc
-
-
 def summary(region: ConvexRegion) -> str:
     """One line for a verdict: the kind and the claims (decimals on their safe side)."""
     cert = region.certificate
     if cert is None:
         return f"no convex regional certificate ({region.result.status})"
     cl = cert.claims
-    dwell = "" if cl.dwell is None else f", N* = {cl.dwell.samples} samples ({format_exact(dwell_seconds(cert))} s)"
+    dwell = (
+        ""
+        if cl.dwell is None
+        else f", N* = {cl.dwell.samples} samples ({format_exact(cl.dwell.samples * cert.system.Tc)} s)"
+    )
     return (
         f"convex regional certificate (degree {cert.norm.degree}): steps <= {format_lower_bound(cl.reference_step, 6)}, "
         f"jumps <= {format_lower_bound(cl.regime_jump, 6)}"
@@ -177,6 +176,5 @@ __all__ = [
     "solve",
     "falsify",
     "statements",
-    "dwell_seconds",
     "summary",
 ]

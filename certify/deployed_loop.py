@@ -357,7 +357,7 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
             f"(balanced margin M = {f(r.recommended.margin)}, the widest the search certified)."
         )
     if r.convex is not None:
-        _convex_statements(r, proved, not_proved, evidence)
+        _convex_statements(r, r.convex, proved, not_proved, evidence)
     cert = r.certificate
     if cert is None:
         not_proved.append("No saturation and regime changes: no regional certificate (" + r.analysed_reason + ").")
@@ -373,9 +373,11 @@ def statements(r: DeployedLoopResult) -> tuple[list[str], list[str], list[str]]:
     return proved, not_proved, evidence
 
 
-def _convex_statements(r: DeployedLoopResult, proved: list, not_proved: list, evidence: list) -> None:
+def _convex_statements(
+    r: DeployedLoopResult, convex: deployed_convex.ConvexRegion, proved: list, not_proved: list, evidence: list
+) -> None:
     """The given clip's convex region: its sentences (:func:`certify.deployed_convex.statements`) and evidence."""
-    more, less = deployed_convex.statements(r.convex)
+    more, less = deployed_convex.statements(convex)
     proved += more
     not_proved += less
     if r.convex_falsification is not None:

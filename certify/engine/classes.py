@@ -135,7 +135,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
     """
     if names is None:
         return [CLASSES[n] for n in LADDER] + ([rate_class(delta)] if delta is not None else [])
-    chosen = []
+    chosen: list[CertificateClass] = []
     for name in (n.strip() for n in names.split(",")):
         if name == RATE:
             if delta is None:

@@ -28,7 +28,7 @@ from certify.cli.arguments import add_force, seconds
 from certify.console import log
 from certify.engine.affine import AffineSystem
 from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
-from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
+from certify.engine.classes import CLASSES, LADDER, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.family import System, is_family
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
 from certify.engine.interval import IntervalSearch, min_lower
@@ -93,8 +93,9 @@ def add_arguments(parser) -> None:
         dest="classes",
         default=None,
         metavar="NAMES",
-        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: all, cheapest "
-        f"first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the budget is spent)",
+        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: "
+        f"{', '.join(LADDER)}, cheapest first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the "
+        "budget is spent; the convex classes, whose level sets are invariant for every rho, only when named)",
     )
     parser.add_argument(
         "--delta",

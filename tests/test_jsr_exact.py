@@ -331,3 +331,17 @@ def test_block_products_longer_than_an_exact_field_allows_are_left_to_the_enclos
     ranked = candidates(golden, extra=[((0, 8000), (1, 8000)), ((0, 3), (1, 2))])
     assert all(c.length <= MAX_WORD for c in ranked)
     assert (0, 0, 0, 1, 1) in {c.word for c in ranked}  # a short block pattern is a candidate (least rotation)
+
+
+def test_the_exact_leading_eigenvector_stops_at_its_deadline():
+    # the exact elimination over Q(lambda) had no clock: 16 x 16 over a degree-16 field ran 100 s under --seconds 5
+    import time
+
+    from certify.engine.jsr.leading import leading
+
+    golden = [[[Fraction(1), Fraction(1)], [Fraction(1), Fraction(0)]]]  # lambda = (1 + sqrt 5) / 2, degree 2
+    estimate = 1.6180339887  # the float growth the candidate search hands over
+    found, why = leading(golden, (0,), estimate, deadline=time.perf_counter() + 60)
+    assert found is not None and why == "" and len(found.eigenvectors) == 1
+    spent, why = leading(golden, (0,), estimate, deadline=time.perf_counter() - 1)
+    assert spent is None and "time budget ran out" in why

@@ -152,7 +152,7 @@ def exact_jsr(matrices: MatrixSet, extra: Iterable[Pattern] = (), seconds: float
     top = ranked[0]
     if not math.isfinite(top.growth):
         return ExactJsr(None, None, "the products grow beyond the float range of the candidate search", top, elapsed())
-    lead, why = leading(matrices.matrices, top.word, top.growth)
+    lead, why = leading(matrices.matrices, top.word, top.growth, deadline=began + seconds)
     if lead is None:
         return ExactJsr(None, None, why, top, elapsed())
     growth, info = _attempts(matrices.matrices, ranked, lead, began, seconds)

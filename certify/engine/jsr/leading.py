@@ -14,6 +14,7 @@ Nothing here is trusted: the checker (:mod:`certify.engine.jsr.polytope_check`) 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -22,6 +23,7 @@ from typing import Any
 import numpy as np
 from flint import acb, fmpq, fmpq_mat, fmpq_poly
 
+from certify.engine.budget import checkpoint
 from certify.engine.jsr.smp import Word
 from certify.engine.linalg import ExactMatrix, Matrix, matmul, to_float
 from certify.engine.polytope.algebraic import RealAlgebraic
@@ -113,8 +115,16 @@ def _short(root: RealAlgebraic) -> RealAlgebraic:
     return root
 
 
-def _nullspace(field: NumberField, M: list[list[Any]]) -> list[Vector]:
-    """A basis of {v : M v = 0} over the field (q irreducible: exact reduced row echelon form)."""
+class _OutOfTime(Exception):
+    """The exact elimination passed its deadline (the candidate is then not proved, never wrongly proved)."""
+
+
+def _nullspace(field: NumberField, M: list[list[Any]], deadline: float | None = None) -> list[Vector]:
+    """A basis of {v : M v = 0} over the field (q irreducible: exact reduced row echelon form).
+
+    Each pivot column looks at the clock (``deadline``, from :func:`time.perf_counter`) and at the command's
+    budget: over Q(lambda) of degree 16 one 16 x 16 elimination took 100 s.
+    """
     n = len(M)
     rows = [list(r) for r in M]
     pivots: list[int] = []
@@ -124,6 +134,9 @@ def _nullspace(field: NumberField, M: list[list[Any]]) -> list[Vector]:
             continue
         top = len(pivots)
         rows[top], rows[r] = rows[r], rows[top]
+        checkpoint("the exact leading eigenvector")
+        if deadline is not None and time.perf_counter() > deadline:
+            raise _OutOfTime
         inv = field.inverse(rows[top][col])
         if inv is None:  # q irreducible: every nonzero element is a unit
             raise ArithmeticError("a nonzero pivot has no inverse: the minimal polynomial is reducible")
@@ -143,12 +156,12 @@ def _nullspace(field: NumberField, M: list[list[Any]]) -> list[Vector]:
     return basis
 
 
-def eigenspace(field: NumberField, Pi: ExactMatrix, mu: Element) -> list[Vector]:
+def eigenspace(field: NumberField, Pi: ExactMatrix, mu: Element, deadline: float | None = None) -> list[Vector]:
     """A basis of ker(Pi - mu I) over the field, each vector scaled to a first nonzero entry of 1."""
     n = len(Pi)
     M = [[field.sub(field.rational(Pi[r][c]), mu if r == c else field.zero) for c in range(n)] for r in range(n)]
     out = []
-    for v in _nullspace(field, M):
+    for v in _nullspace(field, M, deadline):
         first = next(x for x in v if not field.is_zero(x))
         inv = field.inverse(first)
         if inv is None:  # q irreducible: every nonzero element is a unit
@@ -157,8 +170,11 @@ def eigenspace(field: NumberField, Pi: ExactMatrix, mu: Element) -> list[Vector]
     return out
 
 
-def leading(matrices: Sequence[Matrix], word: Word, estimate: float) -> tuple[Leading | None, str]:
-    """(lambda of ``word`` and Pi's leading eigenvectors, '') or (None, why not); ``estimate``: its float growth."""
+def leading(
+    matrices: Sequence[Matrix], word: Word, estimate: float, deadline: float | None = None
+) -> tuple[Leading | None, str]:
+    """(lambda of ``word`` and Pi's leading eigenvectors, '') or (None, why not); ``estimate``: its float growth;
+    ``deadline`` (:func:`time.perf_counter`): past it, (None, the time budget ran out)."""
     Pi = word_product(matrices, word)
     signs = _leading_signs(Pi)
     if not signs:
@@ -177,7 +193,13 @@ def leading(matrices: Sequence[Matrix], word: Word, estimate: float) -> tuple[Le
             continue
         field = NumberField(root)
         mu = field.scale(field.power(field.generator, len(word)), Fraction(sign))
-        vectors = eigenspace(field, Pi, mu)
+        try:
+            vectors = eigenspace(field, Pi, mu, deadline)
+        except _OutOfTime:
+            return (
+                None,
+                f"the time budget ran out computing the exact leading eigenvector (lambda of degree {root.degree})",
+            )
         if vectors:
             return Leading(tuple(word), field, sign, tuple(vectors)), ""
     return None, why

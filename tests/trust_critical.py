@@ -163,7 +163,14 @@ KINDS: tuple[Kind, ...] = (
                     "CertifyResult._repr_markdown_": "notebook rendering of repr(), which is on the list",
                 },
             ),
-            Module("certify/engine/kinds.py"),
+            Module("certify/engine/registry.py"),  # schema -> kind: the dispatch of certify verify
+            Module(
+                "certify/engine/kind.py",
+                except_={
+                    "Kind._summary": "the repr of a kind, no verdict",
+                    "_default_lines": "printed lines of a verification, not its verdict",
+                },
+            ),
         ),
         tests=("tests/test_certificate.py", "tests/test_verify_cli.py"),
     ),

@@ -27,7 +27,6 @@ from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
 from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
 from certify.engine.interval import min_lower
-from certify.engine.rate import decide as rate_decide
 from certify.engine.switching import SwitchingWitness
 from certify.engine.system import PAPER_GAINS, SampledSystem
 from certify.engine.witness.block_search import SearchBudget
@@ -140,8 +139,8 @@ def _decide(system: SampledSystem, lo: Fraction, hi: Fraction, args, budget: Bud
         # the rate class refutes by itself: a frozen-unstable end, or a witness when delta admits every sequence
         try:
             result = (
-                rate_decide.certify_rate(system, lo, hi, cls.delta, refute=not args.no_refute)
-                if cls.name == RATE
+                cls.decide(system, lo, hi, refute=not args.no_refute)
+                if cls.kind.needs_delta
                 else cls.decide(system, lo, hi)
             )
         except BudgetSpent as spent:  # the class's solve or exact check did not finish: it decides nothing

@@ -1,6 +1,6 @@
 """``certify verify CERT.json``: exact re-verification of a certificate file, no solver.
 
-Every kind certify writes is checked by its own exact checker (``certify.engine.kinds``):
+Every kind certify writes is checked by its own exact checker (``certify.engine.registry``):
 the quadratic certificate of Theorem 1, the polynomial (SOS) certificate, the regional
 certificate of the deployed loop and the rate-bounded certificate P(rho).  Exit 0 valid, 1 invalid, 2 malformed (one-line reason).
 Proved bounds are printed rounded in their safe direction (a lower bound down, an upper
@@ -12,13 +12,12 @@ one line on stderr) without changing the mathematical verdict of a quadratic cer
 from __future__ import annotations
 
 import json
-from fractions import Fraction
 
 from certify.console import log
-from certify.engine import kinds
+from certify.engine import registry
 from certify.engine.certificate import Certificate
 from certify.errors import ExitCode
-from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound
+from certify.numbers import format_exact
 
 NAME = "verify"
 HELP = "re-check a certificate file exactly (no solver): exit 0 valid, 1 invalid, 2 malformed"
@@ -46,39 +45,9 @@ def _sha256_matches(cert) -> bool | None:
     return None if stored is None else stored == cert.sha256()
 
 
-def _bound(x: Fraction, lower: bool, exact: bool, digits: int = 8) -> str:
-    if exact:
-        return format_exact(x)
-    return format_lower_bound(x, digits) if lower else format_upper_bound(x, digits)
-
-
-def _quadratic_lines(cert: Certificate, result, exact: bool) -> list[str]:
-    lo, hi = (decimal_text(r) for r in cert.rho)
-    s = cert.system
-    lines = [
-        f"system        k1={decimal_text(s.k1)} k2={decimal_text(s.k2)} Tc={decimal_text(s.Tc)}",
-        f"interval      rho in [{lo}, {hi}]",
-        f"lambda_min(P) {result.lambda_min_P:.8g}  (proved > {_bound(result.lambda_min_P_lower, True, exact)})",
-    ]
-    for r, est, low in zip((lo, hi), result.endpoint_margins, result.endpoint_margin_lower):
-        lines.append(f"margin rho={r:<8} lambda_min(P - A^T P A) = {est:.8g}  (proved > {_bound(low, True, exact)})")
-    if result.gamma is not None:
-        up = (
-            f"  (proved <= {_bound(result.gamma_upper_exact, False, exact, 10)})"
-            if result.gamma_upper_exact is not None
-            else ""
-        )
-        lines.append(f"gamma         {result.gamma:.10g}{up}")
-    return lines
-
-
-def _generic_lines(result) -> list[str]:
-    doc = result.to_json()
-    return [f"{key:<13} {value}" for key, value in doc.items() if key not in ("valid", "reasons", "items")]
-
-
 def run(args) -> int:
-    kind, cert = kinds.read(args.certificate)  # CertificateFormatError -> exit 2 in certify.cli.app
+    _, cert = registry.read(args.certificate)  # CertificateFormatError -> exit 2 in certify.cli.app
+    kind = registry.kind_of(cert)  # the registry's kind (a polynomial file: the sos kind of its degree)
     result = kind.check(cert)
     matches = _sha256_matches(cert)
     if matches is False:
@@ -101,9 +70,8 @@ def run(args) -> int:
         stored = {True: "matches the stored sha256", False: "DOES NOT match the stored sha256", None: "none stored"}[
             matches
         ]
-        print(f"certificate   {args.certificate} ({kind.title}; sha256 {cert.sha256()[:16]}, {stored})")
-        lines = _quadratic_lines(cert, result, args.exact) if isinstance(cert, Certificate) else _generic_lines(result)
-        print("\n".join(lines))
+        print(f"certificate   {args.certificate} ({kind.file_heading}; sha256 {cert.sha256()[:16]}, {stored})")
+        print("\n".join(kind.describe(result, cert, args.exact)))
         for reason in result.reasons:
             print(f"reason        {reason}")
         print(f"verdict       {'VALID' if result.valid else 'INVALID'} (exact rational check)")

@@ -1,92 +1,96 @@
-"""The certificate classes certify tries on an interval, in order of cost, and what each reaches.
+"""The class ladder: the kinds of :mod:`certify.engine.registry` certify tries on an interval, cheapest first.
 
-For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting):
-
-| class | Lyapunov function | decide | maximal rho_U |
-| --- | --- | --- | --- |
-| ``quadratic`` | common quadratic xi^T P xi (lmi) | :func:`certify.engine.decide.certify_interval` | :func:`certify.engine.interval.max_upper` |
-| ``sos4``, ``sos6``, ``sos8`` | homogeneous polynomial of degree 4, 6, 8 | :func:`certify.engine.sos.search.certify_switching_sos` | :func:`certify.engine.sos.search.max_upper_sos` |
-
-A certificate of a lower class is one of every higher class (V = (x^T P x)^d, so the
-higher classes never lose an interval); each class's verdict is exact.  A proved
+For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting) the ladder is the registry's kinds with
+``ladder`` set, in registry order: ``quadratic`` (a common quadratic xi^T P xi, lmi), then ``sos4``, ``sos6``,
+``sos8`` (homogeneous polynomials of degree 4, 6, 8).  A certificate of a lower class is one of every higher
+class (V = (x^T P x)^d, so the higher classes never lose an interval); each class's verdict is exact.  A proved
 switching witness refutes every class (no Lyapunov function of any kind exists).
 
-Under a declared rate bound |rho_{k+1} - rho_k| <= delta (per sample) there is one more class,
-made by :func:`rate_class`: ``rate``, a parameter-dependent P(rho)
-(:func:`certify.engine.rate.decide.certify_rate`, :func:`certify.engine.rate.interval.max_upper_rate`).
-It proves a different statement (only rate-bounded sequences), so a switching witness does not
-refute it; its refuted-from end is the frozen limit.
+Under a declared rate bound |rho_{k+1} - rho_k| <= delta (per sample) there is one more class, made by
+:func:`rate_class`: ``rate``, a parameter-dependent P(rho).  It proves a different statement (only
+rate-bounded sequences), so a switching witness does not refute it; its refuted-from end is the frozen limit.
+
+A :class:`CertificateClass` is a registry kind bound to the rate bound it assumes; ``CLASSES`` (name -> class)
+is read from the registry at each lookup, so a kind added there is on the ladder with no edit here.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from certify.engine import decide, interval
+from certify.display import Displayed
+from certify.engine import registry
 from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
-from certify.engine.rate import decide as rate_decide
-from certify.engine.rate import interval as rate_interval
-from certify.engine.sos import search as sos_search
+from certify.engine.kind import Kind
+from certify.engine.protocol import Result
 from certify.engine.system import SampledSystem
 from certify.engine.witness.block_search import SearchBudget
 from certify.engine.witness.refutation import refute_structured
 from certify.errors import ParameterError
+from certify.numbers import decimal_text
 from certify.verdict import Verdict
 
 
-@dataclass(frozen=True)
-class CertificateClass:
-    """One class: its name, how to decide one interval, how to search the maximal rho_U."""
+@dataclass(frozen=True, repr=False)
+class CertificateClass(Displayed):
+    """A registry kind on the ladder, with the rate bound ``delta`` it assumes (None: arbitrary switching)."""
 
-    name: str
-    title: str
-    decide: Callable[[SampledSystem, Fraction, Fraction], Any]  # result with .verdict, .certificate, .verification
-    max_upper: Callable[[SampledSystem, Fraction, Budget | None], IntervalSearch]
-    delta: Fraction | None = None  # the rate bound the class assumes (None: arbitrary switching)
+    kind: Kind
+    delta: Fraction | None = None
+
+    @property
+    def name(self) -> str:
+        return self.kind.name
+
+    @property
+    def title(self) -> str:
+        return self.kind.title
+
+    def decide(self, system: Any, lo: Fraction, hi: Fraction, **options: Any) -> Any:
+        """The kind's own result on [lo, hi] (refutation off unless ``refute=True``: the caller refutes)."""
+        return self.kind.decide_native(system, lo, hi, delta=self.delta, **options)
+
+    def max_interval(self, system: Any, lo: Fraction, budget: Budget | None = None) -> IntervalSearch:
+        return self.kind.max_interval(system, lo, budget, delta=self.delta)
+
+    #: the name before the registry (one name per concept: ``max_interval``)
+    max_upper = max_interval
+
+    def _summary(self) -> str:
+        rate = "" if self.delta is None else f" at |Delta rho| <= {decimal_text(self.delta)}"
+        return f"{self.name}: {self.title}{rate}"
 
 
-def _sos(degree: int) -> CertificateClass:
-    return CertificateClass(
-        f"sos{degree}",
-        f"homogeneous polynomial Lyapunov function of degree {degree} (SOS)",
-        lambda system, lo, hi: sos_search.certify_switching_sos(system, lo, hi, degree, refute=False),
-        lambda system, lo, budget: sos_search.max_upper_sos(system, lo, degree, budget=budget),
-    )
+class _Ladder(Mapping[str, CertificateClass]):
+    """name -> class of the arbitrary-switching ladder, read from the registry at each lookup."""
+
+    def _table(self) -> dict[str, CertificateClass]:
+        return {kind.name: CertificateClass(kind) for kind in registry.ladder()}
+
+    def __getitem__(self, name: str) -> CertificateClass:
+        return self._table()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._table())
+
+    def __len__(self) -> int:
+        return len(self._table())
 
 
-#: Every class, cheapest first (the order ``certify interval`` tries them in).
-CLASSES: dict[str, CertificateClass] = {
-    c.name: c
-    for c in (
-        CertificateClass(
-            "quadratic",
-            "common quadratic Lyapunov function (lmi)",
-            lambda system, lo, hi: decide.certify_interval(system, lo, hi, refute=False),
-            lambda system, lo, budget: interval.max_upper(system, lo, budget=budget),
-        ),
-        _sos(4),
-        _sos(6),
-        _sos(8),
-    )
-}
+#: Every class of arbitrary switching, cheapest first (the order ``certify interval`` tries them in).
+CLASSES: Mapping[str, CertificateClass] = _Ladder()
 
 RATE = "rate"
 
 
 def rate_class(delta: Fraction) -> CertificateClass:
     """The rate-bounded class at ``delta`` per sample (refutation off in ``decide``: the caller refutes)."""
-    return CertificateClass(
-        RATE,
-        f"parameter-dependent P(rho) under |rho_(k+1) - rho_k| <= {delta} per sample",
-        lambda system, lo, hi: rate_decide.certify_rate(system, lo, hi, delta, refute=False),
-        lambda system, lo, budget: rate_interval.max_upper_rate(system, lo, delta, budget=budget),
-        delta=delta,
-    )
+    return CertificateClass(registry.get(RATE), delta)
 
 
 #: Relative width of the unknown zone under which the default search stops trying costlier classes.
@@ -99,19 +103,18 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
     ``rate`` needs the rate bound ``delta``; by default it is tried last when ``delta`` is given.
     """
     if names is None:
-        return list(CLASSES.values()) + ([rate_class(delta)] if delta is not None else [])
+        return [
+            CertificateClass(kind, delta if kind.needs_delta else None) for kind in registry.ladder(delta is not None)
+        ]
     chosen = []
+    ladder = {kind.name: kind for kind in registry.ladder(True)}
     for name in (n.strip() for n in names.split(",")):
-        if name == RATE:
-            if delta is None:
-                raise ParameterError("--class rate needs the rate bound: give --delta D (per sample)")
-            cls = rate_class(delta)
-        elif name in CLASSES:
-            cls = CLASSES[name]
-        else:
-            raise ParameterError(
-                f"--class {name!r} is not a certificate class (choose from {', '.join([*CLASSES, RATE])})"
-            )
+        kind = ladder.get(name)
+        if kind is None:
+            raise ParameterError(f"--class {name!r} is not a certificate class (choose from {', '.join(ladder)})")
+        if kind.needs_delta and delta is None:
+            raise ParameterError(f"--class {name} needs the rate bound: give --delta D (per sample)")
+        cls = CertificateClass(kind, delta if kind.needs_delta else None)
         if cls.name not in [c.name for c in chosen]:
             chosen.append(cls)
     return chosen
@@ -143,28 +146,21 @@ def certifier(
     return certify
 
 
-@dataclass(frozen=True)
-class Refuted:
-    """No certificate of any class exists on [lo, hi]: the proof in ``refutation``."""
-
-    rho: tuple[Fraction, Fraction]
-    reason: str
-    refutation: Any
-    verdict: Verdict = Verdict.REFUTED
-    certificate: None = None
-    verification: None = None
+def refuted(rho: tuple[Fraction, Fraction], reason: str, refutation: Any) -> Result:
+    """No certificate of any class exists on [lo, hi]: a refuted :class:`Result` with the proof in ``refutation``."""
+    return Result("refutation", Verdict.REFUTED, rho, reason=reason, refutation=refutation)
 
 
-def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Refuted | None:
+def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Result | None:
     for end in (lo, hi):
         if not frozen_schur_exact(system, end):
-            return Refuted(
+            return refuted(
                 (lo, hi), f"A_d({end}) is not Schur stable (exact Jury test)", {"kind": "frozen", "rho": str(end)}
             )
     witness = refute_structured(system, lo, hi, SearchBudget(seconds=5.0))
     if witness is None:
         return None
-    return Refuted(
+    return refuted(
         (lo, hi),
         "an endpoint switching product has spectral radius > 1 (proved in ball arithmetic)",
         {**witness.to_json(), "kind": "switching"},
@@ -173,6 +169,8 @@ def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Refuted | 
 
 def class_of(result: Any) -> str:
     """The class whose certificate ``result`` carries ("quadratic", "sos6", ...)."""
+    if isinstance(result, Result) and result.kind in registry.REGISTRY:
+        return result.kind
     cert = getattr(result, "certificate", None)
     if getattr(result, "delta", None) is not None:
         return RATE

@@ -10,7 +10,7 @@ the reported end carries that exactly verified certificate and the bracket
 (:func:`certify.engine.frozen.frozen_upper_float`, a float estimate) caps the search: past it no
 certificate can exist.  Symmetrically for the smallest rho_L given rho_U
 (bisection in log rho, since rho = 0 is always on the stability boundary), and
-the frontier rho_U*(rho_L) is max_upper over a list of rho_L.
+the frontier rho_U*(rho_L) is max_interval over a list of rho_L.
 
 Bisection points are rounded to RHO_DIGITS significant digits so certificates
 carry short exact decimals.
@@ -292,7 +292,7 @@ def _magnitude(x: Fraction) -> float:
     return abs(float(x)) or 1.0
 
 
-def max_upper(
+def max_interval(
     system: SampledSystem,
     rho_lo: Any,
     rho_hi_max: Any | None = None,
@@ -441,7 +441,10 @@ def frontier(
     system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: float | None = None, budget: Budget | None = None
 ) -> list[IntervalSearch]:
     """rho_U*(rho_L) for each rho_L: the curve along which the two ends trade against each other."""
-    return [max_upper(system, r, rel_width=rel_width, budget=budget) for r in rho_lo_values]
+    return [max_interval(system, r, rel_width=rel_width, budget=budget) for r in rho_lo_values]
 
 
-__all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier"]
+#: the name before :mod:`certify.engine.registry` (one name per concept: ``max_interval``)
+max_upper = max_interval
+
+__all__ = ["IntervalSearch", "max_interval", "max_upper", "min_lower", "frontier"]

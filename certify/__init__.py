@@ -2,9 +2,12 @@
 controller (plant x1' = a x2 + d, x2' = u).
 
 A verdict of *certified* comes only from exact rational arithmetic on a
-rationalised Lyapunov matrix, never from a solver status.  The Python API
-(:mod:`certify.api`): :func:`audit`, :func:`certify_interval`, :func:`max_interval`,
-:func:`verify`, :func:`load_config`, :class:`SampledSystem`, :class:`Verdict`.
+rationalised certificate, never from a solver status.  The Python API
+(:mod:`certify.api`), for every certificate kind of :mod:`certify.engine.registry`:
+:func:`decide`, :func:`max_interval`, :func:`jsr`, :func:`region`, :func:`verify`,
+:func:`audit`, :func:`load_config`; the systems :class:`SampledSystem` (the paper's loop) and
+:class:`AffineSystem` (any A0 + rho A1); the result shape :class:`Result`; today's
+:func:`certify_interval` stays.
 
 The names are imported on first use (PEP 562), so ``python -m certify verify`` does not
 pay for the audit pipeline it never runs.
@@ -19,9 +22,14 @@ __version__ = "0.1.0"
 _LAZY = {
     "audit": "certify.api",
     "certify_interval": "certify.api",
+    "decide": "certify.api",
+    "jsr": "certify.api",
     "max_interval": "certify.api",
+    "region": "certify.api",
     "verify": "certify.api",
     "load_config": "certify.api",
+    "AffineSystem": "certify.engine.affine",
+    "Result": "certify.engine.protocol",
     "AuditConfig": "certify.auditing.config",
     "SampledSystem": "certify.engine.system",
     "CertifyError": "certify.errors",
@@ -46,9 +54,14 @@ def __dir__() -> list[str]:
 __all__ = [
     "audit",
     "certify_interval",
+    "decide",
+    "jsr",
     "max_interval",
+    "region",
     "verify",
     "load_config",
+    "AffineSystem",
+    "Result",
     "AuditConfig",
     "SampledSystem",
     "Verdict",

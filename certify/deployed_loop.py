@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine.classes import class_of
 from certify.engine.rational import round_down
 from certify.engine.region import certificate as region_file
@@ -45,8 +46,8 @@ def _f(x) -> Any:
     return None if x is None else format_exact(Fraction(x))
 
 
-@dataclass(frozen=True)
-class DeployedLoopResult:
+@dataclass(frozen=True, repr=False)
+class DeployedLoopResult(Displayed):
     """Everything a report or CLI needs; exact values are Fractions, ``to_json`` writes them as rational strings."""
 
     system: SampledSystem
@@ -75,7 +76,7 @@ class DeployedLoopResult:
     def certificate(self):
         return None if self.region is None else self.region.certificate
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         box = "certified" if self.box.certified else "not certified"
         cert = self.certificate
         region = (
@@ -87,10 +88,10 @@ class DeployedLoopResult:
             )
         )
         clip = None if self.analysed_clip is None else tuple(float(x) for x in self.analysed_clip)
-        return f"DeployedLoopResult(box {box}, analysed clip {clip}: {region})"
+        return f"box {box}, analysed clip {clip}: {region}"
 
     def _repr_markdown_(self) -> str:
-        lines = [f"**Deployed loop** ({self!r})", "", "Proved:"] + [f"- {s}" for s in self.proved]
+        lines = [f"**Deployed loop** ({self._summary()})", "", "Proved:"] + [f"- {s}" for s in self.proved]
         lines += ["", "Not proved:"] + [f"- {s}" for s in self.not_proved]
         return "\n".join(lines + ["", "Evidence only:"] + [f"- {s}" for s in self.evidence])
 

@@ -277,7 +277,7 @@ def test_result_texts_pinned():
 
     lam = format_lower_bound(certified.verification.lambda_min_P_lower, 6)
     assert repr(certified) == f"<CertifyResult certified on [0.1, 4]: lambda_min(P) >= {lam}>"
-    assert certified._repr_markdown_() == f"**certified** on [0.1, 4]: lambda_min(P) >= {lam}"
+    assert certified._repr_markdown_() == f"**CertifyResult** certified on [0.1, 4]: lambda_min(P) >= {lam}"
     assert repr(CertifyResult("refuted", RHO, None, None, None)) == "<CertifyResult refuted on [0.1, 4]>"
 
 

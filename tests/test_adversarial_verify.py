@@ -355,4 +355,4 @@ def test_printed_verification_text_pinned():
     assert repr(no_gamma) == f"<ExactVerification VALID: lambda_min(P) >= {lam}, endpoint margins >= {ends}>"
     bad = ExactVerification(False, ("first", "second"), F(0), (F(0), F(0)), 0.0, (0.0, 0.0), None, None, 0.0)
     assert repr(bad) == "<ExactVerification INVALID: first; second>"
-    assert bad._repr_markdown_() == "**exact check** INVALID: first; second"
+    assert bad._repr_markdown_() == "**ExactVerification** INVALID: first; second"

@@ -59,7 +59,7 @@ CORE = Kind(
             except_={
                 "format_table": "terminal layout of the checklist; the verdict is decide()'s",
                 "CheckResult.as_json": "serialisation of an item for reports",
-                "CheckResult.__repr__": "debug representation",
+                "CheckResult._summary": "debug representation",
             },
         ),
         Module(
@@ -138,17 +138,12 @@ KINDS: tuple[Kind, ...] = (
     Kind(
         "certify.certificate/1",  # the common quadratic certificate of Theorem 1
         modules=(
-            Module(
-                "certify/engine/exact.py",
-                except_={
-                    "ExactVerification._repr_markdown_": "notebook rendering of repr(), which is on the list",
-                },
-            ),
+            Module("certify/engine/exact.py"),
             Module(
                 "certify/engine/certificate.py",
                 except_={
                     "Certificate.P_float": "float copy of P for solvers and plots",
-                    "Certificate.__repr__": "debug representation (hash prefix)",
+                    "Certificate._summary": "debug representation (hash prefix)",
                     "Certificate.dump": "atomic file writing (certify.atomic), tested by tests/test_atomic.py",
                     "dump": "alias of Certificate.dump",
                     "rationalize": "rounds a solver's float P to a candidate; the exact check decides",
@@ -157,12 +152,7 @@ KINDS: tuple[Kind, ...] = (
                     "_plain_numbers": "as _jsonable, on reading",
                 },
             ),
-            Module(
-                "certify/engine/decide.py",
-                except_={
-                    "CertifyResult._repr_markdown_": "notebook rendering of repr(), which is on the list",
-                },
-            ),
+            Module("certify/engine/decide.py"),
             Module("certify/engine/registry.py"),  # schema -> kind: the dispatch of certify verify
             Module(
                 "certify/engine/kind.py",

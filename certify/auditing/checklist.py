@@ -27,6 +27,7 @@ from enum import Enum
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine.certificate import Certificate
 from certify.engine.exact import ExactVerification
 from certify.engine.system import SampledSystem
@@ -44,8 +45,8 @@ class Status(str, Enum):
     SKIP = "skip"
 
 
-@dataclass(frozen=True)
-class CheckResult:
+@dataclass(frozen=True, repr=False)
+class CheckResult(Displayed):
     """One row of the checklist: id, what it checks, status, why, and its data."""
 
     id: str
@@ -75,12 +76,12 @@ class CheckResult:
             "figure": self.figure,
         }
 
-    def __repr__(self) -> str:
-        return f"<{self.id}: {self.status.value}{' (required)' if self.required else ''}>"
+    def _summary(self) -> str:
+        return f"{self.id}: {self.status.value}{' (required)' if self.required else ''}"
 
 
-@dataclass(frozen=True)
-class Decision:
+@dataclass(frozen=True, repr=False)
+class Decision(Displayed):
     """The verdict of an audit and the reason for it."""
 
     verdict: Verdict

@@ -20,6 +20,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine.certificate import Certificate
 from certify.engine.certificate import load as load_certificate
 from certify.engine.region.domain import check_rho_box, clip_range, disturbance_range, gain_range
@@ -60,8 +61,8 @@ _REPORTING_KEYS = tuple(key for key, _ in REPORTING_ITEMS if key != "certificate
 
 
 # --------------------------------------------------------------------------- audit config
-@dataclass(frozen=True)
-class ObserverConfig:
+@dataclass(frozen=True, repr=False)
+class ObserverConfig(Displayed):
     """The nominal DOB of (dobcontrol)-(dob): gains L [1/s] to check and the a grid of the map."""
 
     L: tuple[Fraction, ...]
@@ -74,8 +75,8 @@ class ObserverConfig:
             raise ConfigError("observer.a must be a non-empty list of positive plant gains")
 
 
-@dataclass(frozen=True)
-class ResidualBounds:
+@dataclass(frozen=True, repr=False)
+class ResidualBounds(Displayed):
     """Bounds for the ultimate bound of (iss) through (g): |nu| <= nu_bar [1/s units of delta x1],
     |eps_u| <= eps_u_bar [units of u], a <= a_max [-]."""
 
@@ -91,8 +92,8 @@ class ResidualBounds:
             raise ConfigError("residuals.a_max must be > 0")
 
 
-@dataclass(frozen=True)
-class PlantDomain:
+@dataclass(frozen=True, repr=False)
+class PlantDomain(Displayed):
     """The declared operating domain of the deployed loop: a in [a_min, a_max] [-], d in [d_min, d_max]
     [units of x1/s], and the simulator's rate limits |da/dt| <= a_rate, |dd/dt| <= d_rate [1/s]."""
 
@@ -102,8 +103,8 @@ class PlantDomain:
     d_rate: Fraction = Fraction(1000)
 
 
-@dataclass(frozen=True)
-class StudentConfig:
+@dataclass(frozen=True, repr=False)
+class StudentConfig(Displayed):
     """A trained student folder and (optionally) a dataset for the empirical rho coverage; the output clip
     (alpha_L, alpha_U) of (alphaout)."""
 
@@ -113,8 +114,8 @@ class StudentConfig:
     slew: Fraction | None = None  # |alphahat_(k+1) - alphahat_k| <= slew per sample (None: no slew limit)
 
 
-@dataclass(frozen=True)
-class AuditConfig:
+@dataclass(frozen=True, repr=False)
+class AuditConfig(Displayed):
     """One audit: the system, the claimed rho interval, and what the report must answer."""
 
     system: SampledSystem

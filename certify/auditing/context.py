@@ -22,6 +22,7 @@ from typing import Any, TypeVar
 
 from certify.auditing.config import AuditConfig
 from certify.deployed_loop import DeployedLoopResult, deployed_loop
+from certify.display import Displayed
 from certify.engine import classes, contraction, decide, exact, frozen, interval, supplied
 from certify.engine.budget import Budget
 from certify.engine.certificate import Certificate
@@ -84,8 +85,8 @@ def engine_result(method: Callable[[Any], T]) -> T:
     return property(get)  # type: ignore[return-value]
 
 
-@dataclass(frozen=True)
-class ObserverGrid:
+@dataclass(frozen=True, repr=False)
+class ObserverGrid(Displayed):
     """Stability of the sampled DOB loop at each configured (a, L), by the exact Jury test."""
 
     a: tuple[Fraction, ...]

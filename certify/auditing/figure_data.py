@@ -15,6 +15,7 @@ import numpy as np
 
 from certify.auditing.context import AuditContext
 from certify.console import log
+from certify.display import Displayed
 from certify.engine import interval, lmi
 from certify.engine.rate import search as rate_search
 from certify.engine.rate.search import RateCurve
@@ -29,16 +30,16 @@ OBSERVER_L_POINTS = 40
 RATE_CURVE_POINTS = 6  # rho_U values of the delta_max curve: each is one bisection on delta (about 1-3 s)
 
 
-@dataclass(frozen=True)
-class Curve:
+@dataclass(frozen=True, repr=False)
+class Curve(Displayed):
     """y(x) as two float tuples of equal length."""
 
     x: tuple[float, ...]
     y: tuple[float, ...]
 
 
-@dataclass(frozen=True)
-class ObserverMap:
+@dataclass(frozen=True, repr=False)
+class ObserverMap(Displayed):
     """Spectral radius of the sampled DOB loop over (a, L), and the boundary L*(a) by exact Jury bisection."""
 
     a: tuple[float, ...]
@@ -49,8 +50,8 @@ class ObserverMap:
     zoomed: bool  # True: L is a linear window around the boundary, else a log range around the configured L
 
 
-@dataclass(frozen=True)
-class FigureData:
+@dataclass(frozen=True, repr=False)
+class FigureData(Displayed):
     """Each field is None when it does not apply or its computation failed (``missing`` says why)."""
 
     frozen_growth: Curve | None  # (rho, (spectral radius of A_d(rho) - 1)/Tc)

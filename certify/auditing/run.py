@@ -23,6 +23,7 @@ from certify.auditing.figure_data import FigureData, compute_figure_data
 from certify.auditing.items import ITEMS, Finding, Item, reporting
 from certify.console import log
 from certify.deployed_loop import DeployedLoopResult
+from certify.display import Displayed
 from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
@@ -37,8 +38,8 @@ from certify.numbers import decimal_text, format_lower_bound, format_value
 from certify.verdict import Verdict
 
 
-@dataclass(frozen=True)
-class EngineResults:
+@dataclass(frozen=True, repr=False)
+class EngineResults(Displayed):
     """The engine results the audit computed (None: not computed, not applicable, or failed)."""
 
     certify_result: CertifyResult | None
@@ -57,8 +58,8 @@ class EngineResults:
         return cls(**{name: ctx.computed(name) for name in cls.__dataclass_fields__})
 
 
-@dataclass(frozen=True)
-class AuditResult:
+@dataclass(frozen=True, repr=False)
+class AuditResult(Displayed):
     """Everything a report needs: the config, the items, the decision, and the engine's typed results."""
 
     config: AuditConfig
@@ -102,16 +103,15 @@ class AuditResult:
             parts.append(f"rho_U* = {format_value(search.rho_hi, 6)}")
         return ", ".join(parts)
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         lo, hi = self.config.rho
         s = self.config.system
         counts = sum(i.status is Status.PASS for i in self.items)
         extra = self._key_numbers()
         return (
-            f"<AuditResult {self.verdict.value}: rho in [{decimal_text(lo)}, {decimal_text(hi)}], k1={decimal_text(s.k1)} "
+            f"{self.verdict.value}: rho in [{decimal_text(lo)}, {decimal_text(hi)}], k1={decimal_text(s.k1)} "
             f"k2={decimal_text(s.k2)} Tc={decimal_text(s.Tc)}; {counts}/{len(self.items)} items pass"
             + (f"; {extra}" if extra else "")
-            + ">"
         )
 
     def _repr_markdown_(self) -> str:

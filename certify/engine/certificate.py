@@ -46,6 +46,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.atomic import atomic_write_text
+from certify.display import Displayed
 from certify.engine.affine import MAX_STATES, AffineSystem
 from certify.engine.family import rho_interval
 from certify.engine.linalg import ExactMatrix
@@ -128,8 +129,8 @@ def _validate_matrix(P: Any, where: str = "P", dimension: int = DIMENSION) -> Ex
     return tuple(rows)
 
 
-@dataclass(frozen=True)
-class Certificate:
+@dataclass(frozen=True, repr=False)
+class Certificate(Displayed):
     """An exact candidate certificate of Theorem 1 (eq. lmi) on ``rho = (rho_L, rho_U)``."""
 
     system: SampledSystem | AffineSystem
@@ -194,10 +195,10 @@ class Certificate:
     def sha256(self) -> str:
         return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         lo, hi = self.rho
         system = f"family n={self.system.n}" if self.is_family else repr(self.system)
-        return f"<Certificate {system} rho in [{decimal_text(lo)}, {decimal_text(hi)}], sha256 {self.sha256()[:12]}>"
+        return f"{system} rho in [{decimal_text(lo)}, {decimal_text(hi)}], sha256 {self.sha256()[:12]}"
 
     @classmethod
     def from_json(cls, obj: Any) -> Certificate:

@@ -23,6 +23,7 @@ from typing import Any
 
 from certify.display import Displayed
 from certify.engine import registry
+from certify.engine.affine import AffineSystem
 from certify.engine.budget import Budget
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
@@ -138,7 +139,7 @@ def certifier(
             if result.verdict is Verdict.CERTIFIED:
                 return result
         if refute:
-            refuted = _refutation(system, lo, hi)
+            refuted = refutation(system, lo, hi)
             if refuted is not None:
                 return refuted
         return result
@@ -151,7 +152,8 @@ def refuted(rho: tuple[Fraction, Fraction], reason: str, refutation: Any) -> Res
     return Result("refutation", Verdict.REFUTED, rho, reason=reason, refutation=refutation)
 
 
-def _refutation(system: SampledSystem, lo: Fraction, hi: Fraction) -> Result | None:
+def refutation(system: SampledSystem | AffineSystem, lo: Fraction, hi: Fraction) -> Result | None:
+    """A proof that no class certifies [lo, hi] (a frozen-unstable end, or a proved switching witness), or None."""
     for end in (lo, hi):
         if not frozen_schur_exact(system, end):
             return refuted(
@@ -194,6 +196,7 @@ __all__ = [
     "TIGHT_ENOUGH",
     "select",
     "certifier",
+    "refutation",
     "class_of",
     "unknown_width",
 ]

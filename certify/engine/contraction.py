@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from certify import derived
+from certify.display import Displayed
 from certify.engine import exact, lmi
 from certify.engine.budget import solver_options
 from certify.engine.certificate import Certificate, rationalize_symmetric
@@ -228,8 +229,8 @@ def _iss_problem(system: SampledSystem) -> IssProblem:
     return IssProblem(system)
 
 
-@dataclass(frozen=True)
-class IssResult:
+@dataclass(frozen=True, repr=False)
+class IssResult(Displayed):
     """The smallest (iss) constant found over P; ``constant`` is proved for ``certificate`` (an upper bound)."""
 
     constant: float
@@ -315,8 +316,8 @@ def best_iss(system: SampledSystem, rho_interval: Any, evaluations: int = 30) ->
 
 
 # ultimate bound -----------------------------------------------------------------------
-@dataclass(frozen=True)
-class BoundResult:
+@dataclass(frozen=True, repr=False)
+class BoundResult(Displayed):
     """limsup |xi|_2 <= constant * g_bar (iss), with g_bar = max |g| of (g) over the residual box."""
 
     bound: float

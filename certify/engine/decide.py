@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine import exact, lmi
 from certify.engine.affine import AffineSystem
 from certify.engine.certificate import Certificate
@@ -34,8 +35,8 @@ from certify.numbers import decimal_text, format_exact, format_lower_bound
 from certify.verdict import Verdict
 
 
-@dataclass(frozen=True)
-class CertifyResult:
+@dataclass(frozen=True, repr=False)
+class CertifyResult(Displayed):
     """Verdict on [rho_L, rho_U]: "certified" only with an exactly valid certificate."""
 
     verdict: Verdict
@@ -62,15 +63,12 @@ class CertifyResult:
         if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
             raise ValueError("a 'certified' result needs an exactly valid verification")
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         lo, hi = self.rho
-        head = f"<CertifyResult {self.verdict.value} on [{decimal_text(lo)}, {decimal_text(hi)}]"
+        head = f"{self.verdict.value} on [{decimal_text(lo)}, {decimal_text(hi)}]"
         if self.verdict is Verdict.CERTIFIED:
-            return head + f": lambda_min(P) >= {format_lower_bound(self.verification.lambda_min_P_lower, 6)}>"
-        return head + (f": {self.reason}>" if self.reason else ">")
-
-    def _repr_markdown_(self) -> str:
-        return "**" + repr(self)[1:-1].replace("CertifyResult ", "", 1).replace(" on ", "** on ", 1)
+            return head + f": lambda_min(P) >= {format_lower_bound(self.verification.lambda_min_P_lower, 6)}"
+        return head + (f": {self.reason}" if self.reason else "")
 
 
 def certify_interval(

@@ -27,6 +27,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from certify.display import Displayed
 from certify.engine.family import matrix_name
 from certify.engine.linalg import (
     ExactMatrix,
@@ -50,8 +51,8 @@ def endpoint_matrices(
     return tuple(subtract(P, congruence(system.A_exact(r), P)) for r in rho)  # type: ignore[return-value]
 
 
-@dataclass(frozen=True)
-class ExactVerification:
+@dataclass(frozen=True, repr=False)
+class ExactVerification(Displayed):
     """The outcome of the exact check of (lmi) at both endpoints.
 
     ``valid`` is True only if P is symmetric, P > 0 and both endpoint matrices
@@ -103,19 +104,16 @@ class ExactVerification:
             "seconds": self.seconds,
         }
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         if not self.valid:
-            return f"<ExactVerification INVALID: {'; '.join(self.reasons)}>"
+            return f"INVALID: {'; '.join(self.reasons)}"
         ends = ", ".join(format_lower_bound(m, 6) for m in self.endpoint_margin_lower)
         gamma = (
             f"; gamma <= {format_upper_bound(self.gamma_upper_exact, 10)}"
             if self.gamma_squared_upper is not None
             else ""
         )
-        return f"<ExactVerification VALID: lambda_min(P) >= {format_lower_bound(self.lambda_min_P_lower, 6)}, endpoint margins >= {ends}{gamma}>"
-
-    def _repr_markdown_(self) -> str:
-        return repr(self)[1:-1].replace("ExactVerification ", "**exact check** ", 1)
+        return f"VALID: lambda_min(P) >= {format_lower_bound(self.lambda_min_P_lower, 6)}, endpoint margins >= {ends}{gamma}"
 
 
 def _finite_or_none(x: float) -> float | None:

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from certify import derived
+from certify.display import Displayed
 from certify.engine.affine import AffineSystem
 from certify.engine.linalg import ExactMatrix
 from certify.engine.schur import is_schur_matrix
@@ -80,8 +81,8 @@ def has_root_outside(M: ExactMatrix, radius: Fraction) -> bool:
 
 
 # frozen interval ---------------------------------------------------------------
-@dataclass(frozen=True)
-class FrozenInterval:
+@dataclass(frozen=True, repr=False)
+class FrozenInterval(Displayed):
     """{rho > 0 : A_d(rho) Schur} as a union of open intervals with exact algebraic ends.
 
     ``pieces`` holds (lo, hi) as sympy-printable strings (``"oo"`` for no upper

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
@@ -42,8 +43,8 @@ from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_exact, format_v
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
-@dataclass(frozen=True)
-class IntervalSearch:
+@dataclass(frozen=True, repr=False)
+class IntervalSearch(Displayed):
     """The result of one bisection.  ``rho_lo``/``rho_hi`` is the reported certified interval.
 
     ``bracket = (certified, failed)``: the moving end was exactly certified at the
@@ -82,7 +83,7 @@ class IntervalSearch:
             "stopped": self.stopped or None,
         }
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         lo = "?" if self.rho_lo is None else format_value(self.rho_lo, 8)
         hi = "?" if self.rho_hi is None else format_value(self.rho_hi, 8)
         state = "exactly verified" if self.certified else "nothing certified"
@@ -91,10 +92,7 @@ class IntervalSearch:
             if self.bracket
             else ""
         )
-        return f"<IntervalSearch {self.direction}: [{lo}, {hi}] {state}{bracket}, {self.iterations} probes, {self.seconds:.2f} s>"
-
-    def _repr_markdown_(self) -> str:
-        return repr(self)[1:-1]
+        return f"{self.direction}: [{lo}, {hi}] {state}{bracket}, {self.iterations} probes, {self.seconds:.2f} s"
 
 
 def _exactly_valid(cert) -> bool:

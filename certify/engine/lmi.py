@@ -64,6 +64,7 @@ from typing import Any
 
 import numpy as np
 
+from certify.display import Displayed
 from certify.engine import clarabel_form
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import Certificate, rationalize_symmetric
@@ -113,8 +114,8 @@ def coordinates_float(system: Any) -> np.ndarray:
     return np.array(system.solver_coordinates[0], dtype=float)
 
 
-@dataclass(frozen=True)
-class LmiSolution:
+@dataclass(frozen=True, repr=False)
+class LmiSolution(Displayed):
     """A solver's candidate: P (in xi, float), its eta form, the maximised margin t, status and attempt."""
 
     P: np.ndarray | None

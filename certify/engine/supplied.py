@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from certify.display import Displayed
 from certify.engine.certificate import Certificate, loads
 from certify.engine.exact import ExactVerification, check_matrix
 from certify.engine.linalg import congruence, to_float
@@ -35,8 +36,8 @@ from certify.numbers import interval
 PAPER_ROUNDING = Fraction(50)
 
 
-@dataclass(frozen=True)
-class MatrixAudit:
+@dataclass(frozen=True, repr=False)
+class MatrixAudit(Displayed):
     """The appendix audit of one P on [rho_L, rho_U] (floats are estimates; ``verification`` decides)."""
 
     symmetric: bool

@@ -16,11 +16,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
+from certify.display import Displayed
 from certify.numbers import format_exact
 
 
-@dataclass(frozen=True)
-class SwitchingWitness:
+@dataclass(frozen=True, repr=False)
+class SwitchingWitness(Displayed):
     """An endpoint switching sequence whose product has spectral radius >= ``radius`` > 1 (proved).
 
     ``blocks`` lists (rho, repetitions) applied in order (first block first), so the
@@ -47,8 +48,8 @@ class SwitchingWitness:
         }
 
 
-@dataclass(frozen=True)
-class RefutationThreshold:
+@dataclass(frozen=True, repr=False)
+class RefutationThreshold(Displayed):
     """The rho end at which a search found a proved switching witness, with the other end fixed.
 
     Upper (rho_L fixed): every [rho_L, rho_U'] with rho_U' >= ``rho_hi`` contains the witness's endpoint

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from certify import derived
+from certify.display import Displayed
 from certify.engine.region.certificate import RegionCertificate
 from certify.engine.region.domain import Domain
 from certify.sim.cases import Case
@@ -385,8 +386,8 @@ def conservatism(cert: RegionCertificate, greedy: bool = False) -> list[Conserva
     return out
 
 
-@dataclass(frozen=True)
-class FalsificationSummary:
+@dataclass(frozen=True, repr=False)
+class FalsificationSummary(Displayed):
     trials: tuple
     conservatism: tuple
 

@@ -18,6 +18,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
+from certify.display import Displayed
 from certify.engine.linalg import ExactMatrix, Matrix, is_positive_definite, min_eig_estimate, transpose
 from certify.engine.sos.gram import gram_mismatch
 from certify.engine.sos.polynomial import Exponent, Form, multiply
@@ -68,8 +69,8 @@ def image(T: Matrix, x: Sequence[Fraction]) -> tuple[Fraction, ...]:
     return tuple(sum((Fraction(T[i][j]) * Fraction(x[j]) for j in range(len(x))), Fraction(0)) for i in range(len(T)))
 
 
-@dataclass(frozen=True)
-class LinearBound:
+@dataclass(frozen=True, repr=False)
+class LinearBound(Displayed):
     """M and the Gram W of M V - (l^T y)^(2d): |l^T y| <= M^(1/2d) on {V <= 1} once checked."""
 
     M: Fraction

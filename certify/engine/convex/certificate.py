@@ -48,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 from certify.atomic import atomic_write_text
+from certify.display import Displayed
 from certify.engine.certificate import _exact_field, _jsonable, _plain_numbers, decode, reject_unknown_fields
 from certify.engine.convex.hessian import hessian_basis
 from certify.engine.linalg import ExactMatrix
@@ -100,8 +101,8 @@ def _square(value: Any, where: str, limit: int) -> ExactMatrix:
     return _matrix(value, where, n)
 
 
-@dataclass(frozen=True)
-class ConvexCertificate:
+@dataclass(frozen=True, repr=False)
+class ConvexCertificate(Displayed):
     """An exact candidate sos-convex norm certificate (see the module docstring for the fields)."""
 
     degree: int

@@ -30,6 +30,7 @@ import time
 from dataclasses import dataclass
 from fractions import Fraction
 
+from certify.display import Displayed
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.hessian import hessian_form
 from certify.engine.linalg import is_positive_definite, min_eig_estimate, min_eig_lower_bound
@@ -38,8 +39,8 @@ from certify.engine.sos.polynomial import gram_form
 from certify.numbers import format_exact
 
 
-@dataclass(frozen=True)
-class ConvexVerification:
+@dataclass(frozen=True, repr=False)
+class ConvexVerification(Displayed):
     """The outcome of the exact check; ``valid`` only if every step of the module docstring passed exactly.
 
     ``decay_upper`` is a proved rational (None when not valid); ``margins`` are float estimates.

@@ -40,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from certify.atomic import atomic_write_text
+from certify.display import Displayed
 from certify.engine.certificate import _jsonable, _plain_numbers, decode, reject_unknown_fields
 from certify.engine.convex.bounds import LinearBound
 from certify.engine.convex.certificate import ConvexCertificate
@@ -57,8 +58,8 @@ _CLAIMS = {"reference_step", "regime_jump", "d_step", "a_step", "x2_bound", "err
 CORNERS = 4
 
 
-@dataclass(frozen=True)
-class NormDwell:
+@dataclass(frozen=True, repr=False)
+class NormDwell(Displayed):
     """Windows of ``samples`` samples with sum(|Dd| + X_B |Da|) <= jump_mass and sum |Da| <= gain_mass keep xi in B."""
 
     samples: int
@@ -73,8 +74,8 @@ class NormDwell:
         }
 
 
-@dataclass(frozen=True)
-class NormClaims:
+@dataclass(frozen=True, repr=False)
+class NormClaims(Displayed):
     """The claimed bounds (exact); ``a_step`` None when d = 0 on the domain."""
 
     reference_step: Fraction
@@ -104,8 +105,8 @@ def _bound_json(bound: LinearBound) -> dict:
     return {"M": format_exact(bound.M), "W": _text(bound.W)}
 
 
-@dataclass(frozen=True)
-class ConvexRegionCertificate:
+@dataclass(frozen=True, repr=False)
+class ConvexRegionCertificate(Displayed):
     """Data, not a verdict: :func:`certify.engine.convex.region_check.check` decides."""
 
     system: SampledSystem

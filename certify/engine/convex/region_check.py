@@ -29,6 +29,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
+from certify.display import Displayed
 from certify.engine.convex.bounds import LinearBound, bound_reasons, image, in_coordinates, value
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.check import check_convex_certificate
@@ -166,8 +167,8 @@ def canonical_claims(
     )
 
 
-@dataclass(frozen=True)
-class ConvexRegionCheck:
+@dataclass(frozen=True, repr=False)
+class ConvexRegionCheck(Displayed):
     """``valid`` only if every condition and claim holds exactly; ``items`` says which."""
 
     valid: bool

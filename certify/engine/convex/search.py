@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine.affine import AffineSystem
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
@@ -49,8 +50,8 @@ def as_family(system: Any) -> AffineSystem:
     return affine()
 
 
-@dataclass(frozen=True)
-class ConvexDecision:
+@dataclass(frozen=True, repr=False)
+class ConvexDecision(Displayed):
     """Verdict on [lo, hi] from the exact check only; ``claimed`` is the solver's status and margin (a hint)."""
 
     verdict: Verdict
@@ -120,8 +121,8 @@ def decide(system: Any, lo: Any, hi: Any, budget: Budget | None = None, degree: 
     return ConvexDecision(Verdict.INCONCLUSIVE, (lo, hi), degree, None, check, _claim(attempt), reason, elapsed())
 
 
-@dataclass(frozen=True)
-class ConvexReach:
+@dataclass(frozen=True, repr=False)
+class ConvexReach(Displayed):
     """The largest certified [lo, hi]: ``hi`` None if nothing was certified.  ``bracket`` = (certified, failed);
     ``claimed`` the largest hi where the solver alone reported a positive margin (a hint, never a verdict)."""
 

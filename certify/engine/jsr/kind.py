@@ -15,7 +15,8 @@ from collections.abc import Mapping
 from fractions import Fraction
 from typing import Any
 
-from certify.engine.jsr import polytope_certificate, polytope_check
+from certify.display import install
+from certify.engine.jsr import bounds, enclosure, exact, ladder, polytope_certificate, polytope_check, smp
 from certify.engine.jsr.enclosure import jsr_enclosure
 from certify.engine.jsr.matrix_set import MatrixSet
 from certify.engine.kind import Kind
@@ -60,3 +61,10 @@ POLYTOPE = Kind(
 )
 
 __all__ = ["ENCLOSURE", "POLYTOPE", "enclose", "vertex_set"]
+
+for _cls in (ladder.JsrResult, ladder.Rung, enclosure.JsrEnclosure, MatrixSet, bounds.LowerBound, bounds.UpperBound):
+    install(_cls)  # the one repr of every public result (certify.display), from the adapter
+install(exact.ExactJsr)
+install(smp.Candidate)
+install(polytope_certificate.JsrPolytopeCertificate, from_repr=True)
+install(polytope_check.JsrPolytopeVerification, from_repr=True)

@@ -20,6 +20,7 @@ from fractions import Fraction
 
 from flint import arb, ctx, fmpq, fmpq_poly
 
+from certify.display import Displayed
 from certify.engine.rate.roots import distinct_roots_between, primitive, sign_at
 from certify.numbers import format_exact
 
@@ -29,8 +30,8 @@ MAX_DEGREE = 64
 MAX_BITS = 8192
 
 
-@dataclass(frozen=True)
-class RealAlgebraic:
+@dataclass(frozen=True, repr=False)
+class RealAlgebraic(Displayed):
     """The unique root of ``polynomial`` (monic, constant first) in the open interval (``low``, ``high``).
 
     Meaningful only when :meth:`problems` is empty; every other method presumes it.

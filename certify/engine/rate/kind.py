@@ -8,8 +8,9 @@ A parameter-dependent P(rho) proves stability of every rho sequence in the inter
 
 from __future__ import annotations
 
+from certify.display import install
 from certify.engine.kind import Kind
-from certify.engine.rate import certificate, check, decide, interval
+from certify.engine.rate import certificate, check, decide, interval, search, solve
 
 KIND = Kind(
     name="rate",
@@ -26,3 +27,10 @@ KIND = Kind(
 )
 
 __all__ = ["KIND"]
+
+install(decide.RateResult, from_repr=True)  # the one repr of every public result (certify.display), from the adapter
+install(certificate.RateCertificate, from_repr=True)
+install(check.RateVerification, from_repr=True)
+install(search.RateSearch, from_repr=True)
+install(search.RateCurve)
+install(solve.RateSolution)

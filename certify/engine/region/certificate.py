@@ -60,6 +60,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.atomic import atomic_write_text
+from certify.display import Displayed
 from certify.engine.certificate import _jsonable, _validate_matrix, decode, read_certificate_text, reject_unknown_fields
 from certify.engine.exact_fields import exact_field
 from certify.engine.linalg import ExactMatrix, is_positive_definite
@@ -90,8 +91,8 @@ _CLAIM_KEYS = {"reference_step", "regime_jump", "d_step", "a_step", "x2_bound", 
 CLAIM_DIGITS = 6
 
 
-@dataclass(frozen=True)
-class DwellClaim:
+@dataclass(frozen=True, repr=False)
+class DwellClaim(Displayed):
     """Windows of ``samples`` samples with sum(|Dd| + X_E |Da|) <= jump_mass and sum |Da| <= gain_mass keep xi in E.
 
     X_E is the certificate's ``x2_bound``.  The gain mass budgets the Tc Delta a u_(k-1) e_2 term of (jumpdir);
@@ -142,8 +143,8 @@ def dwell_statement(
     )
 
 
-@dataclass(frozen=True)
-class RegionClaims:
+@dataclass(frozen=True, repr=False)
+class RegionClaims(Displayed):
     """The claimed bounds, as exact rationals (``a_step`` None: d = 0 on the domain, so an a-step at rest is no jump)."""
 
     reference_step: Fraction
@@ -169,8 +170,8 @@ class RegionClaims:
         }
 
 
-@dataclass(frozen=True)
-class RegionCertificate:
+@dataclass(frozen=True, repr=False)
+class RegionCertificate(Displayed):
     """Data, not a verdict: :func:`check` decides.  ``directions`` are stored so a tampered file is caught."""
 
     system: SampledSystem
@@ -240,8 +241,8 @@ def expected_directions(system: SampledSystem) -> dict:
 
 
 # the exact checker ---------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class RegionCheck:
+@dataclass(frozen=True, repr=False)
+class RegionCheck(Displayed):
     """``valid`` only if every condition and every claim holds exactly; ``items`` says which."""
 
     valid: bool

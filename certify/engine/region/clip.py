@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine import decide, interval
 from certify.engine.bisection import bisect, bracket_outwards
 from certify.engine.frozen import frozen_interval
@@ -55,8 +56,8 @@ def is_certified(result: Any) -> bool:
     return verdict is Verdict.CERTIFIED or verdict == Verdict.CERTIFIED.value
 
 
-@dataclass(frozen=True)
-class Evidence:
+@dataclass(frozen=True, repr=False)
+class Evidence(Displayed):
     """A certified rho interval and whatever the certifier returned for it."""
 
     rho: Pair
@@ -75,8 +76,8 @@ def certificate_json(result: Any) -> dict:
     return {"certificate_sha256": cert.sha256(), "certificate": cert.to_json()}
 
 
-@dataclass(frozen=True)
-class BoxVerdict:
+@dataclass(frozen=True, repr=False)
+class BoxVerdict(Displayed):
     """The rho box of a clip and whether it is certified (exactly, by the certifier)."""
 
     a_range: Pair
@@ -155,8 +156,8 @@ def _generic_end(system, fixed: Fraction, limit: Fraction, certifier: Certifier,
 
 
 # certified clips ---------------------------------------------------------------------------
-@dataclass(frozen=True)
-class ClipFrontierPoint:
+@dataclass(frozen=True, repr=False)
+class ClipFrontierPoint(Displayed):
     """For this alpha_L every alpha_U <= alpha_U_max gives a certified clip (box inside ``evidence.rho``)."""
 
     alpha_L: Fraction
@@ -187,8 +188,8 @@ def clip_frontier(
     return out
 
 
-@dataclass(frozen=True)
-class ClipRecommendation:
+@dataclass(frozen=True, repr=False)
+class ClipRecommendation(Displayed):
     """The widest certified clip containing [1/a_max, 1/a_min] (None fields when there is none)."""
 
     criterion: str
@@ -290,8 +291,8 @@ def _recommend_ratio(system: SampledSystem, a: Pair, certifier: Certifier) -> Cl
 
 
 # protected a-range ----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class ProtectedRange:
+@dataclass(frozen=True, repr=False)
+class ProtectedRange(Displayed):
     """Every a in [a_lo, a_hi] keeps [a alpha_L, a alpha_U] in a certified interval (proved link by link).
 
     ``links`` are (a_i, a_{i+1}, evidence) with [a_i alpha_L, a_{i+1} alpha_U] inside the certified

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.errors import ParameterError
 from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_exact, parse_exact, positive, short_text
 
@@ -83,8 +84,8 @@ def check_rho_box(a_range: Pair, clip: Pair, name: str = "a_range x clip") -> Pa
     return lo, hi
 
 
-@dataclass(frozen=True)
-class Domain:
+@dataclass(frozen=True, repr=False)
+class Domain(Displayed):
     """The validated domain; construct with :meth:`of` from any exact-parsable values."""
 
     a_range: Pair

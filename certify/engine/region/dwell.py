@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from certify import derived
+from certify.display import Displayed
 from certify.engine import contraction
 from certify.engine.linalg import Matrix, min_eig_lower_bound
 from certify.engine.rational import pow_upper, round_down, round_up, sqrt_lower, sqrt_upper
@@ -156,8 +157,8 @@ class Residuals:
         return cls(nonnegative(nu_bar, "nu_bar"), nonnegative(eps_u_bar, "eps_u_bar"))
 
 
-@dataclass(frozen=True)
-class DwellResult:
+@dataclass(frozen=True, repr=False)
+class DwellResult(Displayed):
     """The dwell-time theorem for one jump budget (J, A) per window; exact rationals unless named *_float."""
 
     jump_mass: Fraction

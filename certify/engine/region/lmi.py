@@ -33,6 +33,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from certify.display import Displayed
 from certify.engine import exact, lmi
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import rationalize_symmetric
@@ -161,8 +162,8 @@ def max_contraction(system: SampledSystem, domain: Domain, iterations: int = 30)
     return good if good > 0 else None
 
 
-@dataclass(frozen=True)
-class RegionResult:
+@dataclass(frozen=True, repr=False)
+class RegionResult(Displayed):
     """A solved and exactly checked regional certificate (``certificate`` None if none passed)."""
 
     objective: str

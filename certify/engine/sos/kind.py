@@ -8,8 +8,9 @@ switching sequence stable; :func:`certify.engine.sos.search.certify_switching_so
 
 from __future__ import annotations
 
+from certify.display import install
 from certify.engine.kind import Kind
-from certify.engine.sos import certificate, check, search
+from certify.engine.sos import certificate, check, search, solve
 
 #: the degrees of the class ladder
 DEGREES = (4, 6, 8)
@@ -39,3 +40,6 @@ def sos_kind(degree: int) -> Kind:
 SOS4, SOS6, SOS8 = (sos_kind(d) for d in DEGREES)
 
 __all__ = ["DEGREES", "FILE_TITLE", "SOS4", "SOS6", "SOS8", "sos_kind"]
+
+for _cls in (search.SosResult, solve.SosCandidate, certificate.PolynomialCertificate, check.PolynomialVerification):
+    install(_cls)  # the one repr of every public result (certify.display), from the adapter

@@ -13,10 +13,12 @@ from collections.abc import Mapping
 from fractions import Fraction
 from typing import Any
 
+from certify.display import install
 from certify.engine.kind import Kind
 from certify.engine.protocol import Result, Search
 from certify.engine.witness.block_search import SearchBudget
 from certify.engine.witness.refutation import refute_structured
+from certify.engine.witness.structured import StructuredWitness
 from certify.verdict import Verdict
 
 #: seconds of one witness search when the caller gives none (the class ladder's refutation uses the same)
@@ -55,3 +57,5 @@ KIND = Kind(
 )
 
 __all__ = ["DEFAULT_SECONDS", "KIND", "refute"]
+
+install(StructuredWitness)  # the one repr of every public result (certify.display), from the adapter

@@ -25,9 +25,9 @@ from collections.abc import Sequence
 from fractions import Fraction
 from pathlib import Path
 
-from certify.auditing.config import AuditConfig, apply_overrides, load_audit_config
+from certify.application.audit_config import AuditConfig, apply_overrides, load_audit_config
+from certify.application.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.auditing.run import AuditResult, run_audit
-from certify.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.engine import classes, registry
 from certify.engine import decide as quadratic_decide
 from certify.engine.affine import AffineSystem

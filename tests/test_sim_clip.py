@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
+from certify.application import falsification as runner
 from certify.cli.app import main
 from certify.errors import ModelError, ParameterError
-from certify.sim import runner
 from certify.sim.cases import constant_case
 from certify.sim.controllers import Student
 from certify.sim.engine import REC_ALPHA, PlantConfig, simulate

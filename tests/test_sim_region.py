@@ -9,9 +9,10 @@ from types import SimpleNamespace
 
 import pytest
 
+from certify.application import falsification as runner
 from certify.cli.app import main
 from certify.cli.simulate import region_report
-from certify.sim import falsify, runner
+from certify.sim import falsify
 
 CLAIMS = {"reference step", "d-step", "a-step (worst rest x2)"}
 

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, TypeVar
 
-from certify.auditing.config import AuditConfig
-from certify.deployed_loop import DeployedLoopResult, deployed_loop
+from certify.application.audit_config import AuditConfig
+from certify.application.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.display import Displayed
 from certify.engine import classes, contraction, decide, exact, frozen, interval, supplied
 from certify.engine.budget import Budget

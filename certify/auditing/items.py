@@ -14,8 +14,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from certify.application.audit_config import REPORTING_ITEMS
 from certify.auditing.checklist import Status, exactly_verified
-from certify.auditing.config import REPORTING_ITEMS
 from certify.auditing.context import THEOREM_CHAIN, AuditContext
 from certify.engine.classes import class_of
 from certify.engine.rate.deployed import CONSTANT_GAIN_CAVEAT

@@ -16,13 +16,13 @@ import traceback
 from dataclasses import dataclass
 from typing import Any
 
+from certify.application.audit_config import REPORTING_ITEMS, AuditConfig
+from certify.application.deployed_loop import DeployedLoopResult
 from certify.auditing.checklist import CheckResult, Decision, Status, decide, exactly_verified
-from certify.auditing.config import REPORTING_ITEMS, AuditConfig
 from certify.auditing.context import AuditContext, ObserverGrid
 from certify.auditing.figure_data import FigureData, compute_figure_data
 from certify.auditing.items import ITEMS, Finding, Item, reporting
 from certify.console import log
-from certify.deployed_loop import DeployedLoopResult
 from certify.display import Displayed
 from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.certificate import Certificate

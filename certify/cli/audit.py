@@ -14,9 +14,9 @@ import json
 import sys
 from pathlib import Path
 
+from certify.application.audit_config import apply_overrides, load_audit_config
 from certify.atomic import check_output_dir
 from certify.auditing.checklist import format_table
-from certify.auditing.config import apply_overrides, load_audit_config
 from certify.auditing.context import check_student_files
 from certify.auditing.run import run_audit
 from certify.cli.arguments import add_force, seconds

@@ -1,7 +1,7 @@
 """``certify evaluate``: the trained student against expert and tuned observer on
 the grid, the hard transition, the eight 60-s trials and the noise sweep; with
 ``--clip-compare`` instead the student with and without its output clip on the
-canonical cases and out of domain (:func:`certify.sim.runner.run_clip`, the table of
+canonical cases and out of domain (:func:`certify.application.falsification.run_clip`, the table of
 ``certify simulate clip``)."""
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from certify.application.falsification import deployment, run_clip
 from certify.atomic import atomic_dir, check_output_dir
 from certify.cli.arguments import add_force
 from certify.cli.simulate import clip_exit_code, clip_figure, clip_report
@@ -16,7 +17,6 @@ from certify.errors import ExitCode, ParameterError
 from certify.learn.evaluation import SCENARIOS, evaluate, format_evaluation, grid_figure, hard_figure, omega_validation
 from certify.learn.model import load_student
 from certify.sim.estimators import MLPEstimator
-from certify.sim.runner import deployment, run_clip
 from certify.sim.scenarios import get_scenario
 
 NAME = "evaluate"

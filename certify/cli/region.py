@@ -1,7 +1,7 @@
 """``certify region [CONFIG.toml] [--clip LO HI] [--a LO HI] [--region-clip LO HI] [--json] [--out DIR]``.
 
 The deployed loop on the config's declared domain ([plant], [student] clip, [actuator] u_max),
-each of Theorem 1's three assumptions proved or refuted (:func:`certify.deployed_loop.deployed_loop`):
+each of Theorem 1's three assumptions proved or refuted (:func:`certify.application.deployed_loop.deployed_loop`):
 the rho box of the clip and whether it is certified, the recommended clip, the regional
 certificate (admissible reference step, regime jumps, initial set), the dwell time, which
 scenarios of Section 7 lie inside the theorem, and the falsification in simulation with its
@@ -15,11 +15,11 @@ import json
 from fractions import Fraction
 from pathlib import Path
 
+from certify.application.audit_config import PlantDomain, StudentConfig, load_audit_config
+from certify.application.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.atomic import atomic_dir, check_output_dir
-from certify.auditing.config import PlantDomain, StudentConfig, load_audit_config
 from certify.cli.arguments import add_force
 from certify.console import log
-from certify.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.engine import classes
 from certify.engine.region.domain import check_rho_box, clip_range, gain_range
 from certify.engine.region.tradeoff import tradeoff_figure
@@ -30,7 +30,7 @@ from certify.verdict import Verdict
 NAME = "region"
 COMMAND = "certify region"  #: named in the marker of its output folder
 HELP = "the deployed loop: rho coverage by the clip, no-saturation region, dwell time (proved on the declared domain)"
-DESCRIPTION = __doc__.split("\n\n", 1)[1].strip().replace(" (:func:`certify.deployed_loop.deployed_loop`)", "")
+DESCRIPTION = __doc__.split("\n\n", 1)[1].strip().replace(" (:func:`certify.application.deployed_loop.deployed_loop`)", "")
 
 
 def add_arguments(parser) -> None:

@@ -2,8 +2,8 @@
 
 Two scenarios run on the deployed loop an audit config declares (``certify simulate region|clip
 [CONFIG.toml]``, default the embedded audits/paper.toml): ``region`` falsifies the regional
-certificate in simulation (:func:`certify.sim.runner.run_region`; exit 1 on a counterexample) and
-``clip`` compares the student with and without its output clip (:func:`certify.sim.runner.run_clip`).
+certificate in simulation (:func:`certify.application.falsification.run_region`; exit 1 on a counterexample) and
+``clip`` compares the student with and without its output clip (:func:`certify.application.falsification.run_clip`).
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from certify.application.falsification import clip_statements, deployment, run_clip, run_region
 from certify.atomic import atomic_dir, check_output_dir
 from certify.cli.arguments import add_force
 from certify.console import log
@@ -27,7 +28,7 @@ from certify.sim.controllers import Observer
 from certify.sim.engine import PlantConfig, check_cases
 from certify.sim.estimators import MLPEstimator
 from certify.sim.falsify import FACTOR
-from certify.sim.runner import clip_statements, deployment, parse_controllers, run_clip, run_region, run_scenario
+from certify.sim.runner import parse_controllers, run_scenario
 from certify.sim.scenarios import SCENARIOS, Scenario, get_scenario, transition_case
 
 NAME = "simulate"
@@ -430,7 +431,7 @@ def _pct(x) -> str:
 
 
 def clip_report(result) -> str:
-    """Header, one row per case and variant, and the sentences of :func:`certify.sim.runner.clip_statements`."""
+    """Header, one row per case and variant, and the sentences of :func:`certify.application.falsification.clip_statements`."""
     dep, box, clip = result.deployment, result.box, result.clip
 
     def g(x) -> str:

@@ -10,11 +10,11 @@ gain-scan      observer gains 1e3 .. 1e5 on four tuning seeds (60-s random trial
 trials60       eight unseen 60-s trials: d redrawn every 1 s, a every 10 s, window [1, 60)
 noise          the hard and a mild transition at sigma_x1 in {0, 1e-5, 1e-4, 1e-3}, sigma_x2 = 10 sigma_x1
 clip           the canonical cases plus a = 0.05 and a = 1.5 (outside a in [0.1, 0.9]; d as in the
-               canonical cases), for the student with and without its output clip (runner.run_clip)
+               canonical cases), for the student with and without its output clip (certify.application.falsification.run_clip)
 =============  ==========================================================================
 
 ``certify simulate region`` is not a case library: it runs the falsification of
-:mod:`certify.sim.falsify` (:func:`certify.sim.runner.run_region`).
+:mod:`certify.sim.falsify` (:func:`certify.application.falsification.run_region`).
 
 Every regime change goes through the rate limiters of
 :mod:`certify.sim.schedules` (d 1000/s, a 100/s).  Random ranges, which the paper

@@ -23,7 +23,7 @@ from typing import Any, TypeVar
 from certify.application.audit_config import AuditConfig
 from certify.application.deployed_loop import DeployedLoopResult, deployed_loop
 from certify.display import Displayed
-from certify.engine import classes, contraction, decide, exact, frozen, interval, supplied
+from certify.engine import classes, contraction, exact, frozen, interval, registry, supplied
 from certify.engine.budget import Budget
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
@@ -118,7 +118,8 @@ class AuditContext:
 
     @engine_result
     def certify_result(self) -> CertifyResult:
-        return decide.certify_interval(self.system, *self.rho)
+        # through the registry's quadratic kind (its own result: the checklist reads its solver records)
+        return registry.get("quadratic").decide_native(self.system, *self.rho, refute=True)
 
     @property
     def certificate(self) -> Certificate | None:
@@ -180,7 +181,7 @@ class AuditContext:
     # --- how far the class goes ----------------------------------------------------
     @engine_result
     def max_upper(self) -> IntervalSearch:
-        return interval.max_upper(self.system, self.rho[0], budget=self.budget)
+        return registry.get("quadratic").max_interval(self.system, self.rho[0], self.budget)
 
     @engine_result
     def min_lower(self) -> IntervalSearch:

@@ -56,6 +56,7 @@ SystemLike = SampledSystem | AffineSystem | str | os.PathLike[str]
 CertificateLike = str | os.PathLike[str] | object
 
 _OVERRIDES = ("k1", "k2", "Tc", "rho")
+registry.show_all()  # every result the API returns shows itself on one line (certify.display)
 AUTO = "auto"
 
 

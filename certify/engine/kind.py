@@ -58,6 +58,9 @@ class Kind(Displayed):
     ladder: bool = False
     needs_delta: bool = False
     file_title: str = ""  # what ``certify verify`` calls a file of the schema, when kinds share it ("" = title)
+    #: gives the kind's result types the one repr (certify.display.install); run before the kind's first
+    #: decision, so that the search code stays off the verify path (it is imported only when a kind decides)
+    show: Callable[[], None] | None = None
 
     @property
     def file_heading(self) -> str:
@@ -75,18 +78,27 @@ class Kind(Displayed):
         if self.needs_delta and options.get("delta") is None:
             raise ParameterError(f"delta: the {self.name!r} kind needs the rate bound delta, got None")
         start = time.perf_counter()
-        native = self.solve(system, lo, hi, options)
+        native = self.decide_native(system, lo, hi, **options)
         return as_result(self.name, native, time.perf_counter() - start)
 
     def decide_native(self, system: Any, lo: Fraction, hi: Fraction, **options: Any) -> Any:
         """The package's own result (for the callers that print its solver records); the verdict is the same."""
         if self.solve is None:
             raise ParameterError(f"kind: {self.name!r} decides no interval (it only checks certificates)")
+        self.show_results()
         return self.solve(system, lo, hi, options)
 
     def max_interval(self, system: Any, lo: Fraction, budget: Any = None, **options: Any) -> Any:
         """The largest certified [lo, hi] (an ``IntervalSearch``), or None where not meaningful for the kind."""
-        return None if self.reach is None else self.reach(system, lo, budget, options)
+        if self.reach is None:
+            return None
+        self.show_results()
+        return self.reach(system, lo, budget, options)
+
+    def show_results(self) -> None:
+        """Give the kind's result types the one repr (idempotent; imports the kind's search code)."""
+        if self.show is not None:
+            self.show()
 
     # -- the certificate -------------------------------------------------------------------------------------
     def check(self, certificate: Any) -> Verification:

@@ -7,10 +7,11 @@ checks a ``certify.certificate/1`` file in exact rational arithmetic.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from fractions import Fraction
 from typing import Any
 
-from certify.engine import certificate, decide, exact, interval
+from certify.engine import certificate, exact
 from certify.engine.kind import Kind
 from certify.numbers import decimal_text, format_exact, format_lower_bound, format_upper_bound
 
@@ -49,6 +50,18 @@ def lines(result: Any, cert: Any = None, exact_text: bool = False) -> list[str]:
     return out
 
 
+def solve(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any]) -> Any:
+    from certify.engine import decide  # deferred: off the verify path (the solver code)
+
+    return decide.certify_interval(system, lo, hi, refute=options.get("refute", False))
+
+
+def reach(system: Any, lo: Fraction, budget: Any, options: Mapping[str, Any]) -> Any:
+    from certify.engine import interval  # deferred: off the verify path
+
+    return interval.max_interval(system, lo, budget=budget)
+
+
 KIND = Kind(
     name="quadratic",
     title="common quadratic Lyapunov certificate (Theorem 1)",
@@ -57,10 +70,10 @@ KIND = Kind(
     parse=certificate.from_decoded,
     exact_check=exact.verify,
     fields=certificate.FIELDS,
-    solve=lambda system, lo, hi, o: decide.certify_interval(system, lo, hi, refute=o.get("refute", False)),
-    reach=lambda system, lo, budget, o: interval.max_interval(system, lo, budget=budget),
+    solve=solve,
+    reach=reach,
     lines=lines,
     ladder=True,
 )
 
-__all__ = ["KIND", "lines"]
+__all__ = ["KIND", "lines", "reach", "solve"]

@@ -126,9 +126,27 @@ def is_certificate(obj: Any) -> bool:
     return any(kind.cls is not None and isinstance(obj, kind.cls) for kind in REGISTRY.values())
 
 
+def show_all() -> None:
+    """Give every kind's result types the one repr (:mod:`certify.display`); the API calls it once."""
+    for kind in REGISTRY.values():
+        kind.show_results()
+
+
 def check(cert: Any) -> Verification:
     """The exact check of any certificate object (dispatch on its kind); no solver."""
     return kind_of(cert).check(cert)
 
 
-__all__ = ["REGISTRY", "SCHEMAS", "SchemaView", "check", "get", "is_certificate", "kind_of", "ladder", "names", "read"]
+__all__ = [
+    "REGISTRY",
+    "SCHEMAS",
+    "SchemaView",
+    "check",
+    "get",
+    "is_certificate",
+    "kind_of",
+    "ladder",
+    "names",
+    "read",
+    "show_all",
+]

@@ -8,8 +8,25 @@ invariant and unsaturated on the deployed loop's declared domain (checked only: 
 
 from __future__ import annotations
 
-from certify.engine.convex import certificate, check, region_certificate, region_check, search
+from collections.abc import Mapping
+from fractions import Fraction
+from typing import Any
+
+from certify.engine.convex import certificate, check, region_certificate, region_check
 from certify.engine.kind import Kind
+
+
+def solve(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any]) -> Any:
+    from certify.engine.convex import search  # deferred: off the verify path
+
+    return search.decide(system, lo, hi, options.get("budget"), degree=options.get("degree", search.DEFAULT_DEGREE))
+
+
+def reach(system: Any, lo: Fraction, budget: Any, options: Mapping[str, Any]) -> Any:
+    from certify.engine.convex import search  # deferred: off the verify path
+
+    return search.max_interval(system, lo, budget, degree=options.get("degree", search.DEFAULT_DEGREE))
+
 
 KIND = Kind(
     name="convex",
@@ -19,12 +36,8 @@ KIND = Kind(
     parse=certificate.from_decoded,
     exact_check=check.check_convex_certificate,
     fields=certificate.FIELDS,
-    solve=lambda system, lo, hi, o: search.decide(
-        system, lo, hi, o.get("budget"), degree=o.get("degree", search.DEFAULT_DEGREE)
-    ),
-    reach=lambda system, lo, budget, o: search.max_interval(
-        system, lo, budget, degree=o.get("degree", search.DEFAULT_DEGREE)
-    ),
+    solve=solve,
+    reach=reach,
 )
 
 REGION_KIND = Kind(
@@ -37,4 +50,4 @@ REGION_KIND = Kind(
     fields=region_certificate.FIELDS,
 )
 
-__all__ = ["KIND", "REGION_KIND"]
+__all__ = ["KIND", "REGION_KIND", "reach", "solve"]

@@ -16,8 +16,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.display import install
-from certify.engine.jsr import bounds, enclosure, exact, ladder, polytope_certificate, polytope_check, smp
-from certify.engine.jsr.enclosure import jsr_enclosure
+from certify.engine.jsr import polytope_certificate, polytope_check
 from certify.engine.jsr.matrix_set import MatrixSet
 from certify.engine.kind import Kind
 from certify.engine.protocol import Result, Search
@@ -32,6 +31,8 @@ def vertex_set(system: Any, lo: Fraction, hi: Fraction) -> MatrixSet:
 
 def enclose(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any]) -> Result:
     """REFUTED when the proved lower bound exceeds 1, else INCONCLUSIVE with the proved enclosure as its reason."""
+    from certify.engine.jsr.enclosure import jsr_enclosure  # deferred: off the verify path
+
     start = time.perf_counter()
     found = jsr_enclosure(vertex_set(system, lo, hi))
     search = Search(solver="ball arithmetic + cvxpy + Clarabel", seconds=time.perf_counter() - start)
@@ -43,11 +44,22 @@ def enclose(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any])
     return Result("jsr", Verdict.INCONCLUSIVE, (lo, hi), search=search, reason=bounds)
 
 
+def show() -> None:
+    """The one repr (certify.display) for the JSR results (also what :func:`certify.jsr` returns)."""
+    from certify.engine.jsr import bounds, enclosure, exact, ladder, smp  # deferred: off the verify path
+
+    for cls in (ladder.JsrResult, ladder.Rung, enclosure.JsrEnclosure, bounds.LowerBound, bounds.UpperBound):
+        install(cls)
+    install(exact.ExactJsr)
+    install(smp.Candidate)
+
+
 ENCLOSURE = Kind(
     name="jsr",
     title="proved enclosure of the joint spectral radius of the interval's vertex matrices",
     schema="",
     solve=enclose,
+    show=show,
 )
 
 POLYTOPE = Kind(
@@ -60,11 +72,9 @@ POLYTOPE = Kind(
     fields=polytope_certificate.FIELDS,
 )
 
-__all__ = ["ENCLOSURE", "POLYTOPE", "enclose", "vertex_set"]
 
-for _cls in (ladder.JsrResult, ladder.Rung, enclosure.JsrEnclosure, MatrixSet, bounds.LowerBound, bounds.UpperBound):
-    install(_cls)  # the one repr of every public result (certify.display), from the adapter
-install(exact.ExactJsr)
-install(smp.Candidate)
+install(MatrixSet)  # the one repr of every public certificate and verification (certify.display)
 install(polytope_certificate.JsrPolytopeCertificate, from_repr=True)
 install(polytope_check.JsrPolytopeVerification, from_repr=True)
+
+__all__ = ["ENCLOSURE", "POLYTOPE", "enclose", "show", "vertex_set"]

@@ -16,9 +16,6 @@ from typing import Any
 from certify.display import install
 from certify.engine.kind import Kind
 from certify.engine.protocol import Result, Search
-from certify.engine.witness.block_search import SearchBudget
-from certify.engine.witness.refutation import refute_structured
-from certify.engine.witness.structured import StructuredWitness
 from certify.verdict import Verdict
 
 #: seconds of one witness search when the caller gives none (the class ladder's refutation uses the same)
@@ -27,6 +24,9 @@ DEFAULT_SECONDS = 5.0
 
 def refute(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any]) -> Result:
     """REFUTED with the proved witness, else INCONCLUSIVE (no witness found refutes nothing)."""
+    from certify.engine.witness.block_search import SearchBudget  # deferred: off the verify path
+    from certify.engine.witness.refutation import refute_structured
+
     seconds = float(options.get("seconds", DEFAULT_SECONDS))
     start = time.perf_counter()
     witness = refute_structured(system, lo, hi, SearchBudget(seconds=seconds))
@@ -49,13 +49,19 @@ def refute(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any]) 
     )
 
 
+def show() -> None:
+    """The one repr (certify.display) for a proved witness."""
+    from certify.engine.witness.structured import StructuredWitness  # deferred: off the verify path
+
+    install(StructuredWitness)
+
+
 KIND = Kind(
     name="witness",
     title="structured switching witness: an endpoint product with spectral radius > 1 (refutes every class)",
     schema="",
     solve=refute,
+    show=show,
 )
 
-__all__ = ["DEFAULT_SECONDS", "KIND", "refute"]
-
-install(StructuredWitness)  # the one repr of every public result (certify.display), from the adapter
+__all__ = ["DEFAULT_SECONDS", "KIND", "refute", "show"]

@@ -20,6 +20,11 @@ jsr                (none)                       refutes (proved lower bound > 1)
 jsr_polytope       certify.jsr_polytope/1       checked only (made by ``certify jsr``)
 =================  ===========================  ======================================================
 
+One concept, one public name: the largest certified interval is ``max_interval`` (:meth:`Kind.max_interval`,
+:func:`certify.max_interval`, :func:`certify.engine.interval.max_interval`); ``max_upper``, ``max_upper_sos`` and
+``max_upper_rate`` are the kinds' implementations under their earlier names.  (``delta_max`` is another
+quantity: the largest rate bound at a fixed interval.)
+
 Every kind's top level follows one rule: a field outside its ``fields`` is malformed (exit 2, one line naming
 it), since the hash covers only the mathematical content and an extra field would be read as part of the proof.
 """

@@ -33,6 +33,7 @@ from certify.engine import decide as quadratic_decide
 from certify.engine.affine import AffineSystem
 from certify.engine.budget import Budget
 from certify.engine.decide import CertifyResult
+from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
 from certify.engine.jsr.file import parse_matrix
 from certify.engine.jsr.ladder import DEFAULT_SECONDS as JSR_SECONDS
@@ -178,11 +179,26 @@ def decide(system: SystemLike, rho: Pair, kind: str = AUTO, delta: Number | None
         return chosen.decide(family, interval, delta=rate, refute=True)
     result = None
     for cls in classes.select(None, rate):
+        if not cls.kind.accepts(family):
+            continue
         result = cls.kind.decide(family, interval, delta=cls.delta)
         if result.verdict is Verdict.CERTIFIED:
             return result
-    refuted = classes.refutation(family, *interval)
+    refuted = _refutation(family, interval)
     return refuted if refuted is not None else result
+
+
+def _refutation(system: SampledSystem | AffineSystem, interval: tuple[Fraction, Fraction]) -> Result | None:
+    """A proof that no class certifies: the ladder's (frozen ends, a proved switching witness) where the witness
+    kind takes the system, else a frozen-unstable end or the ``jsr`` kind's proved lower bound > 1."""
+    if registry.get("witness").accepts(system):
+        return classes.refutation(system, *interval)
+    for end in interval:
+        if not frozen_schur_exact(system, end):
+            reason = f"A({end}) is not Schur stable (exact Schur-Cohn test)"
+            return classes.refuted(interval, reason, {"kind": "frozen", "rho": str(end)})
+    found = registry.get("jsr").decide(system, interval)
+    return found if found.verdict is Verdict.REFUTED else None
 
 
 def max_interval(

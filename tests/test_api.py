@@ -193,3 +193,35 @@ def test_the_public_signatures_are_typed_without_any():
             if p.kind is not p.VAR_KEYWORD:
                 assert p.name in hints and hints[p.name] is not typing.Any, (name, p.name)
         assert typing.Any not in typing.get_args(hints["return"]) and hints["return"] is not typing.Any, name
+
+
+# two Schur matrices (both eigenvalues 1/2) whose product M1 M2 = [[17/4, 1], [1, 1/4]] has spectral radius
+# (9/2 + sqrt(20)) / 2 > 1; as a family A(1) = M1, A(2) = M2
+M1 = [[Fraction(1, 2), Fraction(2)], [Fraction(0), Fraction(1, 2)]]
+M2 = [[Fraction(1, 2), Fraction(0)], [Fraction(2), Fraction(1, 2)]]
+DIVERGENT = AffineSystem(
+    [[2 * M1[i][j] - M2[i][j] for j in range(2)] for i in range(2)],
+    [[M2[i][j] - M1[i][j] for j in range(2)] for i in range(2)],
+)
+
+
+def test_a_divergent_pair_of_schur_matrices_is_refuted_with_a_proof_checked_here():
+    import numpy as np
+
+    result = certify.decide(DIVERGENT, ("1", "2"))
+    assert result.verdict is Verdict.REFUTED and result.kind == "jsr"
+    proof = result.refutation
+    assert proof["kind"] == "jsr_lower_bound" and Fraction(proof["value"]) > 1
+    # the product it names, rebuilt from M1, M2 here: its growth per factor reaches the proved value
+    product = np.eye(2)
+    for index, times in proof["product"]:
+        factor = np.array([[float(x) for x in row] for row in (M1, M2)[index]])
+        product = np.linalg.matrix_power(factor, times) @ product
+    growth = max(abs(np.linalg.eigvals(product))) ** (1 / proof["length"])
+    assert growth >= float(Fraction(proof["value"])) * (1 - 1e-12)  # float rounding of a 2x2 product only
+    assert growth == pytest.approx(np.sqrt((4.5 + np.sqrt(20)) / 2), rel=1e-9)  # = sqrt(rho(M1 M2))
+
+
+def test_a_kind_that_takes_only_the_papers_loop_says_so():
+    with pytest.raises(CertifyError, match="^kind: 'sos4' decides the paper's SampledSystem only"):
+        certify.decide(DIVERGENT, ("1", "2"), kind="sos4")

@@ -23,6 +23,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.display import Displayed
+from certify.engine.affine import AffineSystem
 from certify.engine.protocol import Result, Search, Verification
 from certify.errors import CertificateFormatError, ParameterError
 from certify.numbers import decimal_text
@@ -61,6 +62,18 @@ class Kind(Displayed):
     #: gives the kind's result types the one repr (certify.display.install); run before the kind's first
     #: decision, so that the search code stays off the verify path (it is imported only when a kind decides)
     show: Callable[[], None] | None = None
+    #: decides an :class:`certify.engine.affine.AffineSystem` (any A0 + rho A1), not only the paper's loop
+    family: bool = True
+
+    def accepts(self, system: Any) -> bool:
+        """Whether the kind's decision and search take ``system`` (the paper's loop always)."""
+        return self.family or not isinstance(system, AffineSystem)
+
+    def _require(self, system: Any) -> None:
+        if not self.accepts(system):
+            raise ParameterError(
+                f"kind: {self.name!r} decides the paper's SampledSystem only (for now), got an AffineSystem"
+            )
 
     @property
     def file_heading(self) -> str:
@@ -85,6 +98,7 @@ class Kind(Displayed):
         """The package's own result (for the callers that print its solver records); the verdict is the same."""
         if self.solve is None:
             raise ParameterError(f"kind: {self.name!r} decides no interval (it only checks certificates)")
+        self._require(system)
         self.show_results()
         return self.solve(system, lo, hi, options)
 
@@ -92,6 +106,7 @@ class Kind(Displayed):
         """The largest certified [lo, hi] (an ``IntervalSearch``), or None where not meaningful for the kind."""
         if self.reach is None:
             return None
+        self._require(system)
         self.show_results()
         return self.reach(system, lo, budget, options)
 

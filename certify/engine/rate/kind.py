@@ -53,6 +53,7 @@ KIND = Kind(
     ladder=True,
     needs_delta=True,
     show=show,
+    family=False,  # its engine takes the paper's SampledSystem only (so far)
 )
 
 install(certificate.RateCertificate, from_repr=True)  # the one repr of every public certificate (certify.display)

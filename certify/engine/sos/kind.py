@@ -65,6 +65,7 @@ def sos_kind(degree: int) -> Kind:
         ladder=True,
         file_title=FILE_TITLE,
         show=show,
+        family=False,  # its engine takes the paper's SampledSystem only (so far)
     )
 
 

@@ -62,6 +62,7 @@ KIND = Kind(
     schema="",
     solve=refute,
     show=show,
+    family=False,  # its engine takes the paper's SampledSystem only (so far)
 )
 
 __all__ = ["DEFAULT_SECONDS", "KIND", "refute", "show"]

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from certify.engine import registry
 from certify.numbers import decimal_text, format_lower_bound, format_upper_bound, format_value
 
 
@@ -149,7 +150,9 @@ def _certificate(result, cert_doc: dict | None) -> Section:
     if cert_doc is None:
         return Section("Certificate", (Paragraph("No certificate was produced for the configured interval."),))
     lo, hi = result.config.rho
+    kind = registry.kind_of(result.certificate)  # the registry's kind of the certificate: its title and schema
     blocks: list[Any] = [
+        Paragraph(f"Kind: {kind.file_heading} (`{kind.schema}`, kind `{kind.name}`)."),
         Paragraph(f"SHA-256 ({cert_doc['sha256_covers']}): `{cert_doc['sha256']}`"),
         Paragraph("P (exact rationals, as in `certificate.json`; check it with `certify verify certificate.json`):"),
         Code("\n".join("  ".join(row) for row in cert_doc["P"])),

@@ -30,7 +30,9 @@ from certify.verdict import Verdict
 NAME = "region"
 COMMAND = "certify region"  #: named in the marker of its output folder
 HELP = "the deployed loop: rho coverage by the clip, no-saturation region, dwell time (proved on the declared domain)"
-DESCRIPTION = __doc__.split("\n\n", 1)[1].strip().replace(" (:func:`certify.application.deployed_loop.deployed_loop`)", "")
+DESCRIPTION = (
+    __doc__.split("\n\n", 1)[1].strip().replace(" (:func:`certify.application.deployed_loop.deployed_loop`)", "")
+)
 
 
 def add_arguments(parser) -> None:

@@ -234,6 +234,11 @@ def format_exact(x: Fraction) -> str:
     return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
 
 
+def format_optional(x: Fraction | None) -> str | None:
+    """:func:`format_exact`, None for None (an optional field of a certificate's JSON)."""
+    return None if x is None else format_exact(x)
+
+
 def decimal_text(x: Fraction) -> str:
     """A readable exact name: the finite decimal when there is one ("0.0001"), else "p/q"."""
     den = x.denominator
@@ -290,12 +295,12 @@ def _decimal_string(x: Fraction, digits: int) -> str:
     return f"{decimal_text(x / Fraction(10) ** e)}e{e:+03d}"
 
 
-def format_lower_bound(x: Fraction, digits: int = 8) -> str:
+def format_lower_bound(x: Fraction | float, digits: int = 8) -> str:
     """A proved lower bound for people: rounded *down* to ``digits`` significant digits (352157.4083 -> "352157.4")."""
     return _decimal_string(_round_significant(Fraction(x), digits, upward=False), digits)
 
 
-def format_upper_bound(x: Fraction, digits: int = 8) -> str:
+def format_upper_bound(x: Fraction | float, digits: int = 8) -> str:
     """A proved upper bound for people: rounded *up* to ``digits`` significant digits (0.99998788 -> "0.99998789")."""
     return _decimal_string(_round_significant(Fraction(x), digits, upward=True), digits)
 

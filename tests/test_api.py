@@ -11,8 +11,8 @@ from certify.errors import CertifyError, ConfigError, ExitCode
 
 
 @pytest.fixture(scope="module")
-def paper():
-    return certify.audit()
+def paper(paper_audit):
+    return paper_audit  # certify.audit() of the paper's config (tests/conftest.py: one run per test process)
 
 
 def test_audit_of_the_paper_is_certified_with_typed_results(paper):
@@ -208,7 +208,8 @@ DIVERGENT = AffineSystem(
 def test_a_divergent_pair_of_schur_matrices_is_refuted_with_a_proof_checked_here():
     import numpy as np
 
-    result = certify.decide(DIVERGENT, ("1", "2"))
+    assert certify.decide(DIVERGENT, ("1", "2")).verdict is Verdict.REFUTED  # the ladder, then its refutation
+    result = certify.decide(DIVERGENT, ("1", "2"), kind="jsr")
     assert result.verdict is Verdict.REFUTED and result.kind == "jsr"
     proof = result.refutation
     assert proof["kind"] == "jsr_lower_bound" and Fraction(proof["value"]) > 1
@@ -220,8 +221,3 @@ def test_a_divergent_pair_of_schur_matrices_is_refuted_with_a_proof_checked_here
     growth = max(abs(np.linalg.eigvals(product))) ** (1 / proof["length"])
     assert growth >= float(Fraction(proof["value"])) * (1 - 1e-12)  # float rounding of a 2x2 product only
     assert growth == pytest.approx(np.sqrt((4.5 + np.sqrt(20)) / 2), rel=1e-9)  # = sqrt(rho(M1 M2))
-
-
-def test_a_kind_that_takes_only_the_papers_loop_says_so():
-    with pytest.raises(CertifyError, match="^kind: 'sos4' decides the paper's SampledSystem only"):
-        certify.decide(DIVERGENT, ("1", "2"), kind="sos4")

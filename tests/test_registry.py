@@ -170,3 +170,15 @@ def test_the_witness_and_jsr_kinds_refute_a_divergent_interval():
     jsr = registry.get("jsr").decide(system, interval)
     assert jsr.verdict is Verdict.REFUTED and jsr.refutation["kind"] == "jsr_lower_bound"
     assert Fraction(jsr.refutation["value"]) > 1
+
+
+def test_a_kind_that_takes_only_the_papers_loop_refuses_a_family_in_one_line():
+    import dataclasses
+
+    import certify
+
+    paper_only = dataclasses.replace(registry.get("sos4"), family=False)
+    family = certify.AffineSystem([["1/2", "0"], ["0", "1/4"]], [["1/10", "0"], ["0", "0"]])
+    with pytest.raises(ParameterError, match="^kind: 'sos4' decides the paper's SampledSystem only"):
+        paper_only.decide(family, (Fraction(0), Fraction(1)))
+    assert paper_only.accepts(SampledSystem.paper()) and not paper_only.accepts(family)

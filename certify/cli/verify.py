@@ -15,7 +15,8 @@ import json
 
 from certify.console import log
 from certify.engine import registry
-from certify.engine.certificate import Certificate
+from certify.engine.certificate import Certificate, family_json
+from certify.engine.system import SampledSystem
 from certify.errors import ExitCode
 from certify.numbers import format_exact
 
@@ -64,7 +65,8 @@ def run(args) -> int:
             **result.to_json(),
         }
         if isinstance(cert, Certificate):
-            out.update(system=cert.system.as_dict(), rho=[format_exact(r) for r in cert.rho])
+            system = cert.system.as_dict() if isinstance(cert.system, SampledSystem) else family_json(cert.system)
+            out.update(system=system, rho=[format_exact(r) for r in cert.rho])
         print(json.dumps(out, indent=2))
     else:
         stored = {True: "matches the stored sha256", False: "DOES NOT match the stored sha256", None: "none stored"}[

@@ -23,13 +23,12 @@ from typing import Any
 
 from certify.display import Displayed
 from certify.engine import registry
-from certify.engine.affine import AffineSystem
 from certify.engine.budget import Budget
+from certify.engine.family import System, frozen_test_name, matrix_name
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
 from certify.engine.kind import Kind
 from certify.engine.protocol import Result
-from certify.engine.system import SampledSystem
 from certify.engine.witness.block_search import SearchBudget
 from certify.engine.witness.refutation import refute_structured
 from certify.errors import ParameterError
@@ -123,7 +122,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
 
 def certifier(
     names: str | None = "quadratic,sos4,sos6", refute: bool = False
-) -> Callable[[SampledSystem, Fraction, Fraction], Any]:
+) -> Callable[[System, Fraction, Fraction], Any]:
     """A ``certifier(system, lo, hi)`` that tries the classes in order and returns the first certified result
     (else the last one), for the routines that take one (:mod:`certify.engine.region.clip`).
 
@@ -132,7 +131,7 @@ def certifier(
     """
     chosen = select(names)
 
-    def certify(system: SampledSystem, lo: Fraction, hi: Fraction) -> Any:
+    def certify(system: System, lo: Fraction, hi: Fraction) -> Any:
         result = None
         for cls in chosen:
             result = cls.decide(system, lo, hi)
@@ -152,12 +151,14 @@ def refuted(rho: tuple[Fraction, Fraction], reason: str, refutation: Any) -> Res
     return Result("refutation", Verdict.REFUTED, rho, reason=reason, refutation=refutation)
 
 
-def refutation(system: SampledSystem | AffineSystem, lo: Fraction, hi: Fraction) -> Result | None:
+def refutation(system: System, lo: Fraction, hi: Fraction) -> Result | None:
     """A proof that no class certifies [lo, hi] (a frozen-unstable end, or a proved switching witness), or None."""
     for end in (lo, hi):
         if not frozen_schur_exact(system, end):
             return refuted(
-                (lo, hi), f"A_d({end}) is not Schur stable (exact Jury test)", {"kind": "frozen", "rho": str(end)}
+                (lo, hi),
+                f"{matrix_name(system)}({end}) is not Schur stable ({frozen_test_name(system)})",
+                {"kind": "frozen", "rho": str(end)},
             )
     witness = refute_structured(system, lo, hi, SearchBudget(seconds=5.0))
     if witness is None:

@@ -81,7 +81,7 @@ class GammaResult:
     iterations: int
     seconds: float
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "gamma": self.gamma,
             "gamma_squared": format_exact(self.gamma_squared),
@@ -144,7 +144,7 @@ def best_gamma(system: SampledSystem, rho_interval: Any, iterations: int = 40) -
 
 
 # ISS ---------------------------------------------------------------------------------
-def _upper(P) -> tuple:
+def _upper(P) -> tuple[Any, ...]:
     return tuple(P[i][j] for i in range(3) for j in range(i, 3))
 
 
@@ -246,7 +246,7 @@ class IssResult(Displayed):
     def value(self) -> float:
         return self.constant
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "constant": self.constant,
             "constant_estimate": self.constant_estimate,
@@ -329,7 +329,7 @@ class BoundResult(Displayed):
     def value(self) -> float:
         return self.bound
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "bound": self.bound,
             "g_bar": format_exact(self.g_bar),

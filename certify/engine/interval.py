@@ -36,10 +36,10 @@ from certify.display import Displayed
 from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
-from certify.engine.family import frozen_lower_cap, frozen_upper_cap, is_family, rho_point
+from certify.engine.family import System, frozen_lower_cap, frozen_upper_cap, is_family, rho_point
 from certify.engine.frozen import frozen_schur_exact, frozen_upper_float
 from certify.engine.system import SampledSystem
-from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_exact, format_value, positive
+from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_optional, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
@@ -67,8 +67,15 @@ class IntervalSearch(Displayed):
     def certified(self) -> bool:
         return self.certificate is not None and self.verification is not None and self.verification.valid
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    @property
+    def certified_interval(self) -> tuple[Fraction, Fraction] | None:
+        """(rho_lo, rho_hi) when :attr:`certified`, else None."""
+        if not self.certified or self.rho_lo is None or self.rho_hi is None:
+            return None
+        return self.rho_lo, self.rho_hi
+
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "direction": self.direction,
             "rho_L": f(self.rho_lo),
@@ -109,7 +116,7 @@ def _verified(best):
     return None if best is None else (best[0], exact.verify(best[0]))
 
 
-def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
+def _attempt(system: System, lo: Fraction, hi: Fraction):
     """(certificate, None) if [lo, hi] is exactly certified by a maximised-margin P, else None.
 
     Near the edge the solver's margin is of its own accuracy and may come out negative for an interval
@@ -122,13 +129,13 @@ def _attempt(system: SampledSystem, lo: Fraction, hi: Fraction):
     return (tried.outcome, None) if tried.accepted else None
 
 
-def _exact_candidate(system: SampledSystem, solution):
+def _exact_candidate(system: System, solution):
     """(exactly valid, certificate) of a solver's candidate (the decision only, see :func:`_exactly_valid`)."""
     cert = lmi.candidate_certificate(system, solution)
     return _exactly_valid(cert), cert
 
 
-def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
+def _candidate(system: System, lo: Fraction, hi: Fraction):
     """The rationalised maximised-margin P for [lo, hi] if the solver reports a positive margin (a hint only).
 
     The first finite candidate of :func:`certify.engine.lmi.solve_until` is taken, whatever its status (the
@@ -140,9 +147,7 @@ def _candidate(system: SampledSystem, lo: Fraction, hi: Fraction):
     return lmi.candidate_certificate(system, tried.solution)
 
 
-def _bracket(
-    system: SampledSystem, candidates: Sequence[Fraction], interval_of, missing: Fraction, budget: Budget | None
-):
+def _bracket(system: System, candidates: Sequence[Fraction], interval_of, missing: Fraction, budget: Budget | None):
     """``bracket_outwards`` steered by the solver's margin, with the exact check on the last success only.
 
     Returns (exactly verified end or None, (certificate, verification), first failure, probes).  If that end's
@@ -159,7 +164,7 @@ def _bracket(
 
 
 def _search(
-    system: SampledSystem,
+    system: System,
     interval_of: Callable[[Fraction], tuple[Fraction, Fraction]],
     good: Fraction,
     best,
@@ -212,7 +217,7 @@ def _search(
 
 
 def _push_exactly(
-    system: SampledSystem,
+    system: System,
     interval_of,
     good: Fraction,
     best,
@@ -291,7 +296,7 @@ def _magnitude(x: Fraction) -> float:
 
 
 def max_interval(
-    system: SampledSystem,
+    system: System,
     rho_lo: Any,
     rho_hi_max: Any | None = None,
     rel_width: float | None = None,
@@ -351,7 +356,7 @@ def _stopped(budget: Budget | None) -> str:
 
 
 def min_lower(
-    system: SampledSystem,
+    system: System,
     rho_hi: Any,
     floor: Any = None,
     rel_width: float | None = None,
@@ -436,7 +441,7 @@ def _family_floor(system: Any, hi: Fraction, limit: float, floor: Any) -> Fracti
 
 
 def frontier(
-    system: SampledSystem, rho_lo_values: Sequence[Any], rel_width: float | None = None, budget: Budget | None = None
+    system: System, rho_lo_values: Sequence[Any], rel_width: float | None = None, budget: Budget | None = None
 ) -> list[IntervalSearch]:
     """rho_U*(rho_L) for each rho_L: the curve along which the two ends trade against each other."""
     return [max_interval(system, r, rel_width=rel_width, budget=budget) for r in rho_lo_values]

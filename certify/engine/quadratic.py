@@ -25,7 +25,7 @@ def _bound(x: Fraction, lower: bool, exact_text: bool, digits: int = 8) -> str:
 def _system_line(system: Any) -> str:
     if hasattr(system, "k1"):
         return f"system        k1={decimal_text(system.k1)} k2={decimal_text(system.k2)} Tc={decimal_text(system.Tc)}"
-    return f"system        A(rho) = A0 + rho A1, n = {system.n}"
+    return f"system        {system}"
 
 
 def lines(result: Any, cert: Any = None, exact_text: bool = False) -> list[str]:

@@ -52,7 +52,7 @@ class MatrixAudit(Displayed):
     def valid(self) -> bool:
         return self.verification.valid
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "valid": self.valid,
             "symmetric": self.symmetric,

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from certify.display import Displayed
 from certify.numbers import format_exact
@@ -37,7 +38,7 @@ class SwitchingWitness(Displayed):
     growth_per_step: float
     radius: Fraction
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "rho": [format_exact(r) for r in self.rho],
             "blocks": [[format_exact(r), n] for r, n in self.blocks],
@@ -64,7 +65,7 @@ class RefutationThreshold(Displayed):
     bracket: tuple[Fraction, Fraction]
     iterations: int
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "rho_L": format_exact(self.rho_lo),
             "rho_U": format_exact(self.rho_hi),

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from certify.errors import ParameterError
 from certify.sim.controllers import Expert, Observer, Student
-from certify.sim.engine import BatchResult, PlantConfig, simulate
+from certify.sim.engine import BatchResult, Controller, PlantConfig, simulate
 from certify.sim.estimators import OracleEstimator
 from certify.sim.scenarios import Scenario
 
@@ -30,9 +30,9 @@ def parse_controllers(text: str | Sequence[str]) -> tuple:
     return tuple(dict.fromkeys(names))
 
 
-def build_controllers(names: Sequence[str], scenario: Scenario, estimator=None) -> list:
+def build_controllers(names: Sequence[str], scenario: Scenario, estimator=None) -> list[Controller]:
     """Controller objects for the names; "observer" expands to the scenario's gains."""
-    out = []
+    out: list[Controller] = []
     for n in names:
         if n == "expert":
             out.append(Expert())

@@ -18,6 +18,7 @@ A certified interval's level sets {V <= c} are invariant for every rho in it (th
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -26,13 +27,13 @@ from certify.display import Displayed
 from certify.engine.affine import AffineSystem
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
-from certify.engine.convex.candidate import norm_attempt
+from certify.engine.convex.candidate import NormAttempt, norm_attempt
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.check import ConvexVerification, check_convex_certificate
 from certify.engine.frozen_affine import frozen_set
 from certify.engine.schur import is_schur_matrix
 from certify.errors import ParameterError
-from certify.numbers import format_exact, parse_exact
+from certify.numbers import format_exact, format_optional, parse_exact
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 from certify.verdict import Verdict
 
@@ -47,7 +48,8 @@ def as_family(system: Any) -> AffineSystem:
     affine = getattr(system, "affine", None)
     if affine is None:
         raise TypeError(f"system must be an AffineSystem or have .affine(), got {type(system).__name__}")
-    return affine()
+    family: AffineSystem = affine()
+    return family
 
 
 @dataclass(frozen=True, repr=False)
@@ -67,7 +69,7 @@ class ConvexDecision(Displayed):
         if self.verdict is Verdict.CERTIFIED and (self.verification is None or not self.verification.valid):
             raise ValueError("a 'certified' result needs an exactly valid verification")
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "verdict": str(self.verdict),
             "rho": [format_exact(r) for r in self.rho],
@@ -90,7 +92,7 @@ def _interval(lo: Any, hi: Any) -> tuple[Fraction, Fraction]:
     return a, b
 
 
-def _claim(attempt) -> str:
+def _claim(attempt: NormAttempt) -> str:
     c = attempt.candidate
     return f"{c.status}, margin {c.margin:.4g}"
 
@@ -100,7 +102,10 @@ def decide(system: Any, lo: Any, hi: Any, budget: Budget | None = None, degree: 
     start = time.perf_counter()
     family = as_family(system)
     lo, hi = _interval(lo, hi)
-    elapsed = lambda: time.perf_counter() - start
+
+    def elapsed() -> float:
+        return time.perf_counter() - start
+
     for r in (lo, hi):
         if not is_schur_matrix(family.A_exact(r)):
             reason = f"A(rho) is not Schur stable at the vertex rho = {format_exact(r)} (exact Schur-Cohn test)"
@@ -141,8 +146,8 @@ class ConvexReach(Displayed):
     def certified(self) -> bool:
         return self.verification is not None and self.verification.valid
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "rho_L": f(self.lo),
             "rho_U": f(self.hi),
@@ -164,8 +169,11 @@ def _frozen_cap(family: AffineSystem, lo: Fraction) -> Fraction | None:
     return None if piece[1] is None else piece[1].lo
 
 
-def _exact(family: AffineSystem, lo: Fraction, degree: int):
-    def probe(hi: Fraction):
+Probe = Callable[[Fraction], tuple[ConvexCertificate, ConvexVerification] | None]
+
+
+def _exact(family: AffineSystem, lo: Fraction, degree: int) -> Probe:
+    def probe(hi: Fraction) -> tuple[ConvexCertificate, ConvexVerification] | None:
         attempt = norm_attempt(family, lo, hi, degree)
         if attempt.certificate is None:
             return None
@@ -202,7 +210,7 @@ def max_interval(
         return ConvexReach(lo, None, degree, None, None, None, None, probes, time.perf_counter() - start)
     claimed = [good]
 
-    def steer(hi: Fraction):
+    def steer(hi: Fraction) -> ConvexCertificate | None:
         cert = norm_attempt(family, lo, hi, degree).certificate
         if cert is not None:
             claimed[0] = max(claimed[0], hi)

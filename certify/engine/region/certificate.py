@@ -54,10 +54,10 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.atomic import atomic_write_text
 from certify.display import Displayed
@@ -70,6 +70,9 @@ from certify.engine.region.domain import Domain
 from certify.engine.system import SampledSystem
 from certify.errors import CertificateFormatError, CertifyError
 from certify.numbers import format_exact, format_lower_bound, format_upper_bound
+
+if TYPE_CHECKING:  # numpy only for P_float: the exact check never loads it
+    import numpy as np
 
 SCHEMA = "certify.region/1"
 LEVEL = Fraction(1)
@@ -104,7 +107,7 @@ class DwellClaim(Displayed):
     jump_mass: Fraction
     gain_mass: Fraction
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         return {
             "samples": self.samples,
             "jump_mass": format_exact(self.jump_mass),
@@ -156,7 +159,7 @@ class RegionClaims(Displayed):
     action_bound: Fraction
     dwell: DwellClaim | None = None
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         f = format_exact
         return {
             "reference_step": f(self.reference_step),
@@ -179,9 +182,9 @@ class RegionCertificate(Displayed):
     P: ExactMatrix
     gamma_squared: Fraction
     claims: RegionClaims
-    directions: Mapping[str, tuple] = field(default_factory=dict)
+    directions: Mapping[str, tuple[Any, ...]] = field(default_factory=dict)
     meta: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
-    rho_box: tuple | None = None
+    rho_box: tuple[Any, ...] | None = None
     level: Fraction = LEVEL
     stored_sha256: str | None = None  # the "sha256" field of a loaded file (None: built in memory)
 
@@ -193,13 +196,13 @@ class RegionCertificate(Displayed):
             object.__setattr__(self, "rho_box", self.domain.rho_box)
         object.__setattr__(self, "meta", dict(self.meta))
 
-    def core(self) -> dict:
+    def core(self) -> dict[str, Any]:
         f = format_exact
         return {
             "schema": SCHEMA,
             "system": self.system.as_dict(),
             "domain": {k: v for k, v in self.domain.as_dict().items() if k != "rho_box"},
-            "rho_box": [f(x) for x in self.rho_box],
+            "rho_box": [f(x) for x in self.box],
             "P": [[f(x) for x in row] for row in self.P],
             "level": f(self.level),
             "directions": {k: [f(x) for x in v] for k, v in self.directions.items()},
@@ -207,7 +210,7 @@ class RegionCertificate(Displayed):
             "claims": self.claims.core(),
         }
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out = self.core()
         out["sha256"] = self.sha256()
         if self.meta:
@@ -220,18 +223,25 @@ class RegionCertificate(Displayed):
     def sha256(self) -> str:
         return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
-    def dump(self, path: str | os.PathLike, force: bool = False, flag: str = "region certificate") -> None:
+    def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "region certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify
         wrote it (its schema is certify's) or with ``force`` (:func:`certify.atomic.check_output_file`)."""
         atomic_write_text(path, json.dumps(self.to_json(), indent=2) + "\n", flag=flag, force=force)
 
-    def P_float(self):
+    @property
+    def box(self) -> tuple[Any, ...]:
+        """``rho_box`` (``__post_init__`` fills in the domain's when none is given)."""
+        if self.rho_box is None:
+            raise AssertionError("RegionCertificate.__post_init__ sets rho_box")
+        return self.rho_box
+
+    def P_float(self) -> np.ndarray:
         import numpy as np
 
         return np.array([[float(x) for x in row] for row in self.P])
 
 
-def expected_directions(system: SampledSystem) -> dict:
+def expected_directions(system: SampledSystem) -> dict[str, Any]:
     """The directions of (reststep) and (jumpdir) for this system, from the derivations."""
     return {
         "reference_step": ellipsoid.step_direction(),
@@ -250,7 +260,7 @@ class RegionCheck(Displayed):
     reasons: tuple[str, ...]
     corner_margins: tuple[Fraction | None, ...]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "valid": self.valid,
             "items": dict(self.items),
@@ -273,7 +283,7 @@ def check(cert: RegionCertificate, expected_sha256: str | None = None) -> Region
     if expected_sha256 is not None:
         items["sha256 is the expected one"] = cert.sha256() == expected_sha256
     items["level is 1"] = cert.level == LEVEL
-    items["rho box is [a_min alpha_L, a_max alpha_U]"] = tuple(cert.rho_box) == domain.rho_box
+    items["rho box is [a_min alpha_L, a_max alpha_U]"] = tuple(cert.box) == domain.rho_box
     items["directions are those of (reststep), (jumpdir)"] = dict(cert.directions) == expected_directions(system)
     items["P symmetric and > 0"] = ellipsoid.symmetric(P) and is_positive_definite(P)
     if not items["P symmetric and > 0"]:
@@ -291,7 +301,7 @@ def check(cert: RegionCertificate, expected_sha256: str | None = None) -> Region
     return _verdict(items, margins)
 
 
-def dwell_masses(dwell_budget: tuple, x2_bound: Fraction) -> tuple[Fraction, Fraction]:
+def dwell_masses(dwell_budget: tuple[Any, ...], x2_bound: Fraction) -> tuple[Fraction, Fraction]:
     """(J, A) of a dwell budget (J, A); A = None means every a-change the mass J admits: A = J / X_E, X_E = x2_bound.
 
     The printed budget is a mass sum(|Dd| + X_E |Da|) <= J, which allows sum |Da| up to J / X_E; (jumpdir)'s
@@ -302,7 +312,11 @@ def dwell_masses(dwell_budget: tuple, x2_bound: Fraction) -> tuple[Fraction, Fra
 
 
 def canonical_claims(
-    system: SampledSystem, domain: Domain, P: ExactMatrix, gamma_squared: Fraction, dwell_budget: tuple | None = None
+    system: SampledSystem,
+    domain: Domain,
+    P: ExactMatrix,
+    gamma_squared: Fraction,
+    dwell_budget: tuple[Any, ...] | None = None,
 ) -> RegionClaims:
     """The claims this exact P supports, each rounded to CLAIM_DIGITS digits on its safe side (P must be > 0).
 
@@ -319,6 +333,9 @@ def canonical_claims(
         n = dwell.dwell_samples(gamma_squared, dwell.jump_mass_bound(system, domain, norms, J, A))
         claim = None if n is None else DwellClaim(n, J, A)
     corners = [ellipsoid.inverse_form(P, v) for _, _, v in ellipsoid.corner_vectors(system, domain)]
+    corner_forms = [c for c in corners if c is not None]
+    if len(corner_forms) < len(corners):  # never: the claims are derived for a P > 0 only
+        raise ArithmeticError("P is not positive definite")
     return RegionClaims(
         reference_step=sqrt_lower(1 / ellipsoid.quadratic_form(P, ellipsoid.step_direction()), CLAIM_DIGITS),
         regime_jump=jump,
@@ -326,12 +343,14 @@ def canonical_claims(
         a_step=None if x2_rest == 0 else round_down(jump / x2_rest, CLAIM_DIGITS),
         x2_bound=x2_bound,
         error_bound=round_up(norms.e_on_E, CLAIM_DIGITS),
-        action_bound=round_up(system.k2 * sqrt_upper(max(corners), dwell.BOUND_DIGITS), CLAIM_DIGITS),
+        action_bound=round_up(system.k2 * sqrt_upper(max(corner_forms), dwell.BOUND_DIGITS), CLAIM_DIGITS),
         dwell=claim,
     )
 
 
-def _claim_items(system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Fraction, claims: RegionClaims) -> dict:
+def _claim_items(
+    system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Fraction, claims: RegionClaims
+) -> dict[str, Any]:
     """Each claim's defining inequality, then its equality with the canonical claim."""
     step, jump = ellipsoid.step_direction(), ellipsoid.jump_direction(system)
     hPh = ellipsoid.quadratic_form(P, jump)
@@ -348,12 +367,15 @@ def _claim_items(system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Frac
         "a-step at the worst rest x2": (x2_rest == 0)
         if claims.a_step is None
         else (claims.a_step >= 0 and (claims.a_step * x2_rest) ** 2 * hPh <= 1),
-        "x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2": room >= 0 and room**2 >= w2,
-        "error bound on E: e_E^2 >= e_1^T P^-1 e_1": claims.error_bound >= 0 and claims.error_bound**2 >= e2,
+        # a None form (P not > 0) fails its item
+        "x2 bound on E: (a_min X - max|d|)^2 >= e_2^T P^-1 e_2": w2 is not None and room >= 0 and room**2 >= w2,
+        "error bound on E: e_E^2 >= e_1^T P^-1 e_1": e2 is not None
+        and claims.error_bound >= 0
+        and claims.error_bound**2 >= e2,
         "action bound: u_bar <= u_max, u_bar^2 >= k2^2 v^T P^-1 v at the corners": 0
         <= claims.action_bound
         <= domain.u_max
-        and all(claims.action_bound**2 >= system.k2**2 * q for q in t2),
+        and all(q is not None and claims.action_bound**2 >= system.k2**2 * q for q in t2),
     }
     if claims.dwell is not None:
         # the budget sum(|Dd| + X |Da|) is stated with the claimed X = x2_bound, so that bound must hold
@@ -369,13 +391,13 @@ def _claim_items(system: SampledSystem, domain: Domain, P: ExactMatrix, g2: Frac
     return items
 
 
-def _verdict(items: dict, margins) -> RegionCheck:
+def _verdict(items: dict[str, Any], margins: Iterable[Fraction | None]) -> RegionCheck:
     reasons = tuple(f"fails: {name}" for name, ok in items.items() if not ok)
     return RegionCheck(not reasons, items, reasons, tuple(margins))
 
 
 # files -------------------------------------------------------------------------------------------------
-def load(path: str | os.PathLike) -> RegionCertificate:
+def load(path: str | os.PathLike[str]) -> RegionCertificate:
     text = read_certificate_text(path)
     return loads(text, str(path))
 
@@ -398,13 +420,13 @@ def _exact_field(value: Any, where: str) -> Fraction:
     return exact_field(value, where, CertificateFormatError)
 
 
-def _exact_keys(obj: Any, keys: set, where: str) -> None:
+def _exact_keys(obj: Any, keys: set[Any], where: str) -> None:
     if not isinstance(obj, dict) or set(obj) != keys:
         found = sorted(obj) if isinstance(obj, dict) else type(obj).__name__
         raise CertificateFormatError(f"{where} must hold exactly {', '.join(sorted(keys))}; found {found}")
 
 
-def _exact_list(value: Any, n: int, where: str) -> tuple:
+def _exact_list(value: Any, n: int, where: str) -> tuple[Any, ...]:
     if not isinstance(value, list) or len(value) != n:
         raise CertificateFormatError(f"{where} must be a list of {n} exact numbers, got {value!r}")
     return tuple(_exact_field(x, f"{where}[{i}]") for i, x in enumerate(value))
@@ -423,10 +445,10 @@ def from_json(obj: Any) -> RegionCertificate:
     dom = _require(obj, "domain", "certificate")
     try:
         system = SampledSystem(gains["k1"], gains["k2"], gains["Tc"])
-        domain = Domain.of(
-            *(_exact_list(_require(dom, k, "domain"), 2, f"domain.{k}") for k in ("a_range", "d_range", "clip")),
-            _exact_field(_require(dom, "u_max", "domain"), "domain.u_max"),
+        a_range, d_range, clip = (
+            _exact_list(_require(dom, k, "domain"), 2, f"domain.{k}") for k in ("a_range", "d_range", "clip")
         )
+        domain = Domain.of(a_range, d_range, clip, _exact_field(_require(dom, "u_max", "domain"), "domain.u_max"))
     except CertificateFormatError:
         raise
     except CertifyError as exc:
@@ -451,7 +473,7 @@ def from_json(obj: Any) -> RegionCertificate:
     )
 
 
-def _sha_field(obj: dict) -> str:
+def _sha_field(obj: dict[str, Any]) -> str:
     value = _require(obj, "sha256", "certificate")
     if not isinstance(value, str) or len(value) != 64 or any(c not in "0123456789abcdef" for c in value):
         raise CertificateFormatError(f"sha256 must be 64 lower-case hex digits, got {value!r}")

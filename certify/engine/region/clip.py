@@ -38,7 +38,7 @@ from certify.engine.frozen import frozen_interval
 from certify.engine.rational import round_down, round_up
 from certify.engine.region.domain import Pair, clip_range, gain_range
 from certify.engine.system import SampledSystem
-from certify.numbers import PARAMETER_MAX, format_exact, positive
+from certify.numbers import PARAMETER_MAX, format_exact, format_optional, positive
 from certify.verdict import Verdict
 
 Certifier = Callable[[SampledSystem, Fraction, Fraction], Any]
@@ -63,15 +63,15 @@ class Evidence(Displayed):
     rho: Pair
     result: Any
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"rho": [format_exact(x) for x in self.rho], **certificate_json(self.result)}
 
 
-def certificate_json(result: Any) -> dict:
+def certificate_json(result: Any) -> dict[str, Any]:
     """The certificate a certifier's result carries, as its file content (``certify verify`` re-checks it) and sha256,
     so that every printed claim resting on it can be re-derived from the output alone."""
     cert = getattr(result, "certificate", None)
-    if not hasattr(cert, "to_json"):
+    if cert is None or not hasattr(cert, "to_json"):
         return {"certificate_sha256": None, "certificate": None}
     return {"certificate_sha256": cert.sha256(), "certificate": cert.to_json()}
 
@@ -86,7 +86,7 @@ class BoxVerdict(Displayed):
     certified: bool
     result: Any
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         f = format_exact
         return {
             "a_range": [f(x) for x in self.a_range],
@@ -119,7 +119,8 @@ def upper_end(system: SampledSystem, rho_lo: Fraction, certifier: Certifier = QU
     """The certified interval [rho_lo, rho_U*] with the largest rho_U found (None if none)."""
     if certifier is QUADRATIC:
         search = interval.max_upper(system, rho_lo)
-        return Evidence((search.rho_lo, search.rho_hi), search) if search.certified else None
+        found = search.certified_interval
+        return Evidence(found, search) if found is not None else None
     cap = _frozen_cap(system)
     return _generic_end(system, rho_lo, cap, certifier, lambda x: (rho_lo, x))
 
@@ -128,14 +129,21 @@ def lower_end(system: SampledSystem, rho_hi: Fraction, certifier: Certifier = QU
     """The certified interval [rho_L*, rho_hi] with the smallest rho_L found (None if none)."""
     if certifier is QUADRATIC:
         search = interval.min_lower(system, rho_hi)
-        return Evidence((search.rho_lo, search.rho_hi), search) if search.certified else None
+        found = search.certified_interval
+        return Evidence(found, search) if found is not None else None
     return _generic_end(system, rho_hi, rho_hi * Fraction(1, 10**8), certifier, lambda x: (x, rho_hi))
 
 
-def _generic_end(system, fixed: Fraction, limit: Fraction, certifier: Certifier, interval_of) -> Evidence | None:
+def _generic_end(
+    system: SampledSystem,
+    fixed: Fraction,
+    limit: Fraction,
+    certifier: Certifier,
+    interval_of: Callable[[Fraction], tuple[Fraction, Fraction]],
+) -> Evidence | None:
     """Bracket outwards from ``fixed`` towards ``limit`` in log steps, then bisect on the certifier's verdict."""
 
-    def probe(x: Fraction):
+    def probe(x: Fraction) -> Any:
         lo, hi = interval_of(x)
         result = certifier(system, lo, hi)
         return result if is_certified(result) else None
@@ -164,7 +172,7 @@ class ClipFrontierPoint(Displayed):
     alpha_U_max: Fraction
     evidence: Evidence
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "alpha_L": format_exact(self.alpha_L),
             "alpha_U_max": format_exact(self.alpha_U_max),
@@ -198,8 +206,8 @@ class ClipRecommendation(Displayed):
     box: BoxVerdict | None
     reason: str = ""
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "criterion": self.criterion,
             "clip": None if self.clip is None else [f(x) for x in self.clip],
@@ -248,7 +256,7 @@ def tightest_margin(a: Pair) -> Fraction:
 
 
 def _recommend_balanced(system: SampledSystem, a: Pair, certifier: Certifier) -> ClipRecommendation:
-    def probe(margin: Fraction):
+    def probe(margin: Fraction) -> BoxVerdict | None:
         verdict = certify_box(system, a, balanced_clip(a, margin), certifier)
         return verdict if verdict.certified else None
 
@@ -302,7 +310,7 @@ class ProtectedRange(Displayed):
     clip: Pair
     a_lo: Fraction | None
     a_hi: Fraction | None
-    links: tuple
+    links: tuple[Any, ...]
 
     @property
     def empty(self) -> bool:
@@ -310,10 +318,10 @@ class ProtectedRange(Displayed):
 
     def contains(self, a_range: Any) -> bool:
         lo, hi = gain_range(a_range)
-        return not self.empty and self.a_lo <= lo and hi <= self.a_hi
+        return self.a_lo is not None and self.a_hi is not None and self.a_lo <= lo and hi <= self.a_hi
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "clip": [f(x) for x in self.clip],
             "a_lo": f(self.a_lo),
@@ -357,7 +365,14 @@ def protected_a_range(
     return ProtectedRange(c, links[0][0], links[-1][1], links)
 
 
-def _chain(start: Fraction, extend, next_point, max_links: int, rel_step: float, up: bool) -> list:
+def _chain(
+    start: Fraction,
+    extend: Callable[[Fraction], Any],
+    next_point: Callable[..., Any],
+    max_links: int,
+    rel_step: float,
+    up: bool,
+) -> list[Any]:
     links, a_i = [], start
     for _ in range(max_links):
         evidence = extend(a_i)

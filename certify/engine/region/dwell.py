@@ -29,6 +29,7 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from certify import derived
 from certify.display import Displayed
@@ -45,7 +46,7 @@ from certify.engine.region.ellipsoid import (
 )
 from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
-from certify.numbers import format_exact, nonnegative
+from certify.numbers import format_exact, format_optional, nonnegative
 
 #: significant digits of the rational upper bounds used by the dwell inequalities
 BOUND_DIGITS = 20
@@ -61,7 +62,7 @@ class JumpNorms:
     x2_on_E: Fraction  # >= (max_E |w| + max|d|)/a_min >= |x_2| while xi is in E
     e_on_E: Fraction  # >= max_E |e_k|
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {k: format_exact(getattr(self, k)) for k in ("jump", "action", "w_on_E", "x2_on_E", "e_on_E")}
 
 
@@ -210,8 +211,8 @@ class DwellResult(Displayed):
         """Samples after which the envelope is ``fraction`` of its peak: log(fraction)/log(gamma), rounded up."""
         return math.ceil(math.log(fraction) / math.log(float(gamma_upper(self.gamma_squared))))
 
-    def to_json(self) -> dict:
-        f = lambda x: None if x is None else format_exact(x)
+    def to_json(self) -> dict[str, Any]:
+        f = format_optional
         return {
             "jump_mass": f(self.jump_mass),
             "gain_mass": f(self.gain_mass),
@@ -220,7 +221,7 @@ class DwellResult(Displayed):
             "gamma_squared": f(self.gamma_squared),
             "samples": self.samples,
             "dwell_seconds": f(self.dwell_seconds),
-            "dwell_seconds_float": None if self.samples is None else float(self.dwell_seconds),
+            "dwell_seconds_float": None if self.dwell_seconds is None else float(self.dwell_seconds),
             "peak_error_after_jump": f(self.peak_error_after_jump),
             "peak_error_after_jump_float": float(self.peak_error_after_jump),
             "decay_samples_1pct": self.decay_samples(),
@@ -326,13 +327,56 @@ def schedule_value(x: float) -> Fraction:
     return Fraction(f"{float(x):.{SCHEDULE_DIGITS}g}")
 
 
+def _step_upper(
+    previous: Fraction,
+    gamma: Fraction,
+    a: tuple[Fraction, Fraction],
+    d: tuple[Fraction, Fraction],
+    norms: JumpNorms,
+    action: Fraction,
+    digits: int,
+) -> Fraction:
+    """One step of :func:`comparison_bound`, rounded up: S_{k-1} gamma + |Delta d| ||h||_P + |Delta a| (X ||h||_P +
+    action) with X = (max_E |w| min(S_{k-1}, 1) + |d_{k-1}|) / a_{k-1} (``a``, ``d``: (value at k, at k-1)).
+
+    |w_{k-1}| <= max_E |w| * S_{k-1}; past S = 1 nothing is proved, so the bound is only needed up to 1.  The sum is
+    formed as one integer fraction, reduced and rounded once: the value of the Fraction expression, without a gcd
+    per operation (the recursion runs once per changing sample, tens of thousands per scenario run).
+    """
+    (ak, akm), (dk, dkm) = a, d
+    if akm == 0:
+        raise ZeroDivisionError("comparison_bound: a held value a_(k-1) = 0")
+    m = previous if previous <= 1 else Fraction(1)
+    w, jump = norms.w_on_E, norms.jump
+    # X = x_n / x_d = (w m + |d_(k-1)|) / a_(k-1)
+    x_n = (w.numerator * m.numerator * dkm.denominator + abs(dkm.numerator) * w.denominator * m.denominator) * (
+        akm.denominator
+    )
+    x_d = w.denominator * m.denominator * dkm.denominator * akm.numerator
+    # C = X ||h||_P + action
+    c_n = x_n * jump.numerator * action.denominator + action.numerator * x_d * jump.denominator
+    c_d = x_d * jump.denominator * action.denominator
+    # |Delta a|, |Delta d| (Fraction denominators are positive)
+    da_n = abs(ak.numerator * akm.denominator - akm.numerator * ak.denominator)
+    da_d = ak.denominator * akm.denominator
+    dd_n = abs(dk.numerator * dkm.denominator - dkm.numerator * dk.denominator)
+    dd_d = dk.denominator * dkm.denominator
+    terms = (
+        (previous.numerator * gamma.numerator, previous.denominator * gamma.denominator),
+        (dd_n * jump.numerator, dd_d * jump.denominator),
+        (da_n * c_n, da_d * c_d),
+    )
+    (n1, d1), (n2, d2), (n3, d3) = terms
+    return round_up(Fraction(n1 * d2 * d3 + n2 * d1 * d3 + n3 * d1 * d2, d1 * d2 * d3), digits)
+
+
 def comparison_bound(
     system: SampledSystem,
     domain: Domain,
     P: Matrix,
     gamma_squared: Any,
-    a: Sequence[float],
-    d: Sequence[float],
+    a: Sequence[float] | npt.NDArray[np.float64],
+    d: Sequence[float] | npt.NDArray[np.float64],
     start_level: Any = 0,
     start: int = 1,
     digits: int = BOUND_DIGITS,
@@ -361,16 +405,17 @@ def comparison_bound(
     # a schedule holds few distinct values and gaps: each is read (and each gamma^gap bounded) once, the same numbers
     values: dict[float, Fraction] = {}
     decays: dict[int, Fraction] = {}
-    read = lambda x: values[x] if x in values else values.setdefault(x, schedule_value(x))
-    decay = lambda n: decays[n] if n in decays else decays.setdefault(n, _sqrt_pow_upper(g2, n))
+
+    def read(x: float) -> Fraction:
+        return values[x] if x in values else values.setdefault(x, schedule_value(x))
+
+    def decay(n: int) -> Fraction:
+        return decays[n] if n in decays else decays.setdefault(n, _sqrt_pow_upper(g2, n))
+
     for k in (int(x) for x in changes):
         ak, akm, dk, dkm = (read(float(x)) for x in (a_arr[k], a_arr[k - 1], d_arr[k], d_arr[k - 1]))
         previous = level if k - 1 == last else round_up(level * decay(k - 1 - last), digits)  # >= S_{k-1}
-        # |w_{k-1}| <= max_E |w| * S_{k-1}; past S = 1 nothing is proved, so the bound is only needed up to 1
-        x2 = (norms.w_on_E * min(previous, Fraction(1)) + abs(dkm)) / akm
-        level = round_up(
-            previous * gamma + abs(dk - dkm) * norms.jump + abs(ak - akm) * (x2 * norms.jump + action), digits
-        )
+        level = _step_upper(previous, gamma, (ak, akm), (dk, dkm), norms, action, digits)
         last = k
         if level > peak:
             peak, at = level, k

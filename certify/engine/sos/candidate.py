@@ -53,6 +53,11 @@ def paper_scaling() -> ExactMatrix:
     return exact_matrix(SCALING)
 
 
+def system_scaling(system: Any) -> ExactMatrix:
+    """S of the system's solver coordinates: the paper's (lmi) S, or a family's own (identity when none given)."""
+    return paper_scaling() if isinstance(system, SampledSystem) else system.solver_coordinates[0]
+
+
 def balancing_for(scaled: Sequence[ExactMatrix], gamma: Fraction, scale: Fraction) -> ExactMatrix:
     """Dyadic R from the degree-2 candidate on the matrices ``scaled`` (= S A_i S^{-1}); I if the solver fails."""
     quadratic = solve_sos(scaled, 2, gamma=gamma, scale=scale)
@@ -72,12 +77,27 @@ def round_candidate(
         project_gram(
             rationalize_symmetric(G, ROUND_DIGITS), candidate.basis, decrease_form(V, A, gamma_power, candidate.scale)
         )
-        for G, A in zip(candidate.S, transformed)
+        for G, A in zip(_solved_S(candidate), transformed)
     )
     return Q, S
 
 
-def _meta(candidate: SosCandidate, source: str) -> dict:
+def _solved_S(candidate: SosCandidate) -> tuple[Any, ...]:
+    """The decrease Grams S_i of a candidate the solver returned (only those are rounded)."""
+    if candidate.S is None:
+        raise AssertionError("only a solved candidate is rounded")
+    return tuple(candidate.S)
+
+
+def _inverse(T: ExactMatrix) -> ExactMatrix:
+    """T^-1 of coordinates built invertible (a dyadic triangular balancing times the fixed scaling)."""
+    T_inverse = inverse(T)
+    if T_inverse is None:
+        raise ArithmeticError("the SOS coordinates are singular")
+    return T_inverse
+
+
+def _meta(candidate: SosCandidate, source: str) -> dict[str, Any]:
     import clarabel  # deferred on purpose (like certify.engine.lmi): versions go into the certificate's meta
     import cvxpy
 
@@ -102,7 +122,7 @@ def sos_attempt(
     scaling: ExactMatrix,
     gamma: Any = 1,
     scale: Any = 1,
-    system: SampledSystem | None = None,
+    system: Any = None,
     rho: tuple[Fraction, Fraction] | None = None,
     balancing: ExactMatrix | None = None,
 ) -> SosAttempt:
@@ -112,11 +132,11 @@ def sos_attempt(
     by the checker), otherwise it stores ``vertices`` as its matrices.
     """
     g, s = parse_exact(gamma, "gamma"), parse_exact(scale, "scale")
-    S_inverse = inverse(scaling)
+    S_inverse = _inverse(scaling)
     if balancing is None:
         balancing = balancing_for([transform(scaling, S_inverse, A) for A in vertices], g, s)
     T = matmul(balancing, scaling)
-    transformed = [transform(T, inverse(T), A) for A in vertices]
+    transformed = [transform(T, _inverse(T), A) for A in vertices]
     candidate = solve_sos(transformed, degree, gamma=g, scale=s)
     if not candidate.ok:
         return SosAttempt(None, candidate, balancing, f"solver margin {candidate.margin:.3g} ({candidate.status})")
@@ -143,21 +163,22 @@ def sos_attempt(
 
 def lifted_certificate(quadratic: Certificate, degree: int) -> PolynomialCertificate:
     """V = (eta^T P~ eta)^(degree/2) from an (lmi) certificate P (in xi), in eta = S xi, exact (see sos_lift)."""
-    S = paper_scaling()
-    S_inverse = inverse(S)
+    system = quadratic.system
+    S = system_scaling(system)
+    S_inverse = _inverse(S)
     P_eta = congruence(S_inverse, quadratic.P)  # S^{-T} P S^{-1}
-    vertices = [transform(S, S_inverse, quadratic.system.A_exact(r)) for r in quadratic.rho]
-    Q, grams = lifted_grams(P_eta, vertices, degree, Fraction(1), quadratic.system.Tc)
+    vertices = [transform(S, S_inverse, system.A_exact(r)) for r in quadratic.rho]
+    Q, grams = lifted_grams(P_eta, vertices, degree, Fraction(1), system.scale)
     return PolynomialCertificate(
         degree=degree,
-        basis=monomial_basis(3, degree // 2),
+        basis=monomial_basis(system.n, degree // 2),
         Q=Q,
         S=grams,
         scaling=S,
-        balancing=identity(3),
-        system=quadratic.system,
+        balancing=identity(system.n),
+        system=system,
         rho=quadratic.rho,
-        scale=quadratic.system.Tc,
+        scale=system.scale,
         meta={
             "generator": "certify.sos",
             "source": "quadratic lift: V = (x^T P x)^d of an exactly verified (lmi) P",
@@ -166,4 +187,12 @@ def lifted_certificate(quadratic: Certificate, degree: int) -> PolynomialCertifi
     )
 
 
-__all__ = ["SosAttempt", "paper_scaling", "balancing_for", "round_candidate", "sos_attempt", "lifted_certificate"]
+__all__ = [
+    "SosAttempt",
+    "paper_scaling",
+    "system_scaling",
+    "balancing_for",
+    "round_candidate",
+    "sos_attempt",
+    "lifted_certificate",
+]

@@ -177,7 +177,7 @@ def decide(system: SystemLike, rho: Pair, kind: str = AUTO, delta: Number | None
         if chosen.needs_delta and rate is None:
             raise ParameterError(f"delta: the {name!r} kind needs a rate bound, got None")
         return chosen.decide(family, interval, delta=rate, refute=True)
-    result = None
+    result: Result | None = None
     for cls in classes.select(None, rate):
         if not cls.kind.accepts(family):
             continue
@@ -185,7 +185,11 @@ def decide(system: SystemLike, rho: Pair, kind: str = AUTO, delta: Number | None
         if result.verdict is Verdict.CERTIFIED:
             return result
     refuted = _refutation(family, interval)
-    return refuted if refuted is not None else result
+    if refuted is not None:
+        return refuted
+    if result is None:  # no class of the ladder takes this system (never for the built-in kinds)
+        raise ParameterError(f"system: no certificate kind decides a {type(family).__name__}")
+    return result
 
 
 def _refutation(system: SampledSystem | AffineSystem, interval: tuple[Fraction, Fraction]) -> Result | None:
@@ -219,8 +223,11 @@ def max_interval(
     k1=..., k2=..., Tc=...)`` (a number first) searches the paper's loop at those gains.
     """
     if system is None or isinstance(system, (int, float, Fraction)) or _is_number_text(system):
-        rho_lo, system = (system if system is not None else rho_lo), SampledSystem(k1, k2, Tc)
-    family = _system(system)
+        first = system if isinstance(system, (str, int, float, Fraction)) else None  # today's form: rho_lo first
+        rho_lo = first if first is not None else rho_lo
+        family: SampledSystem | AffineSystem = SampledSystem(k1, k2, Tc)
+    else:
+        family = _system(system)
     searching = [k.name for k in registry.REGISTRY.values() if k.reach is not None]
     chosen = registry.get(_kind_name(kind, searching))
     rate = _delta(delta)

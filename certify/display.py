@@ -124,11 +124,12 @@ def install(cls: type, summary: Callable[[object], str] | None = None, from_repr
     functions), for a module that cannot take the mixin itself (another package's result types, adapted by their
     package's ``kind.py``).  ``summary``: the class's few words (default :func:`default_summary`);
     ``from_repr``: the words of the class's own ``<Name words>`` repr."""
-    if cls.__repr__ is not Displayed.__repr__:
-        chosen = summary or (_from_repr(cls.__repr__) if from_repr else default_summary)
+    own: Callable[[object], str] = vars(cls).get("__repr__", object.__repr__)
+    if own is not vars(Displayed)["__repr__"]:
+        chosen = summary or (_from_repr(own) if from_repr else default_summary)
         for name in ("__repr__", "_repr_markdown_", "_repr_html_", "_display_name"):
             setattr(cls, name, getattr(Displayed, name))
-        cls._summary = chosen
+        setattr(cls, "_summary", chosen)  # noqa: B010 - a class built elsewhere, set from outside
     return cls
 
 

@@ -38,9 +38,27 @@ def _classes_in(tp: object, out: set) -> None:
         _classes_in(arg, out)
 
 
+def _names() -> dict[str, object]:
+    """Every class of a loaded certify module by name: resolves hints a module imports only under TYPE_CHECKING."""
+    import sys
+
+    out: dict[str, object] = {}
+    for name, module in list(sys.modules.items()):
+        if name.startswith("certify") and module is not None:
+            out.update({k: v for k, v in vars(module).items() if isinstance(v, type)})
+    return out
+
+
+def hints(obj: object) -> dict[str, object]:
+    try:
+        return typing.get_type_hints(obj)
+    except NameError:
+        return typing.get_type_hints(obj, localns=_names())
+
+
 def _hinted(obj: object) -> set:
     out: set = set()
-    for tp in typing.get_type_hints(obj).values():
+    for tp in hints(obj).values():
         _classes_in(tp, out)
     return out
 
@@ -49,7 +67,7 @@ def reachable() -> dict[type, str]:
     seeds: list[tuple[type, str]] = []
     for name in api.__all__:
         found: set = set()
-        _classes_in(typing.get_type_hints(getattr(api, name)).get("return"), found)
+        _classes_in(hints(getattr(api, name)).get("return"), found)
         seeds += [(c, name) for c in found]
     for kind in registry.REGISTRY.values():
         seeds.append((type(kind), "registry"))
@@ -57,7 +75,7 @@ def reachable() -> dict[type, str]:
             seeds.append((kind.cls, kind.name))
         if kind.exact_check is not None:
             found = set()
-            _classes_in(typing.get_type_hints(kind.exact_check).get("return"), found)
+            _classes_in(hints(kind.exact_check).get("return"), found)
             seeds += [(c, f"{kind.name}.check") for c in found]
     for cls in (
         Result,
@@ -76,7 +94,7 @@ def reachable() -> dict[type, str]:
         if cls in seen or not cls.__module__.startswith("certify") or not dataclasses.is_dataclass(cls):
             return
         seen[cls] = path
-        for field, classes in ((f, _hinted_field(cls, f)) for f in typing.get_type_hints(cls)):
+        for field, classes in ((f, _hinted_field(cls, f)) for f in hints(cls)):
             for c in classes:
                 walk(c, f"{path}.{field}")
 
@@ -87,7 +105,7 @@ def reachable() -> dict[type, str]:
 
 def _hinted_field(cls: type, name: str) -> set:
     out: set = set()
-    _classes_in(typing.get_type_hints(cls)[name], out)
+    _classes_in(hints(cls)[name], out)
     return out
 
 

@@ -56,7 +56,8 @@ class CertificateClass(Displayed):
         return self.kind.decide_native(system, lo, hi, delta=self.delta, **options)
 
     def max_interval(self, system: Any, lo: Fraction, budget: Budget | None = None) -> IntervalSearch:
-        return self.kind.max_interval(system, lo, budget, delta=self.delta)
+        search: IntervalSearch = self.kind.max_interval(system, lo, budget, delta=self.delta)
+        return search
 
     #: the name before the registry (one name per concept: ``max_interval``)
     max_upper = max_interval
@@ -106,7 +107,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
         return [
             CertificateClass(kind, delta if kind.needs_delta else None) for kind in registry.ladder(delta is not None)
         ]
-    chosen = []
+    chosen: list[CertificateClass] = []
     ladder = {kind.name: kind for kind in registry.ladder(True)}
     for name in (n.strip() for n in names.split(",")):
         kind = ladder.get(name)

@@ -119,7 +119,8 @@ class Kind(Displayed):
     def check(self, certificate: Any) -> Verification:
         if self.exact_check is None:
             raise ParameterError(f"kind: {self.name!r} writes no certificate to check")
-        return self.exact_check(certificate)
+        verification: Verification = self.exact_check(certificate)
+        return verification
 
     def from_json(self, obj: Any) -> Any:
         if self.parse is None:
@@ -127,7 +128,8 @@ class Kind(Displayed):
         return self.parse(obj)
 
     def to_json(self, certificate: Any) -> dict[str, Any]:
-        return certificate.to_json()
+        doc: dict[str, Any] = certificate.to_json()
+        return doc
 
     def load(self, path: str | os.PathLike[str]) -> Any:
         from certify.engine.certificate import decode, read_certificate_text
@@ -167,8 +169,9 @@ def _claimed(native: Any) -> dict[str, Any]:
 
 
 def _search(native: Any, seconds: float) -> Search:
-    if isinstance(getattr(native, "search", None), Search):
-        return native.search
+    found = getattr(native, "search", None)
+    if isinstance(found, Search):
+        return found
     record = _solver_record(native)
     attempts = getattr(native, "attempts", ())
     status = str(getattr(record, "status", "") or "")

@@ -46,6 +46,10 @@ class Verification(Protocol):
     @property
     def reasons(self) -> tuple[str, ...]: ...
 
+    def to_json(self) -> dict[str, Any]:
+        """The verification as JSON (``certify verify --json`` prints its keys)."""
+        ...
+
 
 @dataclass(frozen=True, repr=False)
 class Search(Displayed):

@@ -15,7 +15,7 @@ from fractions import Fraction
 from typing import Any
 
 from certify.display import install
-from certify.engine.kind import Kind
+from certify.engine.kind import Kind, Reach, Solve
 from certify.engine.sos import certificate, check
 
 #: the degrees of the class ladder
@@ -32,7 +32,7 @@ def show() -> None:
     install(solve.SosCandidate)
 
 
-def _decide(degree: int):
+def _decide(degree: int) -> Solve:
     def solve(system: Any, lo: Fraction, hi: Fraction, options: Mapping[str, Any]) -> Any:
         from certify.engine.sos import search  # deferred: off the verify path
 
@@ -41,7 +41,7 @@ def _decide(degree: int):
     return solve
 
 
-def _reach(degree: int):
+def _reach(degree: int) -> Reach:
     def reach(system: Any, lo: Fraction, budget: Any, options: Mapping[str, Any]) -> Any:
         from certify.engine.sos import search  # deferred: off the verify path
 

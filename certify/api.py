@@ -219,7 +219,7 @@ def max_interval(
     """The largest rho_U with an exactly verified certificate of ``kind`` on [rho_lo, rho_U] (default rho_lo 0.1).
 
     ``kind``: a registry kind with a maximal-interval search (quadratic, sos4, sos6, sos8, rate with ``delta``,
-    convex).  ``budget``: seconds (then the search stops and says so).  Today's form ``max_interval(rho_lo,
+    convex4, convex6, convex8).  ``budget``: seconds (then the search stops and says so).  Today's form ``max_interval(rho_lo,
     k1=..., k2=..., Tc=...)`` (a number first) searches the paper's loop at those gains.
     """
     if system is None or isinstance(system, (int, float, Fraction)) or _is_number_text(system):

@@ -116,6 +116,7 @@ LAYERS: dict[str, int] = {
     "certify.application": 3,
     "certify.auditing": 3,
     "certify.deployed_loop": 3,
+    "certify.deployed_convex": 3,
     "certify.sweep": 3,
     # 4: rendering
     "certify.report": 4,

@@ -88,7 +88,8 @@ def test_every_kind_offers_the_protocol_members_and_a_short_repr():
         for member in ("decide", "max_interval", "check", "from_json", "to_json", "load", "dump", "describe"):
             assert callable(getattr(kind, member)), (name, member)
         assert len(repr(kind)) <= MAX_REPR and "\n" not in repr(kind)
-    assert {"quadratic", "sos4", "sos6", "sos8", "rate", "convex", "region", "convex-region"} <= set(registry.REGISTRY)
+    assert {"quadratic", "sos4", "sos6", "sos8", "rate", "convex4", "convex6", "convex8"} <= set(registry.REGISTRY)
+    assert {"region", "convex-region"} <= set(registry.REGISTRY)
     assert {"witness", "jsr", "jsr_polytope"} <= set(registry.REGISTRY)
 
 

@@ -28,7 +28,7 @@ from certify.cli.arguments import add_force, seconds
 from certify.console import log
 from certify.engine.affine import AffineSystem
 from certify.engine.budget import DEFAULT_SECONDS, Budget, BudgetSpent
-from certify.engine.classes import CLASSES, RATE, TIGHT_ENOUGH, select, unknown_width
+from certify.engine.classes import CLASSES, LADDER, RATE, TIGHT_ENOUGH, select, unknown_width
 from certify.engine.family import System, is_family
 from certify.engine.frozen import FrozenInterval, frozen_interval, frozen_schur_exact
 from certify.engine.interval import IntervalSearch, min_lower
@@ -93,8 +93,9 @@ def add_arguments(parser) -> None:
         dest="classes",
         default=None,
         metavar="NAMES",
-        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: all, cheapest "
-        f"first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the budget is spent)",
+        help=f"certificate classes to try, a comma list of {', '.join(CLASSES)}, rate (default: "
+        f"{', '.join(LADDER)}, cheapest first, until the unknown zone is under {TIGHT_ENOUGH * 100:.0f}%% or the "
+        "budget is spent; the convex classes, whose level sets are invariant for every rho, only when named)",
     )
     parser.add_argument(
         "--delta",
@@ -139,9 +140,9 @@ def _f(x: Fraction | None) -> str | None:
 def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) -> tuple[dict, object]:
     """Each class in order until one certifies [lo, hi]; else a proved witness refutes it.
 
-    For a family the witness search runs right after the first switching class that does not certify (the SOS
-    classes cost far more at n states than the search), and a witness found skips the other switching classes:
-    it refutes every one of them (the rate class, a different statement, is still tried)."""
+    For a family a short witness search runs right after the first switching class that does not certify (the
+    SOS classes cost far more at n states than the search), and a witness found skips the other switching
+    classes: it refutes every one of them (the rate class, a different statement, is still tried)."""
     result, tried, last, witness, searched = None, [], None, None, False
     for cls in select(args.classes, args.delta):
         if witness is not None and cls.name != RATE:
@@ -162,7 +163,7 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         if result.verdict is not Verdict.INCONCLUSIVE:
             break
         if is_family(system) and cls.name != RATE and not searched and not args.no_refute:
-            witness, searched = refute_structured(system, lo, hi, _search_budget(budget)), True
+            witness, searched = refute_structured(system, lo, hi, _early_budget(budget)), True
     if result is None:  # the budget was spent before the first class
         result = Stopped(budget.reason())
     out = {
@@ -179,7 +180,7 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         if isinstance(out["refutation"], SwitchingWitness):
             out["refutation"] = {**out["refutation"].to_json(), "kind": "switching"}
     elif result.verdict is Verdict.INCONCLUSIVE and not args.no_refute:
-        if not searched:
+        if witness is None:  # the full search (a family's early one had a few seconds only)
             witness = refute_structured(system, lo, hi, _search_budget(budget))
         if witness is not None:
             out.update(
@@ -211,6 +212,15 @@ def _solver_record(result) -> dict:
     if not attempts:
         return {}
     return {"solver_status": result.status, "attempt": result.attempt, "attempts": [list(a) for a in attempts]}
+
+
+#: the seconds of a family's witness search between the classes (the golden pair's took 0.5 s, the 6-state
+#: family's 2.6 s); when it finds nothing the full search runs after the last class, as for the paper's loop
+EARLY_WITNESS_SECONDS = 3.0
+
+
+def _early_budget(budget: Budget) -> SearchBudget:
+    return SearchBudget(seconds=max(0.01, min(EARLY_WITNESS_SECONDS, budget.remaining())))
 
 
 def _search_budget(budget: Budget) -> SearchBudget:

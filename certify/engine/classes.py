@@ -1,17 +1,25 @@
 """The class ladder: the kinds of :mod:`certify.engine.registry` certify tries on an interval, cheapest first.
 
-For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting) the ladder is the registry's kinds with
-``ladder`` set, in registry order: ``quadratic`` (a common quadratic xi^T P xi, lmi), then ``sos4``, ``sos6``,
-``sos8`` (homogeneous polynomials of degree 4, 6, 8).  A certificate of a lower class is one of every higher
-class (V = (x^T P x)^d, so the higher classes never lose an interval); each class's verdict is exact.  A proved
-switching witness refutes every class (no Lyapunov function of any kind exists).
+For arbitrary switching rho_k in [rho_L, rho_U] (Theorem 1's setting) the default ladder is the registry's
+kinds with ``ladder`` and ``default`` set, in registry order: ``quadratic`` (a common quadratic xi^T P xi, lmi),
+then ``sos4``, ``sos6``, ``sos8`` (homogeneous polynomials of degree 4, 6, 8).  A certificate of a lower class is
+one of every higher class (V = (x^T P x)^d, so the higher classes never lose an interval); each class's verdict
+is exact.  A proved switching witness refutes every class (no Lyapunov function of any kind exists).
+
+The convex classes ``convex4``, ``convex6``, ``convex8`` (sos-convex polynomial norms, ``certify.convex/1``) are
+named, not tried by default (:data:`LADDER`): a degree-2d sos-convex norm is a degree-2d SOS certificate, so
+``convex2d`` never reaches further than ``sos2d`` (measured from rho_L = 0.1: 79.22 / 85.19 / 87.03 against
+79.22 / 99.74 / 100.017).  What they add is invariance: every level set of a convex norm is invariant for every
+rho of the interval, which the regional certificate needs, and on that ladder (quadratic, convex4, convex6,
+convex8) each rung reaches further than the one before it (from rho_L = 0.05: 0.563, 3.52, 37.59, 55.54;
+docs/convex.md).
 
 Under a declared rate bound |rho_{k+1} - rho_k| <= delta (per sample) there is one more class, made by
 :func:`rate_class`: ``rate``, a parameter-dependent P(rho).  It proves a different statement (only
 rate-bounded sequences), so a switching witness does not refute it; its refuted-from end is the frozen limit.
 
 A :class:`CertificateClass` is a registry kind bound to the rate bound it assumes; ``CLASSES`` (name -> class)
-is read from the registry at each lookup, so a kind added there is on the ladder with no edit here.
+is read from the registry at each lookup, so a kind added there is a class with no edit here.
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ from typing import Any
 from certify.display import Displayed
 from certify.engine import registry
 from certify.engine.budget import Budget
+from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.family import System, frozen_test_name, matrix_name
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.interval import IntervalSearch
@@ -71,7 +80,7 @@ class _Ladder(Mapping[str, CertificateClass]):
     """name -> class of the arbitrary-switching ladder, read from the registry at each lookup."""
 
     def _table(self) -> dict[str, CertificateClass]:
-        return {kind.name: CertificateClass(kind) for kind in registry.ladder()}
+        return {kind.name: CertificateClass(kind) for kind in registry.ladder(named=True)}
 
     def __getitem__(self, name: str) -> CertificateClass:
         return self._table()[name]
@@ -83,8 +92,12 @@ class _Ladder(Mapping[str, CertificateClass]):
         return len(self._table())
 
 
-#: Every class of arbitrary switching, cheapest first (the order ``certify interval`` tries them in).
+#: Every class by name (the default ladder, then the named-only classes such as convex4/6/8), from the registry.
 CLASSES: Mapping[str, CertificateClass] = _Ladder()
+
+#: The classes ``certify interval`` tries by default, in order: each reaches further than the one before it
+#: (the registry's ladder kinds marked ``default``: quadratic, sos4, sos6, sos8).
+LADDER: tuple[str, ...] = tuple(kind.name for kind in registry.ladder())
 
 RATE = "rate"
 
@@ -108,7 +121,7 @@ def select(names: str | None, delta: Fraction | None = None) -> list[Certificate
             CertificateClass(kind, delta if kind.needs_delta else None) for kind in registry.ladder(delta is not None)
         ]
     chosen: list[CertificateClass] = []
-    ladder = {kind.name: kind for kind in registry.ladder(True)}
+    ladder = {kind.name: kind for kind in registry.ladder(True, named=True)}
     for name in (n.strip() for n in names.split(",")):
         kind = ladder.get(name)
         if kind is None:
@@ -172,12 +185,14 @@ def refutation(system: System, lo: Fraction, hi: Fraction) -> Result | None:
 
 
 def class_of(result: Any) -> str:
-    """The class whose certificate ``result`` carries ("quadratic", "sos6", ...)."""
+    """The class whose certificate ``result`` carries ("quadratic", "sos6", "convex6", ...)."""
     if isinstance(result, Result) and result.kind in registry.REGISTRY:
         return result.kind
     cert = getattr(result, "certificate", None)
     if getattr(result, "delta", None) is not None:
         return RATE
+    if isinstance(cert, ConvexCertificate):
+        return f"convex{cert.degree}"
     degree = getattr(cert, "degree", None)
     return "quadratic" if degree is None else f"sos{degree}"
 
@@ -193,6 +208,7 @@ def unknown_width(certified: Fraction | None, refuted: Fraction | None, rho_lo: 
 __all__ = [
     "CertificateClass",
     "CLASSES",
+    "LADDER",
     "RATE",
     "rate_class",
     "TIGHT_ENOUGH",

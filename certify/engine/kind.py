@@ -58,6 +58,7 @@ class Kind(Displayed):
     lines: Callable[..., list[str]] = _default_lines
     ladder: bool = False
     needs_delta: bool = False
+    default: bool = True  # on the ladder: tried by default (False: only when named, e.g. --class convex4)
     file_title: str = ""  # what ``certify verify`` calls a file of the schema, when kinds share it ("" = title)
     #: gives the kind's result types the one repr (certify.display.install); run before the kind's first
     #: decision, so that the search code stays off the verify path (it is imported only when a kind decides)

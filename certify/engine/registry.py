@@ -12,7 +12,7 @@ name               schema                       decides an interval / largest in
 quadratic          certify.certificate/1        yes / yes (class ladder)
 sos4, sos6, sos8   certify.polynomial/1         yes / yes (class ladder)
 rate               certify.rate/1               yes / yes, under a rate bound ``delta``
-convex             certify.convex/1             yes / yes
+convex4, 6, 8      certify.convex/1             yes / yes (named only: --class convex4)
 region             certify.region/1             checked only (made by ``certify region``)
 convex-region      certify.convex-region/1      checked only (made by ``certify region``)
 witness            (none)                       refutes or says nothing
@@ -55,7 +55,9 @@ REGISTRY: dict[str, Kind] = {
         sos.SOS6,
         sos.SOS8,
         rate.KIND,
-        convex.KIND,
+        convex.CONVEX4,
+        convex.CONVEX6,
+        convex.CONVEX8,
         region.KIND,
         convex.REGION_KIND,
         witness.KIND,
@@ -76,9 +78,10 @@ def get(name: Any, argument: str = "kind") -> Kind:
     raise ParameterError(f"{argument}: expected one of {', '.join(REGISTRY)}, got {name!r}")
 
 
-def ladder(delta_given: bool = False) -> list[Kind]:
-    """The kinds of the class ladder, cheapest first; those needing a rate bound only when one is given."""
-    return [k for k in REGISTRY.values() if k.ladder and (delta_given or not k.needs_delta)]
+def ladder(delta_given: bool = False, named: bool = False) -> list[Kind]:
+    """The kinds of the class ladder, cheapest first; those needing a rate bound only when one is given, and
+    those not tried by default (``default`` False) only with ``named`` (a ``--class`` list may name them)."""
+    return [k for k in REGISTRY.values() if k.ladder and (delta_given or not k.needs_delta) and (named or k.default)]
 
 
 class SchemaView(Mapping[str, Kind]):
@@ -119,10 +122,11 @@ def read(path: str | os.PathLike[str]) -> tuple[Kind, Any]:
 
 
 def kind_of(cert: Any) -> Kind:
-    """The kind of a certificate object (a polynomial one: the ``sos<degree>`` kind of its degree, if registered)."""
+    """The kind of a certificate object (one of kinds by degree, sos4/6/8 or convex4/6/8: the kind of its degree)."""
     for kind in REGISTRY.values():
         if kind.cls is not None and isinstance(cert, kind.cls):
-            by_degree = REGISTRY.get(f"sos{getattr(cert, 'degree', '')}")
+            family = kind.name.rstrip("0123456789")
+            by_degree = REGISTRY.get(f"{family}{getattr(cert, 'degree', '')}") if family != kind.name else None
             return by_degree if by_degree is not None and by_degree.schema == kind.schema else kind
     raise CertificateFormatError(f"not a certificate certify knows: {type(cert).__name__}")
 

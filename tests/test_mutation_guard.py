@@ -994,7 +994,7 @@ ONE_OF_THEM = (
     Mutant(
         "deployed-loop-convex-certificate-unchecked",
         "convex-region",
-        "certify/deployed_loop.py",
+        "certify/application/deployed_loop.py",
         "        return None if self.convex is None else self.convex.certificate",
         "        return None if self.convex is None else self.convex.result.certificate",
         ("tests/test_deployed_convex.py::test_an_invalid_convex_region_passes_no_audit_item_and_certifies_nothing",),

@@ -229,7 +229,7 @@ KINDS: tuple[Kind, ...] = (
             # their properties (ConvexRegion.valid / .certificate / .dwell_proved, DeployedLoopResult.convex_certificate)
             # are decorated, so guard rows only; the sentences are re-derived by tests/test_printed_claims.py
             Module("certify/deployed_convex.py", only=()),
-            Module("certify/deployed_loop.py", only=()),
+            Module("certify/application/deployed_loop.py", only=()),
             Module("certify/cli/region.py", only=("_verdict",)),
             Module("certify/auditing/items.py", only=("_convex_saturation", "_convex_regimes")),
         ),

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, cast
 
+from certify.display import Displayed
 from certify.engine.convex.region_certificate import SCHEMA, ConvexRegionCertificate
 from certify.engine.convex.region_solve import ConvexRegionResult, solve_convex_region
 from certify.engine.region.certificate import dwell_statement
@@ -33,8 +34,8 @@ BREAK_FACTOR = 3.0
 OBJECTIVE = "reference_step"
 
 
-@dataclass(frozen=True)
-class ConvexRegion:
+@dataclass(frozen=True, repr=False)
+class ConvexRegion(Displayed):
     """The solve on the given clip and its exact check (``valid`` only from :func:`region_check.check`)."""
 
     result: ConvexRegionResult
@@ -75,8 +76,8 @@ def solve(system: SampledSystem, domain: Domain, degree: int = DEGREE, objective
     return ConvexRegion(solve_convex_region(system, domain, degree=degree, objective=objective))
 
 
-@dataclass(frozen=True)
-class ConvexEvidence:
+@dataclass(frozen=True, repr=False)
+class ConvexEvidence(Displayed):
     """Falsification in simulation of the convex region's claims: evidence, never proof.  ``near`` at 0.99 of every
     bound (with the conservatism ratios), ``far`` at :data:`BREAK_FACTOR` times them (which should saturate)."""
 

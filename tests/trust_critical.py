@@ -59,7 +59,7 @@ CORE = Kind(
             except_={
                 "format_table": "terminal layout of the checklist; the verdict is decide()'s",
                 "CheckResult.as_json": "serialisation of an item for reports",
-                "CheckResult.__repr__": "debug representation",
+                "CheckResult._summary": "debug representation",
             },
         ),
         Module(
@@ -138,17 +138,12 @@ KINDS: tuple[Kind, ...] = (
     Kind(
         "certify.certificate/1",  # the common quadratic certificate of Theorem 1
         modules=(
-            Module(
-                "certify/engine/exact.py",
-                except_={
-                    "ExactVerification._repr_markdown_": "notebook rendering of repr(), which is on the list",
-                },
-            ),
+            Module("certify/engine/exact.py"),
             Module(
                 "certify/engine/certificate.py",
                 except_={
                     "Certificate.P_float": "float copy of P for solvers and plots",
-                    "Certificate.__repr__": "debug representation (hash prefix)",
+                    "Certificate._summary": "debug representation (hash prefix)",
                     "Certificate.dump": "atomic file writing (certify.atomic), tested by tests/test_atomic.py",
                     "dump": "alias of Certificate.dump",
                     "rationalize": "rounds a solver's float P to a candidate; the exact check decides",
@@ -157,13 +152,15 @@ KINDS: tuple[Kind, ...] = (
                     "_plain_numbers": "as _jsonable, on reading",
                 },
             ),
+            Module("certify/engine/decide.py"),
+            Module("certify/engine/registry.py"),  # schema -> kind: the dispatch of certify verify
             Module(
-                "certify/engine/decide.py",
+                "certify/engine/kind.py",
                 except_={
-                    "CertifyResult._repr_markdown_": "notebook rendering of repr(), which is on the list",
+                    "Kind._summary": "the repr of a kind, no verdict",
+                    "_default_lines": "printed lines of a verification, not its verdict",
                 },
             ),
-            Module("certify/engine/kinds.py"),
         ),
         tests=("tests/test_certificate.py", "tests/test_verify_cli.py"),
     ),
@@ -232,7 +229,7 @@ KINDS: tuple[Kind, ...] = (
             # their properties (ConvexRegion.valid / .certificate / .dwell_proved, DeployedLoopResult.convex_certificate)
             # are decorated, so guard rows only; the sentences are re-derived by tests/test_printed_claims.py
             Module("certify/deployed_convex.py", only=()),
-            Module("certify/deployed_loop.py", only=()),
+            Module("certify/application/deployed_loop.py", only=()),
             Module("certify/cli/region.py", only=("_verdict",)),
             Module("certify/auditing/items.py", only=("_convex_saturation", "_convex_regimes")),
         ),

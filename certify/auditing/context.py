@@ -19,9 +19,10 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Generic, TypeVar, overload
 
-from certify.auditing.config import AuditConfig
-from certify.deployed_loop import DeployedLoopResult, deployed_loop
-from certify.engine import classes, contraction, decide, exact, frozen, interval, supplied
+from certify.application.audit_config import AuditConfig
+from certify.application.deployed_loop import DeployedLoopResult, deployed_loop
+from certify.display import Displayed
+from certify.engine import classes, contraction, exact, frozen, interval, registry, supplied
 from certify.engine.budget import Budget
 from certify.engine.certificate import Certificate
 from certify.engine.contraction import BoundResult
@@ -97,8 +98,8 @@ class engine_result(Generic[T]):
         raise AttributeError(f"property {self.name!r} of {type(obj).__name__!r} object has no setter")
 
 
-@dataclass(frozen=True)
-class ObserverGrid:
+@dataclass(frozen=True, repr=False)
+class ObserverGrid(Displayed):
     """Stability of the sampled DOB loop at each configured (a, L), by the exact Jury test."""
 
     a: tuple[Fraction, ...]
@@ -130,7 +131,8 @@ class AuditContext:
 
     @engine_result
     def certify_result(self) -> CertifyResult:
-        return decide.certify_interval(self.system, *self.rho)
+        # through the registry's quadratic kind (its own result: the checklist reads its solver records)
+        return registry.get("quadratic").decide_native(self.system, *self.rho, refute=True)
 
     @property
     def certificate(self) -> Certificate | None:
@@ -193,7 +195,7 @@ class AuditContext:
     # --- how far the class goes ----------------------------------------------------
     @engine_result
     def max_upper(self) -> IntervalSearch:
-        return interval.max_upper(self.system, self.rho[0], budget=self.budget)
+        return registry.get("quadratic").max_interval(self.system, self.rho[0], self.budget)
 
     @engine_result
     def min_lower(self) -> IntervalSearch:

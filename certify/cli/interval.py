@@ -153,8 +153,8 @@ def _decide(system: System, lo: Fraction, hi: Fraction, args, budget: Budget) ->
         # the rate class refutes by itself: a frozen-unstable end, or a witness when delta admits every sequence
         try:
             result = (
-                rate_decide.certify_rate(system, lo, hi, cls.delta, refute=not args.no_refute)
-                if cls.name == RATE
+                cls.decide(system, lo, hi, refute=not args.no_refute)
+                if cls.kind.needs_delta
                 else cls.decide(system, lo, hi)
             )
         except BudgetSpent as spent:  # the class's solve or exact check did not finish: it decides nothing

@@ -10,7 +10,7 @@ the reported end carries that exactly verified certificate and the bracket
 (:func:`certify.engine.frozen.frozen_upper_float`, a float estimate) caps the search: past it no
 certificate can exist.  Symmetrically for the smallest rho_L given rho_U
 (bisection in log rho, since rho = 0 is always on the stability boundary), and
-the frontier rho_U*(rho_L) is max_upper over a list of rho_L.
+the frontier rho_U*(rho_L) is max_interval over a list of rho_L.
 
 Bisection points are rounded to RHO_DIGITS significant digits so certificates
 carry short exact decimals.
@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine import exact, lmi
 from certify.engine.bisection import bisect, bracket_outwards, round_digits
 from certify.engine.budget import Budget
@@ -44,8 +45,8 @@ from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_optional, forma
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
 
-@dataclass(frozen=True)
-class IntervalSearch:
+@dataclass(frozen=True, repr=False)
+class IntervalSearch(Displayed):
     """The result of one bisection.  ``rho_lo``/``rho_hi`` is the reported certified interval.
 
     ``bracket = (certified, failed)``: the moving end was exactly certified at the
@@ -91,7 +92,7 @@ class IntervalSearch:
             "stopped": self.stopped or None,
         }
 
-    def __repr__(self) -> str:
+    def _summary(self) -> str:
         lo = "?" if self.rho_lo is None else format_value(self.rho_lo, 8)
         hi = "?" if self.rho_hi is None else format_value(self.rho_hi, 8)
         state = "exactly verified" if self.certified else "nothing certified"
@@ -100,10 +101,7 @@ class IntervalSearch:
             if self.bracket
             else ""
         )
-        return f"<IntervalSearch {self.direction}: [{lo}, {hi}] {state}{bracket}, {self.iterations} probes, {self.seconds:.2f} s>"
-
-    def _repr_markdown_(self) -> str:
-        return repr(self)[1:-1]
+        return f"{self.direction}: [{lo}, {hi}] {state}{bracket}, {self.iterations} probes, {self.seconds:.2f} s"
 
 
 Best = tuple[Certificate, ExactVerification | None]  # a search's end: its certificate, verified in full or not yet
@@ -313,7 +311,7 @@ def _magnitude(x: Fraction) -> float:
     return abs(float(x)) or 1.0
 
 
-def max_upper(
+def max_interval(
     system: System,
     rho_lo: Any,
     rho_hi_max: Any | None = None,
@@ -463,7 +461,10 @@ def frontier(
     system: System, rho_lo_values: Sequence[Any], rel_width: float | None = None, budget: Budget | None = None
 ) -> list[IntervalSearch]:
     """rho_U*(rho_L) for each rho_L: the curve along which the two ends trade against each other."""
-    return [max_upper(system, r, rel_width=rel_width, budget=budget) for r in rho_lo_values]
+    return [max_interval(system, r, rel_width=rel_width, budget=budget) for r in rho_lo_values]
 
 
-__all__ = ["IntervalSearch", "max_upper", "min_lower", "frontier"]
+#: the name before :mod:`certify.engine.registry` (one name per concept: ``max_interval``)
+max_upper = max_interval
+
+__all__ = ["IntervalSearch", "max_interval", "max_upper", "min_lower", "frontier"]

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.display import Displayed
 from certify.engine.convex.bounds import LinearBound, bound_reasons, image, in_coordinates, value
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.check import check_convex_certificate
@@ -181,8 +182,8 @@ def canonical_claims(
     )
 
 
-@dataclass(frozen=True)
-class ConvexRegionCheck:
+@dataclass(frozen=True, repr=False)
+class ConvexRegionCheck(Displayed):
     """``valid`` only if every condition and claim holds exactly; ``items`` says which."""
 
     valid: bool

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from certify.display import Displayed
 from certify.engine.budget import solver_options
 from certify.engine.certificate import rationalize_symmetric
 from certify.engine.convex import region_check
@@ -51,8 +52,8 @@ _SCALE_BACKOFF = (0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
 _BOUND_BACKOFF = (1e-9, 1e-7, 1e-5, 1e-3, 1e-1)
 
 
-@dataclass(frozen=True)
-class ConvexRegionResult:
+@dataclass(frozen=True, repr=False)
+class ConvexRegionResult(Displayed):
     """One regional solve: the certificate and its exact check (None when nothing passed), and what happened."""
 
     objective: str

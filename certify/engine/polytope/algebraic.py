@@ -21,6 +21,8 @@ from typing import TYPE_CHECKING
 
 from flint import arb, ctx, fmpq, fmpq_poly
 
+from certify.display import Displayed
+
 if TYPE_CHECKING:  # the stub's class: flint builds the manager in C
     from flint.flint_base.flint_context import PrecisionManager
 
@@ -33,8 +35,8 @@ MAX_DEGREE = 64
 MAX_BITS = 8192
 
 
-@dataclass(frozen=True)
-class RealAlgebraic:
+@dataclass(frozen=True, repr=False)
+class RealAlgebraic(Displayed):
     """The unique root of ``polynomial`` (monic, constant first) in the open interval (``low``, ``high``).
 
     Meaningful only when :meth:`problems` is empty; every other method presumes it.

@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from certify import derived
+from certify.display import Displayed
 from certify.engine import contraction
 from certify.engine.linalg import Matrix, min_eig_lower_bound
 from certify.engine.rational import pow_upper, round_down, round_up, sqrt_lower, sqrt_upper
@@ -157,8 +158,8 @@ class Residuals:
         return cls(nonnegative(nu_bar, "nu_bar"), nonnegative(eps_u_bar, "eps_u_bar"))
 
 
-@dataclass(frozen=True)
-class DwellResult:
+@dataclass(frozen=True, repr=False)
+class DwellResult(Displayed):
     """The dwell-time theorem for one jump budget (J, A) per window; exact rationals unless named *_float."""
 
     jump_mass: Fraction

@@ -41,7 +41,6 @@ from certify.engine.budget import Budget, BudgetSpent
 from certify.engine.decide import certify_interval
 from certify.engine.frozen import frozen_interval, frozen_schur_exact
 from certify.engine.interval import IntervalSearch
-from certify.engine.linalg import ExactMatrix
 from certify.engine.sos.candidate import SosAttempt, lifted_certificate, paper_scaling, sos_attempt
 from certify.engine.sos.certificate import PolynomialCertificate
 from certify.engine.sos.check import PolynomialVerification, check_polynomial_certificate
@@ -124,7 +123,7 @@ def _quadratic_hopeless(system: SampledSystem, lo: Fraction, h: Fraction) -> boo
 @functools.lru_cache(
     maxsize=64
 )  # deterministic (no warm start); sos4, sos6 and sos8 of one ladder balance the same box
-def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12) -> ExactMatrix:
+def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries: int = 12):
     """Dyadic R from the max-margin quadratic (degree-2) candidate on the largest interval [lo, h], h = lo +
     0.8^k (hi - lo), where that candidate has a positive margin (else from the last candidate found).
 
@@ -132,7 +131,7 @@ def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries:
     degree-6 margin on [0.1, 95] (Tc = 1e-4) was 1.5e-4 and Tc = 1e-6 stopped near rho_U = 7200 at degrees 6
     and 8; with the quadratic of a certifiable sub-interval the margin is 0.05 and Tc = 1e-6 reaches 8927
     (degree 6) and 9898 (degree 8) (measured).  An end whose (lmi) margin is clearly negative
-    (:func:`_quadratic_hopeless`) gets no SOS solve (on the audit's clip box [0.05, 10.8] 12 SOS solves become 1).
+    (:func:`_quadratic_hopeless`) gets no SOS solve (12 of them, 0.5 s, on the audit's clip box [0.05, 10.8]).
     """
     S = paper_scaling()
     solved: dict[Fraction, SosCandidate] = {}
@@ -143,11 +142,8 @@ def interval_balancing(system: SampledSystem, lo: Fraction, hi: Fraction, tries:
 
     ends = _balancing_ends(lo, hi, tries)
     for h in ends:
-        if _quadratic_hopeless(system, lo, h):
-            continue
-        candidate = solve(h)
-        if candidate.ok and candidate.Q is not None:  # ok has a Q: said again for the type checker
-            return dyadic_balancing(candidate.Q)
+        if not _quadratic_hopeless(system, lo, h) and solve(h).ok:
+            return dyadic_balancing(solved[h].Q)
     for h in reversed(ends):  # none has a positive margin: the last end with a candidate, as if each was solved
         candidate = solved[h] if h in solved else solve(h)
         if candidate.Q is not None:

@@ -23,7 +23,6 @@ from typing import Any
 import numpy as np
 from flint import acb, fmpq, fmpq_mat, fmpq_poly
 
-from certify.engine.budget import checkpoint
 from certify.engine.jsr.smp import Word
 from certify.engine.linalg import ExactMatrix, Matrix, matmul, to_float
 from certify.engine.polytope.algebraic import RealAlgebraic
@@ -122,8 +121,8 @@ class _OutOfTime(Exception):
 def _nullspace(field: NumberField, M: list[list[Any]], deadline: float | None = None) -> list[Vector]:
     """A basis of {v : M v = 0} over the field (q irreducible: exact reduced row echelon form).
 
-    Each pivot column looks at the clock (``deadline``, from :func:`time.perf_counter`) and at the command's
-    budget: over Q(lambda) of degree 16 one 16 x 16 elimination took 100 s.
+    Each pivot column looks at the clock (``deadline``, from :func:`time.perf_counter`; the exact step's share of
+    the command's budget): over Q(lambda) of degree 16 one 16 x 16 elimination took 100 s.
     """
     n = len(M)
     rows = [list(r) for r in M]
@@ -134,7 +133,6 @@ def _nullspace(field: NumberField, M: list[list[Any]], deadline: float | None = 
             continue
         top = len(pivots)
         rows[top], rows[r] = rows[r], rows[top]
-        checkpoint("the exact leading eigenvector")
         if deadline is not None and time.perf_counter() > deadline:
             raise _OutOfTime
         inv = field.inverse(rows[top][col])

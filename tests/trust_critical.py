@@ -116,6 +116,7 @@ CORE = Kind(
         ),
     ),
     tests=(
+        "tests/test_certificate_fields.py",  # the one unknown-field rule, every kind
         "tests/test_adversarial_linalg.py",
         "tests/test_adversarial_verify.py",
         "tests/test_adversarial_bounds.py",
@@ -162,7 +163,7 @@ KINDS: tuple[Kind, ...] = (
                 },
             ),
         ),
-        tests=("tests/test_certificate.py", "tests/test_verify_cli.py"),
+        tests=("tests/test_certificate_fields.py", "tests/test_certificate.py", "tests/test_verify_cli.py"),
     ),
     Kind(
         "certify.polynomial/1",  # homogeneous polynomial (SOS) V: JSR of the endpoint set < gamma
@@ -189,7 +190,12 @@ KINDS: tuple[Kind, ...] = (
             # not on the list: identity / exact_matrix build candidates' coordinates, dyadic_balancing is a float hint;
             # whatever T a file holds, the checker inverts it exactly and fails on a singular one
         ),
-        tests=("tests/test_adversarial_sos.py", "tests/test_sos_certificate.py", "tests/test_sos_polynomial.py"),
+        tests=(
+            "tests/test_certificate_fields.py",
+            "tests/test_adversarial_sos.py",
+            "tests/test_sos_certificate.py",
+            "tests/test_sos_polynomial.py",
+        ),
     ),
     Kind(
         "certify.convex/1",  # sos-convex polynomial norm: level sets invariant for every rho of the interval
@@ -203,7 +209,7 @@ KINDS: tuple[Kind, ...] = (
             ),
             Module("certify/engine/convex/hessian.py"),  # the exact Hessian form the identity is checked against
         ),
-        tests=("tests/test_convex_exact.py", "tests/test_convex_certificate.py"),
+        tests=("tests/test_certificate_fields.py", "tests/test_convex_exact.py", "tests/test_convex_certificate.py"),
     ),
     Kind(
         "certify.convex-region/1",  # the unit ball of a convex norm: invariant, unsaturated, with steps, jumps, dwell
@@ -233,7 +239,12 @@ KINDS: tuple[Kind, ...] = (
             Module("certify/cli/region.py", only=("_verdict",)),
             Module("certify/auditing/items.py", only=("_convex_saturation", "_convex_regimes")),
         ),
-        tests=("tests/test_convex_region.py", "tests/test_convex_exact.py", "tests/test_deployed_convex.py"),
+        tests=(
+            "tests/test_certificate_fields.py",
+            "tests/test_convex_region.py",
+            "tests/test_convex_exact.py",
+            "tests/test_deployed_convex.py",
+        ),
     ),
     Kind(
         "certify.rate/1",  # parameter-dependent P(rho) under |rho_{k+1} - rho_k| <= delta
@@ -283,7 +294,12 @@ KINDS: tuple[Kind, ...] = (
                 },
             ),
         ),
-        tests=("tests/test_adversarial_rate.py", "tests/test_rate_exact.py", "tests/test_rate_certificate.py"),
+        tests=(
+            "tests/test_certificate_fields.py",
+            "tests/test_adversarial_rate.py",
+            "tests/test_rate_exact.py",
+            "tests/test_rate_certificate.py",
+        ),
     ),
     Kind(
         "certify.region/1",  # invariant, unsaturated ellipsoid of the deployed loop, with step, jump and dwell claims
@@ -324,6 +340,7 @@ KINDS: tuple[Kind, ...] = (
             ),  # (cornerbound), (reststep), (jumpdir)
         ),
         tests=(
+            "tests/test_certificate_fields.py",  # the one unknown-field rule, every kind
             "tests/test_adversarial_region.py",
             "tests/test_region.py",
             "tests/test_region_saturation.py",
@@ -362,7 +379,11 @@ KINDS: tuple[Kind, ...] = (
                 },
             ),
         ),
-        tests=("tests/test_adversarial_jsr_polytope.py", "tests/test_polytope_norm.py"),
+        tests=(
+            "tests/test_certificate_fields.py",
+            "tests/test_adversarial_jsr_polytope.py",
+            "tests/test_polytope_norm.py",
+        ),
     ),
 )
 

@@ -337,7 +337,7 @@ def test_the_exact_leading_eigenvector_stops_at_its_deadline():
     # the exact elimination over Q(lambda) had no clock: 16 x 16 over a degree-16 field ran 100 s under --seconds 5
     import time
 
-    from certify.engine.jsr.leading import leading
+    from certify.engine.jsr.leading import leading, same_value
 
     golden = [[[Fraction(1), Fraction(1)], [Fraction(1), Fraction(0)]]]  # lambda = (1 + sqrt 5) / 2, degree 2
     estimate = 1.6180339887  # the float growth the candidate search hands over
@@ -345,3 +345,6 @@ def test_the_exact_leading_eigenvector_stops_at_its_deadline():
     assert found is not None and why == "" and len(found.eigenvectors) == 1
     spent, why = leading(golden, (0,), estimate, deadline=time.perf_counter() - 1)
     assert spent is None and "time budget ran out" in why
+    # the tied products' eigenvectors too: past the deadline none is computed (the polytope's check decides)
+    assert len(same_value(golden, (0,), found.field)) == 1
+    assert same_value(golden, (0,), found.field, deadline=time.perf_counter() - 1) == []

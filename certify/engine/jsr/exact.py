@@ -85,10 +85,16 @@ def cycle(field: NumberField, matrices: Sequence[Matrix], word: Word, v: Vector)
     return out
 
 
-def _tie_cycles(matrices: Sequence[Matrix], ranked: Sequence[Candidate], lead: Leading) -> list[list[Vector]]:
+def _tie_cycles(
+    matrices: Sequence[Matrix], ranked: Sequence[Candidate], lead: Leading, deadline: float | None = None
+) -> list[list[Vector]]:
     """Cycles of the other products whose growth equals lambda exactly (at most MAX_TIES products, shortest first)."""
     others = sorted(ties(ranked)[1:], key=lambda c: (c.length, c.word))[:MAX_TIES]
-    return [cycle(lead.field, matrices, c.word, v) for c in others for _, v in same_value(matrices, c.word, lead.field)]
+    return [
+        cycle(lead.field, matrices, c.word, v)
+        for c in others
+        for _, v in same_value(matrices, c.word, lead.field, deadline)
+    ]
 
 
 def _balanced_start(
@@ -125,7 +131,7 @@ def _attempts(
     cycles without ever reaching them, which only the balanced second attempt resolves.
     """
     own = [cycle(lead.field, matrices, lead.word, v) for v in lead.eigenvectors]
-    tied = _tie_cycles(matrices, ranked, lead)
+    tied = _tie_cycles(matrices, ranked, lead, began + seconds)
     cap = TIED_FIRST_VERTICES if tied else MAX_VERTICES
     growth = _grow(matrices, lead, [v for c in own for v in c], began + FIRST_SHARE * seconds, cap)
     info: dict[str, Any] = {"attempts": 1, "first": growth.reason or "closed"}

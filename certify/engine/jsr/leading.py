@@ -203,13 +203,21 @@ def leading(
     return None, why
 
 
-def same_value(matrices: Sequence[Matrix], word: Word, field: NumberField) -> list[tuple[int, Vector]]:
-    """(s, v) with Pi_word v = s lambda^k v for the field's lambda: a tie of the best candidate, exactly."""
+def same_value(
+    matrices: Sequence[Matrix], word: Word, field: NumberField, deadline: float | None = None
+) -> list[tuple[int, Vector]]:
+    """(s, v) with Pi_word v = s lambda^k v for the field's lambda: a tie of the best candidate, exactly.
+
+    Past ``deadline`` the eigenvectors not yet found are left out: a tie left out only makes the polytope
+    harder to close (the exact check of the polytope decides, not this list)."""
     Pi = word_product(matrices, word)
     out = []
     for sign in (1, -1):
         mu = field.scale(field.power(field.generator, len(word)), Fraction(sign))
-        out += [(sign, v) for v in eigenspace(field, Pi, mu)]
+        try:
+            out += [(sign, v) for v in eigenspace(field, Pi, mu, deadline)]
+        except _OutOfTime:
+            break
     return out
 
 

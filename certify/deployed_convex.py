@@ -30,7 +30,7 @@ DEGREE = 6
 #: the multiple of every bound at which the falsification must saturate (evidence that the bounds are not vacuous)
 BREAK_FACTOR = 3.0
 #: the objective of the regional SDP: the admissible reference step (one SDP; ``balanced`` adds two own-optimum
-#: solves for 0.3% more step and jump on the paper's clip, 16.1 s against 7.1 s, docs/convex.md)
+#: solves and ends 0.1% lower in step and jump on the paper's clip, 3.0-3.7 s against 0.8-1.1 s, docs/convex.md)
 OBJECTIVE = "reference_step"
 
 

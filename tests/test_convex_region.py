@@ -308,3 +308,39 @@ def test_the_action_claim_comes_from_the_worst_corner_whichever_it_is(region):
     low = dataclasses.replace(claims, action_bound=F(12000))  # k2 M^(1/6) = 12000: corner 0's bound
     check = region_check.check(dataclasses.replace(cert, claims=low))
     assert check.items["action bound: u_bar <= u_max, u_bar^(2d) >= k2^(2d) M_c at the corners"] is False
+
+
+def test_the_first_candidate_the_exact_check_accepts_is_kept_whatever_the_status(monkeypatch):
+    """One regional solve, not five: the paper's clip ends "optimal_inaccurate" and that candidate is certified."""
+    seen = []
+    attempts = region_solve._region_attempts
+
+    def counted(*args):
+        for candidate in attempts(*args):
+            seen.append(candidate.status)
+            yield candidate
+
+    monkeypatch.setattr(region_solve, "_region_attempts", counted)
+    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
+    assert result.valid and region_check.check(result.certificate).valid
+    assert seen == ["optimal_inaccurate"] and result.status == "optimal_inaccurate"
+
+
+def test_a_candidate_the_exact_check_refuses_is_followed_by_the_next_attempt(monkeypatch):
+    exactify, calls = region_solve._exactify, []
+
+    def first_refused(setup, candidate, *args):
+        calls.append(candidate)
+        return None if len(calls) == 1 else exactify(setup, candidate, *args)
+
+    monkeypatch.setattr(region_solve, "_exactify", first_refused)
+    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
+    assert len(calls) == 2 and calls[0] is not calls[1]
+    assert result.valid and region_check.check(result.certificate).valid
+
+
+def test_nothing_accepted_reports_the_first_failure_and_certifies_nothing(monkeypatch):
+    monkeypatch.setattr(region_solve, "_exactify", lambda *args: None)
+    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
+    assert not result.valid and result.certificate is None
+    assert "failed the exact check" in result.status

@@ -216,7 +216,7 @@ def deployed_loop(
     ``residuals``: None or (nu_bar, eps_u_bar) of (g).  ``region_clip`` overrides the clip the regional
     analysis uses (default: the given clip if its box is certified, else the recommended clip).
     ``convex_region``: when the given clip's box has no quadratic certificate (and is not refuted), solve the
-    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 7 s);
+    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 1 s);
     ``convex_greedy`` adds the greedy adversaries to its falsification (about 70 s more on the paper's clip).  The
     remaining switches skip parts (scenario classification, falsification, the trade-off curve, the own
     optima) or bound the work of the protected-range chain (links each way; 0 skips it).

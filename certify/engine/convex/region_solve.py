@@ -17,8 +17,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
-from collections.abc import Callable, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -35,7 +37,14 @@ from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.convex.hessian import hessian_form
 from certify.engine.convex.region_certificate import ConvexRegionCertificate
 from certify.engine.convex.roots import root_lower
-from certify.engine.convex.solve import NormCandidate, blocks, power_coefficients, solve_norm, solve_region_norm
+from certify.engine.convex.solve import (
+    NormCandidate,
+    blocks,
+    power_coefficients,
+    region_norm_attempts,
+    solve_norm,
+    solve_region_norm,
+)
 from certify.engine.linalg import ExactMatrix, is_positive_definite
 from certify.engine.region import ellipsoid
 from certify.engine.region.domain import Domain
@@ -114,11 +123,30 @@ def _inverse_of(T: ExactMatrix) -> ExactMatrix:
 Targets = list[tuple[np.ndarray, float]]
 
 
-def _region_candidate(setup: _Setup, decay: Fraction, targets: Targets) -> NormCandidate:
+def _corner_forms(setup: _Setup) -> list[list[float]]:
     scale = float(setup.system.k2 / setup.domain.u_max)
-    bounded = [[float(x) * scale for x in line] for line in setup.corner_lines]
+    return [[float(x) * scale for x in line] for line in setup.corner_lines]
+
+
+def _region_candidate(setup: _Setup, decay: Fraction, targets: Targets) -> NormCandidate:
     return solve_region_norm(
-        setup.transformed, setup.degree, decay=decay, scale=setup.system.Tc, bounded=bounded, targets=targets
+        setup.transformed,
+        setup.degree,
+        decay=decay,
+        scale=setup.system.Tc,
+        bounded=_corner_forms(setup),
+        targets=targets,
+    )
+
+
+def _region_attempts(setup: _Setup, decay: Fraction, targets: Targets) -> Iterator[NormCandidate]:
+    return region_norm_attempts(
+        setup.transformed,
+        setup.degree,
+        decay=decay,
+        scale=setup.system.Tc,
+        bounded=_corner_forms(setup),
+        targets=targets,
     )
 
 
@@ -142,7 +170,9 @@ def _linear_bound(setup: _Setup, V: Form, Q: ExactMatrix, direction: Sequence[Fr
     limit = solver_options("a convex-region bound solve")
     if limit is None:  # the command's budget is spent: no solve, no bound
         return None
-    problem.solve(solver=cp.CLARABEL, **limit)
+    with warnings.catch_warnings():  # "solution may be inaccurate": the projection and the exact check decide
+        warnings.simplefilter("ignore", UserWarning)
+        problem.solve(solver=cp.CLARABEL, **limit)
     if M.value is None or W.value is None:
         return None
     W_plain = b.plain((W.value + W.value.T) / 2)
@@ -259,29 +289,39 @@ def solve_convex_region(
         return ConvexRegionResult(
             objective, degree, c, None, None, "an own optimum failed", time.perf_counter() - start
         )
-    candidate = _region_candidate(setup, decay, targets)
-    if candidate.Q is None:
-        return ConvexRegionResult(objective, degree, c, None, None, candidate.status, time.perf_counter() - start)
-    meta = {
-        "generator": "certify.convex.region",
-        "objective": objective,
-        "contraction_c": c,
-        "status": candidate.status,
-    }
-    found = _exactify(setup, candidate, decay, _budget(system, domain, dwell_jump), meta)
-    seconds = time.perf_counter() - start
-    if found is None or found[0] is None:
-        reasons = "" if found is None else "; ".join(found[1].reasons[:3])
-        return ConvexRegionResult(
-            objective,
-            degree,
-            c,
-            None,
-            None if found is None else found[1],
-            f"{candidate.status}; the rounded norm failed the exact check {reasons}",
-            seconds,
-        )
-    return ConvexRegionResult(objective, degree, c, found[0], found[1], candidate.status, seconds)
+    return _first_exact(setup, decay, targets, _budget(system, domain, dwell_jump), objective, c, start)
+
+
+def _first_exact(
+    setup: _Setup, decay: Fraction, targets: Targets, budget: DwellBudget, objective: str, c: float, start: float
+) -> ConvexRegionResult:
+    """Round and check each solver attempt's candidate in turn; the first that passes the exact check is the result.
+
+    The status does not decide: on the paper's clip every attempt ends ``optimal_inaccurate`` and the first one's
+    candidate passes, so one solve replaces five.  Nothing passed: the first failure is reported."""
+    degree = setup.degree
+    failure: ConvexRegionResult | None = None
+    status = "not solved"
+    for candidate in _region_attempts(setup, decay, targets):
+        status = candidate.status
+        meta = {"generator": "certify.convex.region", "objective": objective, "contraction_c": c, "status": status}
+        found = _exactify(setup, candidate, decay, budget, meta)
+        if found is not None and found[0] is not None:
+            return ConvexRegionResult(objective, degree, c, found[0], found[1], status, time.perf_counter() - start)
+        if failure is None:
+            reasons = "" if found is None else "; ".join(found[1].reasons[:3])
+            failure = ConvexRegionResult(
+                objective,
+                degree,
+                c,
+                None,
+                None if found is None else found[1],
+                f"{status}; the rounded norm failed the exact check {reasons}",
+                0.0,
+            )
+    if failure is None:
+        return ConvexRegionResult(objective, degree, c, None, None, status, time.perf_counter() - start)
+    return dataclasses.replace(failure, seconds=time.perf_counter() - start)
 
 
 def best_convex_region(

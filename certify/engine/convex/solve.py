@@ -21,10 +21,11 @@ Only :func:`certify.engine.convex.check.check_convex_certificate` turns a candid
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
@@ -59,6 +60,7 @@ class NormCandidate:
     scale: Fraction
     W: tuple[np.ndarray, ...] = ()
     objective: float | None = None
+    trace: float = 1.0  # trace Q / N in the solver's scaled monomials (the regional margins are relative to it)
 
     @property
     def ok(self) -> bool:
@@ -263,7 +265,7 @@ def evaluation_row(point: Sequence[float] | np.ndarray, degree: int) -> np.ndarr
     return np.asarray(np.array([np.prod([point[k] ** m[k] for k in range(n)]) for m in basis]) * mu)
 
 
-def solve_region_norm(
+def region_norm_attempts(
     matrices: Sequence[ExactMatrix],
     degree: int,
     *,
@@ -272,17 +274,17 @@ def solve_region_norm(
     bounded: Sequence[Sequence[float]],
     targets: Sequence[tuple[Sequence[float] | np.ndarray, float]],
     margin: float = 1e-7,
-) -> NormCandidate:
-    """min tau with V(p_j) <= tau weight_j for every (p_j, weight_j) of ``targets``, subject to the decrease at
+) -> Iterator[NormCandidate]:
+    """The candidate of each of SOLVER_ATTEMPTS in turn (those with a finite solution) for the regional problem:
+    min tau with V(p_j) <= tau weight_j for every (p_j, weight_j) of ``targets``, subject to the decrease at
     ``decay``, sos-convexity, and (l_k^T y)^(2d) <= V for every l_k of ``bounded`` (an SOS certificate each);
     every Gram >= ``margin`` (trace Q / N) I (in the solver's scaled monomials: relative to the size of V) so that
-    rounding keeps them definite."""
+    rounding keeps them definite.  Lazy: a caller that stops at the first candidate its exact check accepts runs
+    one solve, whatever the status says (``optimal_inaccurate`` candidates often pass)."""
     import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
 
     start = time.perf_counter()
-    d = degree // 2
-    n = len(matrices[0])
-    b = blocks(n, d)
+    b = blocks(len(matrices[0]), degree // 2)
     Q = cp.Variable((b.N, b.N), symmetric=True)
     S = [cp.Variable((b.N, b.N), symmetric=True) for _ in matrices]
     W = [cp.Variable((b.N, b.N), symmetric=True) for _ in bounded]
@@ -305,37 +307,58 @@ def solve_region_norm(
     def sym(X: Any) -> np.ndarray:  # a solved cvxpy variable's symmetric part
         return np.asarray((X.value + X.value.T) / 2)
 
-    best: tuple[Any, ...] = ("not solved", -math.inf, None)
-    for options in SOLVER_ATTEMPTS:  # the first run whose matrices exhibit the imposed margin; else the best
+    for options in SOLVER_ATTEMPTS:
         status = _solve(problem, options)
         values = [X.value for X in [Q, G, *S, *W]]
         if status not in cp.settings.SOLUTION_PRESENT or any(v is None or not np.all(np.isfinite(v)) for v in values):
             continue
-        exhibited = min(_min_eig(sym(X)) for X in [Q, G, *S, *W])
-        if exhibited > best[1]:
-            best = (status, exhibited, float(np.asarray(tau.value)))  # SOLUTION_PRESENT above: tau has a value
-            kept = [sym(X) for X in [Q, G, *S, *W]]
-        if status == "optimal" and exhibited >= 0.5 * margin * float(np.trace(sym(Q))) / b.N:
+        Qv, Gv, *rest = (sym(X) for X in [Q, G, *S, *W])
+        yield NormCandidate(
+            degree,
+            b.basis,
+            b.hbasis,
+            b.plain(Qv),
+            tuple(b.plain(X) for X in rest[: len(S)]),
+            b.plain_hessian(Gv),
+            min(_min_eig(X) for X in [Qv, Gv, *rest]),
+            status,
+            time.perf_counter() - start,
+            decay,
+            scale,
+            W=tuple(b.plain(X) for X in rest[len(S) :]),
+            objective=float(np.asarray(tau.value)),  # SOLUTION_PRESENT above: tau has a value
+            trace=float(np.trace(Qv)) / b.N,
+        )
+
+
+def solve_region_norm(
+    matrices: Sequence[ExactMatrix],
+    degree: int,
+    *,
+    decay: Fraction,
+    scale: Fraction,
+    bounded: Sequence[Sequence[float]],
+    targets: Sequence[tuple[Sequence[float] | np.ndarray, float]],
+    margin: float = 1e-7,
+) -> NormCandidate:
+    """The regional problem of :func:`region_norm_attempts`: the first attempt whose matrices exhibit the imposed
+    margin at a clean convergence, else the one exhibiting the largest margin (a Q-less candidate if none)."""
+    start = time.perf_counter()
+    best: NormCandidate | None = None
+    for candidate in region_norm_attempts(
+        matrices, degree, decay=decay, scale=scale, bounded=bounded, targets=targets, margin=margin
+    ):
+        if best is None or candidate.margin > best.margin:
+            best = candidate
+        if candidate.status == "optimal" and candidate.margin >= 0.5 * margin * candidate.trace:
             break
-    seconds = time.perf_counter() - start
-    if best[2] is None:
-        return NormCandidate(degree, b.basis, b.hbasis, None, None, None, -math.inf, best[0], seconds, decay, scale)
-    Qv, Gv, rest = kept[0], kept[1], kept[2:]
-    return NormCandidate(
-        degree,
-        b.basis,
-        b.hbasis,
-        b.plain(Qv),
-        tuple(b.plain(X) for X in rest[: len(S)]),
-        b.plain_hessian(Gv),
-        best[1],
-        best[0],
-        seconds,
-        decay,
-        scale,
-        W=tuple(b.plain(X) for X in rest[len(S) :]),
-        objective=best[2],
-    )
+    if best is None:
+        b = blocks(len(matrices[0]), degree // 2)
+        seconds = time.perf_counter() - start
+        return NormCandidate(
+            degree, b.basis, b.hbasis, None, None, None, -math.inf, "not solved", seconds, decay, scale
+        )
+    return dataclasses.replace(best, seconds=time.perf_counter() - start)
 
 
 __all__ = [
@@ -344,6 +367,7 @@ __all__ = [
     "norm_problem",
     "solve_norm",
     "solve_region_norm",
+    "region_norm_attempts",
     "decay_operator",
     "power_coefficients",
     "evaluation_row",

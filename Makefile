@@ -16,9 +16,17 @@ $(STAMP): pyproject.toml requirements-test.txt
 audit: $(STAMP)
 	$(BIN)/certify audit --out build/audit
 
+# Bytecode caches on: a PYTHONDONTWRITEBYTECODE in the environment would make every pytest worker re-compile
+# the package and re-rewrite every test module's asserts on each run (about 6 s per worker).
+unexport PYTHONDONTWRITEBYTECODE
+
+# One thread per pytest worker: -n 2 on 2 cores, so BLAS, OpenMP (torch), numba and Clarabel threads would only
+# contend for the same cores (measured: the fast tier 176 s -> 161 s).
+TEST_THREADS := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMBA_NUM_THREADS=1 RAYON_NUM_THREADS=1
+
 # The fast tier: every module, the trust-critical tests included; not the tests marked slow (each says why).
 # --dist loadscope: a module's tests run on one worker, so a module-scoped fixture that solves runs once.
-PYTEST := $(BIN)/python -m pytest -q -n 2 --dist loadscope
+PYTEST := $(TEST_THREADS) $(BIN)/python -m pytest -q -n 2 --dist loadscope
 test: $(STAMP)
 	$(PYTEST) -m "not slow"
 

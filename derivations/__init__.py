@@ -26,7 +26,8 @@ def _load() -> None:
     _loaded = True
 
 
-def all_derivations() -> list[Derivation]:
+def all_labels() -> list[str]:
+    """The registered labels in the paper's order, without deriving anything (a derivation takes up to seconds)."""
     _load()
     import sys
 
@@ -34,8 +35,11 @@ def all_derivations() -> list[Derivation]:
         module = sys.modules[registry()[label].__module__]  # lru_cache copies the builder's __module__
         return getattr(module, "ORDER", 50)
 
-    labels = sorted(registry(), key=order)  # sorted() is stable: registration order within a module
-    return [registry()[label]() for label in labels]
+    return sorted(registry(), key=order)  # sorted() is stable: registration order within a module
+
+
+def all_derivations() -> list[Derivation]:
+    return [registry()[label]() for label in all_labels()]
 
 
 def get(label: str) -> Derivation:
@@ -46,4 +50,4 @@ def get(label: str) -> Derivation:
         raise KeyError(f"no derivation labelled {label!r}; known: {', '.join(registry())}") from None
 
 
-__all__ = ["Derivation", "Step", "all_derivations", "get"]
+__all__ = ["Derivation", "Step", "all_derivations", "all_labels", "get"]

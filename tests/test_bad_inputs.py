@@ -1478,7 +1478,20 @@ def test_bad_input_is_refused_cleanly(bad: Bad, good_model: Path, tmp_path: Path
     assert snapshot(tmp_path) == before, f"the working folder changed (something left behind or touched): {argv}"
 
 
-@pytest.mark.parametrize("bad", [p for p in CASES if p.id in REAL_PROCESS])
+#: the real-process rows of the fast tier: exit 2 with no command, a JSON error document on stdout, a one-line
+#: refusal on stderr; the other rows of REAL_PROCESS run in the slow tier
+FAST_REAL_PROCESS = ("no-command", "interval--k1-nan-json", "verify-NaN")
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        # slow: a process start per row (about 1 s each); the same rows run in-process in the fast tier above
+        pytest.param(*p.values, id=p.id, marks=[*p.marks, *([] if p.id in FAST_REAL_PROCESS else [pytest.mark.slow])])
+        for p in CASES
+        if p.id in REAL_PROCESS
+    ],
+)
 def test_a_real_process_refuses_the_same_way(bad: Bad, good_model: Path, tmp_path: Path):
     cwd, argv = _prepare(bad, good_model, tmp_path)
     before = snapshot(tmp_path)
@@ -1487,7 +1500,7 @@ def test_a_real_process_refuses_the_same_way(bad: Bad, good_model: Path, tmp_pat
 
 
 def test_every_real_process_case_exists():
-    assert set(REAL_PROCESS) <= {p.id for p in CASES}
+    assert set(FAST_REAL_PROCESS) <= set(REAL_PROCESS) <= {p.id for p in CASES}
 
 
 def test_the_campaign_covers_every_command_with_enough_cases():

@@ -37,10 +37,17 @@ RHO = '[certificate]\nrho = ["0.1", "4"]\n'
 FILE_CASES: list = []
 
 
+#: the subprocess rows that stay in the fast tier: one FIFO and one /dev/zero (the stat-before-open refusal of
+#: certify/input_files.py); the others are the same refusal through each other command
+FAST_PROCESS = ("verify-fifo", "verify-dev-zero")
+
+
 def case(id: str, *argv: str, needles=(), setup=None, code: int = 2, process: bool = False) -> None:
     """A row of this table; ``process``: run it in a subprocess (it hands certify a FIFO)."""
     needles = (needles,) if isinstance(needles, str) else tuple(needles)
-    FILE_CASES.append(pytest.param(Bad(tuple(argv), needles, setup, code), process, id=id))
+    # slow: a process start per row (about 1 s each); FAST_PROCESS keeps the refusal itself in the fast tier
+    marks = [pytest.mark.slow] if process and id not in FAST_PROCESS else []
+    FILE_CASES.append(pytest.param(Bad(tuple(argv), needles, setup, code), process, id=id, marks=marks))
 
 
 # --------------------------------------------------------------------------- files the cases start from
@@ -430,3 +437,4 @@ def test_the_table_covers_the_classes_of_issue_22():
     for needle in ("dev-zero", "fifo", "65-MiB", "--out-a-sweep-folder", "sweep-resume-", "fullwidth", "arabic"):
         assert sum(needle in i for i in ids) >= 2, needle
     assert sum(p.values[1] for p in FILE_CASES) <= 15  # subprocesses (FIFOs, /dev/zero) kept few
+    assert all(p.values[1] for p in FILE_CASES if p.id in FAST_PROCESS) and len(FAST_PROCESS) == 2

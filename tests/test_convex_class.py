@@ -8,6 +8,8 @@ import io
 import json
 from fractions import Fraction as F
 
+import pytest
+
 from certify.cli.app import main
 from certify.engine import classes, kinds
 from certify.engine.system import SampledSystem
@@ -46,6 +48,7 @@ def test_convex4_is_inconclusive_past_its_reach():
     assert code == 3 and doc["verdict"] == "inconclusive" and doc["certificate"] is None
 
 
+@pytest.mark.slow  # slow: a bisection of degree-4 convex-norm solves (about 4 s); the class's decision and its exact check are tested fast above
 def test_the_convex4_search_reports_its_reach_with_an_exactly_checked_certificate():
     """The bisection of the convex class (max_interval) as a row of certify interval: between the two decisions
     above, and the certificate of the reached end re-checked exactly."""

@@ -27,7 +27,8 @@ DOMAIN = Domain.of(("0.1", "0.9"), ("0", "8"), ("0.5", "12"), "12000")
 
 @pytest.fixture(scope="module")
 def region():
-    result = solve_convex_region(PAPER, DOMAIN)
+    # the objective the deployed loop solves (certify.deployed_convex.OBJECTIVE): one SDP, not balanced's three
+    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
     assert result.valid, result.status
     return result.certificate
 
@@ -340,6 +341,9 @@ def test_a_candidate_the_exact_check_refuses_is_followed_by_the_next_attempt(mon
 
 
 def test_nothing_accepted_reports_the_first_failure_and_certifies_nothing(monkeypatch):
+    from certify.engine.convex import solve
+
+    monkeypatch.setattr(solve, "SOLVER_ATTEMPTS", solve.SOLVER_ATTEMPTS[:2])  # two refused attempts are enough
     monkeypatch.setattr(region_solve, "_exactify", lambda *args: None)
     result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
     assert not result.valid and result.certificate is None

@@ -7,12 +7,11 @@ from fractions import Fraction as F
 
 import pytest
 import sympy as sp
-from certify.derivations import Derivation, Step, all_derivations, convexity, get, iss
+from certify.derivations import Derivation, Step, all_derivations, all_labels, convexity, get, iss
 from certify.derivations.recursion import augmented_matrix, generator_matrix
 from certify.derivations.symbols import Tc, k1, k2, rho
 
-DERIVATIONS = all_derivations()
-LABELS = [d.label for d in DERIVATIONS]
+LABELS = all_labels()  # derived in the tests, not at collection (all of them take seconds, in every worker)
 
 # Every identity the foundation issue lists, by the paper's \label (the Lemma has none: "convexity").
 ISSUE_LABELS = [
@@ -45,6 +44,7 @@ ISSUE_LABELS = [
 
 
 def test_every_identity_of_the_issue_is_registered():
+    assert LABELS == [d.label for d in all_derivations()]
     assert set(ISSUE_LABELS) <= set(LABELS)
 
 
@@ -89,7 +89,7 @@ def test_derived_result_is_not_the_printed_object(label):
 
 
 def test_bounds_are_marked_as_inequalities():
-    assert {d.label for d in DERIVATIONS if d.relation == "<="} >= {"labelbound", "iss", "rhobound"}
+    assert {d.label for d in all_derivations() if d.relation == "<="} >= {"labelbound", "iss", "rhobound"}
     with pytest.raises(ValueError, match="relation"):
         Derivation("x", "t", (), (Step("s", sp.Integer(0)),), sp.Integer(0), sp.Integer(0), sp.Integer(0), relation=">")
 

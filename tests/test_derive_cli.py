@@ -58,6 +58,7 @@ def test_plain_text_lists_assumptions_steps_and_check(capsys):
     assert "-> HOLDS" in out
 
 
+@pytest.mark.slow  # slow: renders every derivation as text (sympy, about 5 s); one derivation is rendered fast above and every derivation is checked fast in test_derivations
 def test_plain_text_has_no_latex(all_plain):
     """Issue 13 #14: the terminal format is unicode from sympy's pretty printer; LaTeX only under --latex."""
     code, out, _ = all_plain
@@ -96,6 +97,15 @@ def test_bounds_print_as_inequalities(capsys):
     assert "Derived bound" in out
 
 
+def test_latex_of_one_derivation_is_a_complete_document(capsys):
+    code, out, _ = run(["--latex", "Ad"], capsys)
+    assert code == 0
+    assert out.startswith("\\documentclass") and out.rstrip().endswith("\\end{document}")
+    assert out.count("\\section*{") == 1
+    assert out.count("{") - out.count("\\{") == out.count("}") - out.count("\\}")
+
+
+@pytest.mark.slow  # slow: renders every derivation as LaTeX (sympy, about 4 s); one derivation's LaTeX is fast above
 def test_latex_is_a_complete_document(capsys):
     code, out, _ = run(["--latex"], capsys)
     assert code == 0
@@ -105,6 +115,7 @@ def test_latex_is_a_complete_document(capsys):
     assert out.count("{") - out.count("\\{") == out.count("}") - out.count("\\}")
 
 
+@pytest.mark.slow  # slow: renders every derivation as text (sympy, about 5 s, shared with the test above); the order is checked fast in test_derivations
 def test_all_derivations_in_paper_order_by_default(all_plain):
     code, out, _ = all_plain
     assert code == 0

@@ -50,6 +50,7 @@ def test_a_derived_end_past_the_supported_range_caps_the_search_instead_of_faili
         assert "end of the supported range" in doc["domain_note"]
 
 
+@pytest.mark.slow  # slow: the capped search of the JSON rows above, read from the text output (about 3 s)
 def test_the_capped_search_says_so_in_text(capsys):
     assert main(["interval", "--k1", "1e-9", "--k2", "1e-9", "--Tc", "1e-6", "--budget", "3"]) in (0, 1, 3)
     out = capsys.readouterr().out

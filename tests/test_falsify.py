@@ -69,7 +69,11 @@ def test_engine_applies_the_sequence_like_the_reference_loop():
     assert result.metrics[2].rmse_e1 == result.metrics[3].rmse_e1
 
 
-@pytest.mark.parametrize("prefix", [0, 40])
+@pytest.mark.parametrize(
+    "prefix",
+    # slow: the settling prefix (about 4 s, the Python callbacks per sample); prefix 0 compares every choice fast
+    [0, pytest.param(40, marks=pytest.mark.slow)],
+)
 def test_compiled_greedy_adversaries_equal_the_python_callbacks(cert, prefix):
     # GreedyClip runs in the engine's loop; GreedyAdversary is the per-sample Python policy it replaced: the same
     # choice at every sample gives the same trajectory, so the same metrics (an a-step case: a changes mid-run, so

@@ -205,6 +205,7 @@ def test_jsr_reads_the_system_file_and_brackets_the_known_jsr(tmp_path, capsys):
     assert F(out["lower"]) > 1  # a JSR above 1: no arbitrary-switching certificate on [0, 1] (the refutation above)
 
 
+@pytest.mark.slow  # slow: a JSR enclosure from a TOML file (about 3 s); the same JSR from JSON is tested fast above
 def test_jsr_of_a_toml_system_file(tmp_path, capsys):
     path = tmp_path / "s.toml"
     path.write_text('A0 = [["1/2", "0"], ["0", "1/4"]]\nA1 = [["1/10", "0"], ["0", "0"]]\nrho = ["0", "1"]\n')
@@ -222,6 +223,7 @@ def test_six_states_reach_the_paper_blocks_end(tmp_path, capsys):
     assert out["frozen_interval"]["pieces"] == [["0", "1009/10"]]  # the paper's frozen end 100.9, exactly
 
 
+@pytest.mark.slow  # slow: a six-state JSR enclosure (about 2.5 s); the six-state decision and witness are fast
 def test_six_states_jsr_is_the_paper_blocks(tmp_path, capsys):
     code, six = _run(capsys, "jsr", _write(tmp_path, SIX, "s.json", rho=["0.1", "60"]), "--seconds", "5")
     assert code == 0 and F(six["upper"]) < 1  # consistent with the quadratic certificate of [0.1, 60]
@@ -241,6 +243,7 @@ def test_six_states_are_refuted_by_the_paper_blocks_witness_through_the_default_
     assert [row["class"] for row in out["classes"]] == ["quadratic"]
 
 
+@pytest.mark.slow  # slow: the rate class on six states (about 2 s); the rate class on the four-state family is fast above
 def test_six_states_delta_certifies(tmp_path, capsys):
     code, out = _run(capsys, "interval", "--system", _write(tmp_path, SIX, "s.json"), "--rho", "0.1", "60",
                      "--class", "rate", "--delta", "0.5", "--out", str(tmp_path / "r6.json"))  # fmt: skip

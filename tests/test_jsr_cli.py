@@ -29,6 +29,7 @@ def test_json_output_is_one_document_with_exact_bounds(tmp_path, capsys):
     assert out["witness"]["product"] and out["certificate"]["certificate"]["P"]
 
 
+@pytest.mark.slow  # slow: the paper family's JSR through the CLI (about 3 s); test_jsr certifies the same family fast
 def test_affine_family_of_the_paper(tmp_path, capsys):
     system = SampledSystem.paper()
     one, two = system.A_exact(1), system.A_exact(2)

@@ -118,6 +118,7 @@ def _assert_reaches_the_hard_cases(cases) -> None:
     assert sum(1 for d in near if abs(d) < 1e-3) >= len(cases) // 10
 
 
+@pytest.mark.slow  # slow: a plain cvxpy solve from scratch per sampled interval (about 2 s): tightness, not soundness; the certificates are checked fast elsewhere
 def test_a_fixed_sample_certifies_whatever_a_plain_solve_certifies():
     cases = _sample(seed=2023, count=100)
     _assert_reaches_the_hard_cases(cases)

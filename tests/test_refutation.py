@@ -151,6 +151,7 @@ def test_no_witness_inside_the_certified_range():
     assert refute_structured(PAPER, "0.1", "4", FAST) is None
 
 
+@pytest.mark.slow  # slow: a frontier search of witness proofs (about 4 s); each witness proof and the frontier's own test are fast
 def test_frontier_brackets_the_two_block_boundary():
     result = refutation_frontier(
         PAPER,

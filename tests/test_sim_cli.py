@@ -56,6 +56,7 @@ def test_library_rejects_bad_parameters(make):
         make()
 
 
+@pytest.mark.slow  # slow: a `certify simulate` scenario run (about 3.5 s, most of it the numba compile); its bad-input table is fast above
 def test_json_rows_have_the_listed_keys_and_the_oracle_student_says_so(capsys, tmp_path):
     code = main(["simulate", "canonical", "--json", "--out", str(tmp_path / "o"), "--no-figures"])
     rows = json.loads(capsys.readouterr().out)

@@ -56,6 +56,7 @@ def proved_once(oracle, monkeypatch):
 
 
 # --------------------------------------------------------------------------- the estimators
+@pytest.mark.slow  # slow: the first simulation of its worker compiles the numba loop (about 3 s); the clip's numpy formula is tested fast below
 def test_unclipped_network_drops_only_the_output_clip():
     net = constant_network(math.log(20.0))  # 20 > alpha_U = 12
     free = net.unclipped()

@@ -25,12 +25,31 @@ PAPER = SampledSystem("10", "100", "1e-4")
 DOMAIN = Domain.of(("0.1", "0.9"), ("0", "8"), ("0.5", "12"), "12000")
 
 
+#: the status of every regional-SDP attempt the module fixture's solve ran (filled by ``solved``)
+ATTEMPTS_SEEN: list[str] = []
+
+
 @pytest.fixture(scope="module")
-def region():
-    # the objective the deployed loop solves (certify.deployed_convex.OBJECTIVE): one SDP, not balanced's three
-    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
+def solved():
+    """The paper clip's regional solve, once; the objective the deployed loop solves
+    (certify.deployed_convex.OBJECTIVE: one SDP, not balanced's three), each attempt's status recorded."""
+    attempts = region_solve._region_attempts
+
+    def counted(*args):
+        for candidate in attempts(*args):
+            ATTEMPTS_SEEN.append(candidate.status)
+            yield candidate
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(region_solve, "_region_attempts", counted)
+        result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
     assert result.valid, result.status
-    return result.certificate
+    return result
+
+
+@pytest.fixture(scope="module")
+def region(solved):
+    return solved.certificate
 
 
 def test_the_paper_clip_gets_a_regional_certificate(region):
@@ -311,20 +330,14 @@ def test_the_action_claim_comes_from_the_worst_corner_whichever_it_is(region):
     assert check.items["action bound: u_bar <= u_max, u_bar^(2d) >= k2^(2d) M_c at the corners"] is False
 
 
-def test_the_first_candidate_the_exact_check_accepts_is_kept_whatever_the_status(monkeypatch):
+def test_the_first_candidate_the_exact_check_accepts_is_kept_whatever_the_status(solved):
     """One regional solve, not five: the paper's clip ends "optimal_inaccurate" and that candidate is certified."""
-    seen = []
-    attempts = region_solve._region_attempts
+    assert ATTEMPTS_SEEN == ["optimal_inaccurate"] and solved.status == "optimal_inaccurate"
+    assert region_check.check(solved.certificate).valid
 
-    def counted(*args):
-        for candidate in attempts(*args):
-            seen.append(candidate.status)
-            yield candidate
 
-    monkeypatch.setattr(region_solve, "_region_attempts", counted)
-    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
-    assert result.valid and region_check.check(result.certificate).valid
-    assert seen == ["optimal_inaccurate"] and result.status == "optimal_inaccurate"
+#: a cheap regional problem for the attempt loop's own tests: degree 2 on the tight clip (one solve about 0.2 s)
+TIGHT = Domain.of(("0.1", "0.9"), ("0", "8"), ("10/9", "10"), "12000")
 
 
 def test_a_candidate_the_exact_check_refuses_is_followed_by_the_next_attempt(monkeypatch):
@@ -335,7 +348,7 @@ def test_a_candidate_the_exact_check_refuses_is_followed_by_the_next_attempt(mon
         return None if len(calls) == 1 else exactify(setup, candidate, *args)
 
     monkeypatch.setattr(region_solve, "_exactify", first_refused)
-    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
+    result = solve_convex_region(PAPER, TIGHT, degree=2, objective="reference_step")
     assert len(calls) == 2 and calls[0] is not calls[1]
     assert result.valid and region_check.check(result.certificate).valid
 
@@ -345,6 +358,6 @@ def test_nothing_accepted_reports_the_first_failure_and_certifies_nothing(monkey
 
     monkeypatch.setattr(solve, "SOLVER_ATTEMPTS", solve.SOLVER_ATTEMPTS[:2])  # two refused attempts are enough
     monkeypatch.setattr(region_solve, "_exactify", lambda *args: None)
-    result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
+    result = solve_convex_region(PAPER, TIGHT, degree=2, objective="reference_step")
     assert not result.valid and result.certificate is None
     assert "failed the exact check" in result.status

@@ -144,16 +144,22 @@ def _exact_candidate(system: System, solution: lmi.LmiSolution) -> tuple[bool, C
     return _exactly_valid(cert), cert
 
 
-def _candidate(system: System, lo: Fraction, hi: Fraction) -> Certificate | None:
-    """The rationalised maximised-margin P for [lo, hi] if the solver reports a positive margin (a hint only).
+def _candidate(system: System, lo: Fraction, hi: Fraction) -> lmi.LmiSolution | None:
+    """The maximised-margin solution for [lo, hi] if the solver reports a positive margin (a hint only).
 
     The first finite candidate of :func:`certify.engine.lmi.solve_until` is taken, whatever its status (the
-    retries run only when the direct solve returns nothing finite); the exact check comes later.
+    retries run only when the direct solve returns nothing finite); the exact check comes later, on the one end
+    a bisection reaches, so only that end is rounded into a certificate (:func:`_rounded`).
     """
     tried = lmi.solve_until(system, lo, hi, lambda solution: (True, None))
     if not tried.accepted or not tried.solution.margin > 0:
         return None
-    return lmi.candidate_certificate(system, tried.solution)
+    return tried.solution
+
+
+def _rounded(system: System, solution: lmi.LmiSolution | None) -> Certificate | None:
+    """The rationalised certificate of a steered search's last success (None: there was none)."""
+    return None if solution is None else lmi.candidate_certificate(system, solution)
 
 
 def _bracket(
@@ -169,9 +175,10 @@ def _bracket(
     rounded P fails the exact check, the bracket is redone with an exact check at every probe, so the end
     returned is always exactly verified (the hint only saves the checks of the ends passed on the way).
     """
-    good, cert, bad, steps = bracket_outwards(
+    good, solution, bad, steps = bracket_outwards(
         candidates, lambda x: _candidate(system, *interval_of(x)), missing, budget
     )
+    cert = _rounded(system, solution)
     if cert is not None and _exactly_valid(cert):
         return good, (cert, None), bad, steps
     good, best, bad, more = bracket_outwards(candidates, lambda x: _attempt(system, *interval_of(x)), missing, budget)
@@ -199,7 +206,7 @@ def _search(
     at every probe from the last exactly verified end.  Then :func:`_push_exactly` looks past the
     solver's edge.  The result is always exactly verified.
     """
-    g, b, cert, steps = bisect(
+    g, b, solution, steps = bisect(
         good,
         bad,
         lambda x: _candidate(system, *interval_of(x)),
@@ -209,6 +216,7 @@ def _search(
         steps=steps,
         budget=budget,
     )
+    cert = _rounded(system, solution)
     if cert is None:
         return g, b, best, steps
     if _exactly_valid(cert):

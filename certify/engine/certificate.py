@@ -132,8 +132,39 @@ def _validate_matrix(P: Any, where: str = "P", dimension: int = DIMENSION) -> Ex
     return tuple(rows)
 
 
+class ContentHashed:
+    """What every certificate kind shares: the canonical JSON of its :meth:`core` (the mathematical content), the
+    sha256 over it, and the file content (:meth:`to_json`: core, ``sha256``, the kind's :meth:`file_fields`, then
+    ``meta``, which is informative and never hashed).  A kind defines ``core()`` and a ``meta`` mapping."""
+
+    meta: Mapping[str, Any]
+
+    def core(self) -> dict[str, Any]:  # pragma: no cover - every kind defines its own
+        raise NotImplementedError
+
+    def file_fields(self) -> dict[str, Any]:
+        """Fields of the file beside the hash that the hash does not cover (e.g. what it covers)."""
+        return {}
+
+    def to_json(self) -> dict[str, Any]:
+        """The file content: :meth:`core`, its ``sha256`` (compared by ``certify verify``), then ``meta``."""
+        out = self.core()
+        out["sha256"] = self.sha256()
+        out.update(self.file_fields())
+        if self.meta:
+            out["meta"] = _jsonable(self.meta)
+        return out
+
+    def canonical_json(self) -> str:
+        """Sorted keys, no whitespace, over :meth:`core` only."""
+        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
+
+    def sha256(self) -> str:
+        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
+
+
 @dataclass(frozen=True, repr=False)
-class Certificate(Displayed):
+class Certificate(ContentHashed, Displayed):
     """An exact candidate certificate of Theorem 1 (eq. lmi) on ``rho = (rho_L, rho_U)``."""
 
     system: SampledSystem | AffineSystem
@@ -177,26 +208,13 @@ class Certificate(Displayed):
             "P": [[format_exact(x) for x in row] for row in self.P],
         }
 
-    def to_json(self) -> dict[str, Any]:
-        """The file content: :meth:`core`, its ``sha256`` and ``meta`` (informative, not verified)."""
-        out = self.core()
-        out["sha256"] = self.sha256()
-        out["sha256_covers"] = SHA256_COVERS_FAMILY if self.is_family else SHA256_COVERS
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
+    def file_fields(self) -> dict[str, Any]:
+        return {"sha256_covers": SHA256_COVERS_FAMILY if self.is_family else SHA256_COVERS}
 
     @property
     def sha256_matches(self) -> bool | None:
         """Does the stored ``sha256`` match the content (None: the file stored none)?  Never part of the verdict."""
         return None if self.stored_sha256 is None else self.stored_sha256 == self.sha256()
-
-    def canonical_json(self) -> str:
-        """Sorted keys, no whitespace, over :meth:`core` only."""
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
     def _summary(self) -> str:
         lo, hi = self.rho

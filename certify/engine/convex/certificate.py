@@ -38,7 +38,6 @@ Numbers follow ``certify.certificate/1`` (exact strings, strict decoding through
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Mapping
@@ -49,7 +48,7 @@ from typing import Any
 
 from certify.atomic import atomic_write_text
 from certify.display import Displayed
-from certify.engine.certificate import _exact_field, _jsonable, _plain_numbers, decode, reject_unknown_fields
+from certify.engine.certificate import ContentHashed, _exact_field, _plain_numbers, decode, reject_unknown_fields
 from certify.engine.convex.hessian import hessian_basis
 from certify.engine.linalg import ExactMatrix
 from certify.engine.sos.certificate import _integer, _matrix, _positive, _text
@@ -102,7 +101,7 @@ def _square(value: Any, where: str, limit: int) -> ExactMatrix:
 
 
 @dataclass(frozen=True, repr=False)
-class ConvexCertificate(Displayed):
+class ConvexCertificate(ContentHashed, Displayed):
     """An exact candidate sos-convex norm certificate (see the module docstring for the fields)."""
 
     degree: int
@@ -239,19 +238,6 @@ class ConvexCertificate(Displayed):
             }
         )
         return out
-
-    def to_json(self) -> dict[str, Any]:
-        out = self.core()
-        out["sha256"] = self.sha256()
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
-
-    def canonical_json(self) -> str:
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
     @classmethod
     def from_json(cls, obj: Any) -> ConvexCertificate:

@@ -30,7 +30,6 @@ everything but itself and ``meta``.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Mapping
@@ -41,7 +40,7 @@ from typing import Any
 
 from certify.atomic import atomic_write_text
 from certify.display import Displayed
-from certify.engine.certificate import _jsonable, _plain_numbers, decode, reject_unknown_fields
+from certify.engine.certificate import ContentHashed, _plain_numbers, decode, reject_unknown_fields
 from certify.engine.convex.bounds import LinearBound
 from certify.engine.convex.certificate import ConvexCertificate
 from certify.engine.exact_fields import exact_field
@@ -106,7 +105,7 @@ def _bound_json(bound: LinearBound) -> dict[str, Any]:
 
 
 @dataclass(frozen=True, repr=False)
-class ConvexRegionCertificate(Displayed):
+class ConvexRegionCertificate(ContentHashed, Displayed):
     """Data, not a verdict: :func:`certify.engine.convex.region_check.check` decides."""
 
     system: SampledSystem
@@ -137,19 +136,6 @@ class ConvexRegionCertificate(Displayed):
             "directions": {k: [f(x) for x in v] for k, v in self.directions.items()},
             "claims": self.claims.core(),
         }
-
-    def to_json(self) -> dict[str, Any]:
-        out = self.core()
-        out["sha256"] = self.sha256()
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
-
-    def canonical_json(self) -> str:
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
     def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "convex region certificate") -> None:
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)

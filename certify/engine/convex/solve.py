@@ -14,7 +14,8 @@ Hessian Gram G added; the Hessian's coefficient map is computed exactly and roun
 :func:`solve_region_norm` is the regional problem of the deployed loop: the decay is fixed
 (decay = 1 - c h), the unit ball {V <= 1} must keep every given linear form |l_k^T y| <= 1
 (l_k^(2d) <= V: z^T W_k z = V - (l_k^T y)^(2d), W_k >= 0), and a linear objective of V (its value
-at a direction, or the largest of several weighted values) is minimised.
+at a direction, or the largest of several weighted values) is minimised.  :func:`region_norm_attempts` yields
+the candidate of each Clarabel setting in turn, so a caller can stop at the first one its exact check accepts.
 
 Only :func:`certify.engine.convex.check.check_convex_certificate` turns a candidate into a verdict.
 """

@@ -33,7 +33,6 @@ shape or size defect are malformed.  :meth:`JsrPolytopeCertificate.sha256` cover
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Mapping
@@ -43,7 +42,7 @@ from pathlib import Path
 from typing import Any
 
 from certify.atomic import atomic_write_text
-from certify.engine.certificate import _exact_field, _jsonable, _plain_numbers, decode, reject_unknown_fields
+from certify.engine.certificate import ContentHashed, _exact_field, _plain_numbers, decode, reject_unknown_fields
 from certify.engine.linalg import ExactMatrix
 from certify.engine.polytope.algebraic import MAX_DEGREE, RealAlgebraic
 from certify.engine.polytope.field import Element, Vector
@@ -109,7 +108,7 @@ def _text(e: Element) -> list[str]:
 
 
 @dataclass(frozen=True)
-class JsrPolytopeCertificate:
+class JsrPolytopeCertificate(ContentHashed):
     """An exact candidate proof of JSR = lambda (module docstring); ``root`` is lambda as (q, interval)."""
 
     matrices: tuple[ExactMatrix, ...]
@@ -176,19 +175,6 @@ class JsrPolytopeCertificate:
             "coefficients": [[[[k, _text(c)] for k, c in terms] for terms in row] for row in self.coefficients],
             "claim": CLAIM,
         }
-
-    def to_json(self) -> dict[str, Any]:
-        out = self.core()
-        out["sha256"] = self.sha256()
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
-
-    def canonical_json(self) -> str:
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
     @property
     def sha256_matches(self) -> bool | None:

@@ -29,7 +29,6 @@ stored value is kept in ``stored_sha256`` and compared as for ``certify.certific
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Mapping
@@ -41,8 +40,8 @@ from typing import Any
 from certify.atomic import atomic_write_text
 from certify.engine.affine import AffineSystem
 from certify.engine.certificate import (
+    ContentHashed,
     _exact_field,
-    _jsonable,
     _plain_numbers,
     _validate_matrix,
     decode,
@@ -75,7 +74,7 @@ def _fail(exc: CertifyError) -> CertificateFormatError:
 
 
 @dataclass(frozen=True)
-class RateCertificate:
+class RateCertificate(ContentHashed):
     """An exact candidate certificate of stability under |rho_{k+1} - rho_k| <= ``delta`` on ``rho``.
 
     ``matrices`` are (P0, P1) for ``kind = "affine"`` and the vertex values P_j at ``grid`` for
@@ -171,19 +170,8 @@ class RateCertificate:
             "coordinates": FAMILY_COORDINATES if family else COORDINATES,
         }
 
-    def to_json(self) -> dict[str, Any]:
-        out = self.core()
-        out["sha256"] = self.sha256()
-        out["sha256_covers"] = SHA256_COVERS
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
-
-    def canonical_json(self) -> str:
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
+    def file_fields(self) -> dict[str, Any]:
+        return {"sha256_covers": SHA256_COVERS}
 
     @property
     def sha256_matches(self) -> bool | None:

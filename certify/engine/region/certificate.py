@@ -51,7 +51,6 @@ numbers and unknown fields are errors); any tampered field makes :func:`check` i
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Iterable, Mapping
@@ -61,7 +60,13 @@ from typing import TYPE_CHECKING, Any
 
 from certify.atomic import atomic_write_text
 from certify.display import Displayed
-from certify.engine.certificate import _jsonable, _validate_matrix, decode, read_certificate_text, reject_unknown_fields
+from certify.engine.certificate import (
+    ContentHashed,
+    _validate_matrix,
+    decode,
+    read_certificate_text,
+    reject_unknown_fields,
+)
 from certify.engine.exact_fields import exact_field
 from certify.engine.linalg import ExactMatrix, is_positive_definite
 from certify.engine.rational import round_down, round_up, sqrt_lower, sqrt_upper
@@ -174,7 +179,7 @@ class RegionClaims(Displayed):
 
 
 @dataclass(frozen=True, repr=False)
-class RegionCertificate(Displayed):
+class RegionCertificate(ContentHashed, Displayed):
     """Data, not a verdict: :func:`check` decides.  ``directions`` are stored so a tampered file is caught."""
 
     system: SampledSystem
@@ -209,19 +214,6 @@ class RegionCertificate(Displayed):
             "gamma_squared": f(self.gamma_squared),
             "claims": self.claims.core(),
         }
-
-    def to_json(self) -> dict[str, Any]:
-        out = self.core()
-        out["sha256"] = self.sha256()
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
-
-    def canonical_json(self) -> str:
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
     def dump(self, path: str | os.PathLike[str], force: bool = False, flag: str = "region certificate") -> None:
         """Write the certificate atomically (nothing half-written); an existing file is replaced only if certify

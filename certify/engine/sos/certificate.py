@@ -44,7 +44,6 @@ covers the mathematical content (everything but ``meta``).
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Mapping, Sequence
@@ -55,8 +54,8 @@ from typing import Any
 from certify.atomic import atomic_write_text
 from certify.engine.affine import AffineSystem
 from certify.engine.certificate import (
+    ContentHashed,
     _exact_field,
-    _jsonable,
     _plain_numbers,
     decode,
     family_json,
@@ -172,7 +171,7 @@ def _text(M: Sequence[Sequence[Fraction]]) -> list[list[str]]:
 
 
 @dataclass(frozen=True)
-class PolynomialCertificate:
+class PolynomialCertificate(ContentHashed):
     """An exact candidate SOS certificate of JSR{A_i} < gamma (see the module docstring for the fields)."""
 
     degree: int
@@ -311,20 +310,6 @@ class PolynomialCertificate:
             }
         )
         return out
-
-    def to_json(self) -> dict[str, Any]:
-        """The file content: :meth:`core`, its ``sha256`` (compared by ``certify verify``) and ``meta``."""
-        out = self.core()
-        out["sha256"] = self.sha256()
-        if self.meta:
-            out["meta"] = _jsonable(self.meta)
-        return out
-
-    def canonical_json(self) -> str:
-        return json.dumps(self.core(), sort_keys=True, separators=(",", ":"))
-
-    def sha256(self) -> str:
-        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
 
     @classmethod
     def from_json(cls, obj: Any) -> PolynomialCertificate:

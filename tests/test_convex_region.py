@@ -25,31 +25,29 @@ PAPER = SampledSystem("10", "100", "1e-4")
 DOMAIN = Domain.of(("0.1", "0.9"), ("0", "8"), ("0.5", "12"), "12000")
 
 
-#: the status of every regional-SDP attempt the module fixture's solve ran (filled by ``solved``)
-ATTEMPTS_SEEN: list[str] = []
-
-
 @pytest.fixture(scope="module")
 def solved():
-    """The paper clip's regional solve, once; the objective the deployed loop solves
-    (certify.deployed_convex.OBJECTIVE: one SDP, not balanced's three), each attempt's status recorded."""
-    attempts = region_solve._region_attempts
+    """(the paper clip's regional solve, the status of each regional-SDP attempt it ran), once per module; the
+    objective the deployed loop solves (certify.deployed_convex.OBJECTIVE: one SDP, not balanced's three).
+    The list is the fixture's own: a runner that re-creates module fixtures (mutmut reorders tests) starts it
+    empty each time."""
+    attempts, seen = region_solve._region_attempts, []
 
     def counted(*args):
         for candidate in attempts(*args):
-            ATTEMPTS_SEEN.append(candidate.status)
+            seen.append(candidate.status)
             yield candidate
 
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(region_solve, "_region_attempts", counted)
         result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
     assert result.valid, result.status
-    return result
+    return result, seen
 
 
 @pytest.fixture(scope="module")
 def region(solved):
-    return solved.certificate
+    return solved[0].certificate
 
 
 def test_the_paper_clip_gets_a_regional_certificate(region):
@@ -332,8 +330,9 @@ def test_the_action_claim_comes_from_the_worst_corner_whichever_it_is(region):
 
 def test_the_first_candidate_the_exact_check_accepts_is_kept_whatever_the_status(solved):
     """One regional solve, not five: the paper's clip ends "optimal_inaccurate" and that candidate is certified."""
-    assert ATTEMPTS_SEEN == ["optimal_inaccurate"] and solved.status == "optimal_inaccurate"
-    assert region_check.check(solved.certificate).valid
+    result, seen = solved
+    assert seen == ["optimal_inaccurate"] and result.status == "optimal_inaccurate"
+    assert region_check.check(result.certificate).valid
 
 
 #: a cheap regional problem for the attempt loop's own tests: degree 2 on the tight clip (one solve about 0.2 s)

@@ -35,6 +35,14 @@ sys.path.insert(0, str(ROOT / "tests"))
 import trust_critical  # noqa: E402 - found on the sys.path entry above
 
 DOC = ROOT / "docs" / "testing.md"
+#: mutmut forks each mutant's test run from a process that has run the tests: a BLAS or OpenMP thread pool
+#: started there does not survive the fork, and a child that calls into it waits on its futex forever (seen:
+#: every mutant of the audit's convex items "timed out" at 0% CPU, and a timeout counts as killed).  With one
+#: thread per library no pool is started, so a timeout is a real one.
+SINGLE_THREADED = {
+    name: "1"
+    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS", "RAYON_NUM_THREADS")
+}
 EQUIVALENT_SECTION = "## Surviving mutants judged equivalent"
 
 
@@ -133,7 +141,7 @@ def main() -> int:
         # mutmut re-collects its test-to-function map only for changed test files: a function added to the
         # source and reached by unchanged tests would stay "no tests".  A fresh map every run.
         (mutants_dir / "mutmut-stats.json").unlink(missing_ok=True)
-        env = dict(os.environ, CI="1")
+        env = dict(os.environ, CI="1", **SINGLE_THREADED)
         run = subprocess.run(
             [str(mutmut), "run", "--max-children", str(args.max_children), *patterns], env=env, check=False
         )

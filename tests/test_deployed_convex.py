@@ -118,3 +118,40 @@ def test_an_invalid_convex_region_passes_no_audit_item_and_certifies_nothing(reg
     assert items.assumption_saturation(ctx).status is Status.INCONCLUSIVE
     assert items.assumption_regimes(ctx).status is Status.INCONCLUSIVE
     assert _verdict(_deployed(doubled))[0] is Verdict.INCONCLUSIVE
+
+
+def test_the_audit_sentences_of_the_convex_region_are_its_claims_word_for_word(region):
+    """The saturation and dwell items print the certificate's claims, worded here independently: sizes rounded
+    down and bounds up to 6 digits, N* and the masses read from the claim, the set named B."""
+    ctx = SimpleNamespace(deployed=_deployed(region))
+    cert = region.certificate
+    cl, dwell = cert.claims, cert.claims.dwell
+    low = lambda x: format_lower_bound(x, 6)  # noqa: E731
+    saturation = items.assumption_saturation(ctx)
+    assert saturation.detail == (
+        "from any state in B = {N(xi) <= 1} (a degree-6 sos-convex norm, invariant for every rho of the box) the "
+        f"actuator never saturates (|u| <= 12000); at rest: reference steps <= {low(cl.reference_step)}, regime "
+        f"jumps |Delta w| <= {low(cl.regime_jump)} along [-Tc, 1, 1], d-steps <= {low(cl.d_step)}, a-steps <= "
+        f"{low(cl.a_step)} (convex regional certificate certify.convex-region/1, exact)"
+    )
+    assert saturation.data == {
+        "clip": DOMAIN.clip,
+        "reference_step": cl.reference_step,
+        "regime_jump": cl.regime_jump,
+        "d_step": cl.d_step,
+        "a_step": cl.a_step,
+    }
+    regimes = items.assumption_regimes(ctx)
+    assert dwell.gain_mass == 0 and dwell.jump_mass == 8  # a held constant: the budget is d-changes only
+    seconds = format_upper_bound(dwell.samples * PAPER.Tc, 6)
+    assert regimes.detail == (
+        f"changes of d of sum |Delta d| <= 8, a held constant, per window of N* = {dwell.samples} samples "
+        f"({seconds} s) from rest keep xi in B: no saturation (dwell on a convex norm's unit ball, exact)"
+    )
+    assert regimes.data == {"dwell_samples": dwell.samples, "jump_mass": F(8), "gain_mass": F(0)}
+
+
+def test_without_a_dwell_claim_the_regimes_item_says_why_and_claims_nothing(region):
+    finding = items.assumption_regimes(SimpleNamespace(deployed=_deployed(region, dwell=False)))
+    assert finding.status is Status.INCONCLUSIVE and finding.data == {}
+    assert finding.detail == "no dwell-time theorem: no dwell time keeps the state in B"

@@ -126,7 +126,7 @@ def test_the_audit_sentences_of_the_convex_region_are_its_claims_word_for_word(r
     ctx = SimpleNamespace(deployed=_deployed(region))
     cert = region.certificate
     cl, dwell = cert.claims, cert.claims.dwell
-    low = lambda x: format_lower_bound(x, 6)  # noqa: E731
+    low = lambda x: format_lower_bound(x, 6)
     saturation = items.assumption_saturation(ctx)
     assert saturation.detail == (
         "from any state in B = {N(xi) <= 1} (a degree-6 sos-convex norm, invariant for every rho of the box) the "

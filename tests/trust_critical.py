@@ -163,7 +163,14 @@ KINDS: tuple[Kind, ...] = (
                 },
             ),
         ),
-        tests=("tests/test_certificate_fields.py", "tests/test_certificate.py", "tests/test_verify_cli.py"),
+        tests=(
+            "tests/test_certificate_fields.py",
+            "tests/test_certificate.py",
+            "tests/test_verify_cli.py",
+            # the Kind protocol and the registry through every kind (a partial mutmut run found the 242 mutants of
+            # certify/engine/kind.py reached by no test of the files above)
+            "tests/test_registry.py",
+        ),
     ),
     Kind(
         "certify.polynomial/1",  # homogeneous polynomial (SOS) V: JSR of the endpoint set < gamma

@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/bench_region.py
 
-Runs :func:`certify.deployed_loop.deployed_loop` as ``certify region`` does (scenario coverage, falsification,
+Runs :func:`certify.application.deployed_loop.deployed_loop` as ``certify region`` does (scenario coverage, falsification,
 trade-off curve, own optima), once to warm up (imports, numba, compiled problems) and once timed, and prints the
 time of each part (measured by wrapping the functions it calls) with its ratio to one plain cvxpy + Clarabel
 endpoint-LMI solve of the same run.  Not a test: numbers depend on the machine and load.
@@ -43,7 +43,7 @@ def _wrap(totals: dict, module, name: str, label: str) -> None:
 def main() -> None:
     import importlib
 
-    import certify.deployed_loop as loop
+    import certify.application.deployed_loop as loop  # the module itself: its names are wrapped
     from certify.auditing.config import load_audit_config
     from certify.engine import classes
     from certify.engine.system import SampledSystem
@@ -76,7 +76,7 @@ def main() -> None:
 
 
 def _alias(module_name: str) -> str:
-    """The name under which certify.deployed_loop imports the module (clip_mod, region_lmi, ...)."""
+    """The name under which certify.application.deployed_loop imports the module (clip_mod, region_lmi, ...)."""
     return {
         "certify.engine.region.clip": "clip_mod",
         "certify.engine.region.lmi": "region_lmi",

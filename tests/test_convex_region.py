@@ -31,15 +31,15 @@ def solved():
     objective the deployed loop solves (certify.deployed_convex.OBJECTIVE: one SDP, not balanced's three).
     The list is the fixture's own: a runner that re-creates module fixtures (mutmut reorders tests) starts it
     empty each time."""
-    attempts, seen = region_solve._region_attempts, []
+    attempts, seen = region_solve.region_norm_attempts, []
 
-    def counted(*args):
-        for candidate in attempts(*args):
+    def counted(*args, **kwargs):
+        for candidate in attempts(*args, **kwargs):
             seen.append(candidate.status)
             yield candidate
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(region_solve, "_region_attempts", counted)
+        patch.setattr(region_solve, "region_norm_attempts", counted)
         result = solve_convex_region(PAPER, DOMAIN, objective="reference_step")
     assert result.valid, result.status
     return result, seen

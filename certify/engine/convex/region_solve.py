@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 import time
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -123,35 +123,21 @@ def _inverse_of(T: ExactMatrix) -> ExactMatrix:
 Targets = list[tuple[np.ndarray, float]]
 
 
-def _corner_forms(setup: _Setup) -> list[list[float]]:
+def _region_problem(setup: _Setup, decay: Fraction, targets: Targets) -> dict[str, Any]:
+    """The arguments of the regional SDP (:func:`certify.engine.convex.solve.region_norm_attempts`) of this setup."""
     scale = float(setup.system.k2 / setup.domain.u_max)
-    return [[float(x) * scale for x in line] for line in setup.corner_lines]
-
-
-def _region_candidate(setup: _Setup, decay: Fraction, targets: Targets) -> NormCandidate:
-    return solve_region_norm(
-        setup.transformed,
-        setup.degree,
+    return dict(
+        matrices=setup.transformed,
+        degree=setup.degree,
         decay=decay,
         scale=setup.system.Tc,
-        bounded=_corner_forms(setup),
-        targets=targets,
-    )
-
-
-def _region_attempts(setup: _Setup, decay: Fraction, targets: Targets) -> Iterator[NormCandidate]:
-    return region_norm_attempts(
-        setup.transformed,
-        setup.degree,
-        decay=decay,
-        scale=setup.system.Tc,
-        bounded=_corner_forms(setup),
+        bounded=[[float(x) * scale for x in line] for line in setup.corner_lines],
         targets=targets,
     )
 
 
 def _own_value(setup: _Setup, decay: Fraction, point: np.ndarray) -> float | None:
-    candidate = _region_candidate(setup, decay, [(point, 1.0)])
+    candidate = solve_region_norm(**_region_problem(setup, decay, [(point, 1.0)]))
     return candidate.objective if candidate.Q is not None and candidate.objective and candidate.objective > 0 else None
 
 
@@ -302,7 +288,7 @@ def _first_exact(
     degree = setup.degree
     failure: ConvexRegionResult | None = None
     status = "not solved"
-    for candidate in _region_attempts(setup, decay, targets):
+    for candidate in region_norm_attempts(**_region_problem(setup, decay, targets)):
         status = candidate.status
         meta = {"generator": "certify.convex.region", "objective": objective, "contraction_c": c, "status": status}
         found = _exactify(setup, candidate, decay, budget, meta)

@@ -6,12 +6,20 @@ from fractions import Fraction as F
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from certify.engine.affine import AffineSystem
 from certify.engine.frozen import frozen_interval
-from certify.engine.frozen_affine import determinant, frozen_set, guardian_polynomials, second_compound
+from certify.engine.frozen_affine import (
+    RootInterval,
+    _real_balls,
+    _real_roots,
+    determinant,
+    frozen_set,
+    guardian_polynomials,
+    second_compound,
+)
 from certify.engine.system import SampledSystem
 
 
@@ -90,6 +98,9 @@ def test_determinant_and_second_compound_on_known_matrices():
     a1=st.lists(st.fractions(-2, 2, max_denominator=5), min_size=1, max_size=4),
     probe=st.fractions(-10, 10, max_denominator=97),
 )
+@example(  # four states whose float-converted coefficients have 17-digit numerators: sympy's isolation took minutes
+    a0=[F(1), F(2, 3), F(-1), F(1)], a1=[F(2), F(1, 4), F(3, 2), F(-1, 2)], probe=F(1, 2)
+)
 def test_membership_agrees_with_float_eigenvalues(a0, a1, probe):
     n = min(len(a0), len(a1))
     # a random dense family, made by a rational similarity of a diagonal one (known eigenvalues a0 + rho a1)
@@ -103,6 +114,76 @@ def test_membership_agrees_with_float_eigenvalues(a0, a1, probe):
     radius = max(abs(float(x) + float(probe) * float(y)) for x, y in zip(a0[:n], a1[:n]))
     if abs(radius - 1) > 1e-9:
         assert (frozen_set(system).piece_containing(probe) is not None) == (radius < 1)
+
+
+def _sympy_real_roots(polys):
+    """The independent reference: sympy's exact real roots (CRootOf) of the product, distinct and sorted."""
+    import sympy as sp
+
+    x = sp.Symbol("x")
+    product = sp.Integer(1)
+    for coeffs in polys:
+        product *= sum(sp.Rational(c.numerator, c.denominator) * x**k for k, c in enumerate(coeffs))
+    return sorted(set(sp.Poly(product, x).real_roots()), key=lambda r: sp.N(r, 50))
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    polys=st.lists(
+        st.lists(st.fractions(-9, 9, max_denominator=6), min_size=2, max_size=6).filter(lambda c: c[-1] != 0),
+        min_size=1,
+        max_size=3,
+    ),
+    shared=st.sampled_from([None, F(4, 3), F(0), F(-1, 7)]),
+)
+def test_real_roots_are_sympys_each_in_its_own_narrow_interval(polys, shared):
+    """FLINT's isolation (:func:`_real_roots`) against sympy's exact real roots: the same distinct roots, each inside
+    its own interval (exact when rational), the intervals sorted, disjoint and narrower than the width."""
+    import sympy as sp
+
+    polys = [tuple(p) for p in polys] + ([] if shared is None else [(-shared, F(1)), (-shared, F(1))])
+    width = F(1, 10**12)
+    found = _real_roots(tuple(polys), width)
+    truth = _sympy_real_roots(polys)
+    assert len(found) == len(truth)
+    for interval, root in zip(found, truth):
+        if root.is_Rational:
+            assert interval.lo == interval.hi == F(int(root.p), int(root.q))
+        else:
+            assert sp.Rational(interval.lo.numerator, interval.lo.denominator) < root
+            assert root < sp.Rational(interval.hi.numerator, interval.hi.denominator)
+        assert interval.hi - interval.lo < width
+    assert all(left.hi < right.lo for left, right in zip(found, found[1:]))
+
+
+def test_roots_of_different_factors_a_hair_apart_get_disjoint_intervals():
+    # x - 4/3 and x^2 - (4/3 + 10^-30)^2: roots 10^-30 apart, from a linear and a quadratic factor
+    r = F(4, 3) + F(1, 10**30)
+    roots = _real_roots(((F(-4, 3), F(1)), (-r * r, F(0), F(1))), F(1, 10**12))
+    assert [float(x) for x in roots] == pytest.approx([-4 / 3, 4 / 3, 4 / 3])
+    assert roots[1] == RootInterval(F(4, 3), F(4, 3)) and F(4, 3) < roots[2].lo <= r <= roots[2].hi
+
+
+class _WrongBalls:
+    """An integer polynomial whose root isolation returns a ball beside its root (x^2 - 2: a ball around 1.5)."""
+
+    def __init__(self):
+        from flint import fmpz_poly
+
+        self.poly = fmpz_poly([-2, 0, 1])
+
+    def complex_roots(self):
+        from flint import acb, arb
+
+        return [(acb(arb("1.5 +/- 0.01")), 1)]
+
+    def __call__(self, x):
+        return self.poly(x)
+
+
+def test_a_root_ball_without_a_sign_change_is_refused():
+    with pytest.raises(ArithmeticError, match="does not bracket a sign change"):
+        _real_balls(_WrongBalls(), 64)
 
 
 def test_guardian_degrees():

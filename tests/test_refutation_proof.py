@@ -17,6 +17,8 @@ from certify import derived
 from certify.engine.system import SampledSystem
 from certify.engine.witness.ball_product import block_product, shortest_decimal, working_precision
 from certify.engine.witness.block_search import (
+    GrowthScorer,
+    Meter,
     PowerTable,
     SearchBudget,
     canonical,
@@ -115,6 +117,32 @@ def test_power_table_agrees_with_repeated_squaring():
     M, log_scale = table.power(5000)
     reference = np.linalg.matrix_power(A, 5000)
     assert np.allclose(M * math.exp(log_scale), reference, rtol=1e-8, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "letters",
+    [
+        [PAPER.A(0.1), PAPER.A(100.47)],  # the paper's near-identity letters at the two ends of a refuted interval
+        [np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.5, 0.2], [-0.3, 0.9]])],  # nilpotent: powers vanish
+        [np.zeros((2, 2)), np.array([[2.0, 0.0], [1.0, -3.0]])],  # a zero letter: every product is -inf
+        [np.array([[1e200, 0.0], [0.0, 1.0]]), np.array([[1e200, 1.0], [1.0, 1e-200]])],  # huge and tiny entries
+    ],
+)
+def test_the_batched_two_block_row_scores_every_pattern_as_one_call_does(letters):
+    """The grid's stacked row (one matmul and one eigvals call for a row) gives each pattern the score of
+    :meth:`GrowthScorer._score` exactly, and counts one evaluation per new pattern."""
+    lengths = [1, 2, 3, 7, 40, 1000, 123_456]
+    batched = GrowthScorer(letters, Meter(SearchBudget()))
+    single = GrowthScorer(letters, Meter(SearchBudget()))
+    for m in lengths:
+        batched.two_block_row((0, m), 1, lengths)
+        for n in lengths:
+            single(((0, m), (1, n)))
+    assert batched.memo.keys() == single.memo.keys()
+    assert all(math.isnan(v) and math.isnan(single.memo[p]) or v == single.memo[p] for p, v in batched.memo.items())
+    assert batched.meter.evaluations == single.meter.evaluations == len(lengths) ** 2
+    batched.two_block_row((0, 2), 1, lengths)  # every pattern already scored: nothing counted twice
+    assert batched.meter.evaluations == len(lengths) ** 2
 
 
 def test_search_respects_its_budget():

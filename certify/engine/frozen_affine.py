@@ -10,7 +10,7 @@ real roots of the guardian polynomials (Saydy, Tits and Abed's guardian map for 
 where C_2 is the second compound matrix (its eigenvalues are the products lambda_i lambda_j, i < j).
 Each is a polynomial in rho with rational coefficients (degrees n, n and n(n-1)), found exactly by
 evaluating the determinants at deg + 1 rational points and interpolating.  Their real roots are isolated
-in rational intervals (sympy's exact real-root isolation); between two consecutive roots stability is
+in rational intervals (FLINT's factorisation and certified root isolation, :func:`_real_roots`); between two consecutive roots stability is
 constant and is decided by the exact Schur-Cohn test (:mod:`certify.engine.schur`) at one rational point.
 A root with stable pieces on both sides is kept as a boundary (an eigenvalue may touch the circle there),
 so the stable set reported is an inner approximation only at such isolated points, never beyond them.
@@ -127,21 +127,55 @@ class RootInterval:
 
 
 def _real_roots(polys: tuple[tuple[Fraction, ...], ...], width: Fraction) -> list[RootInterval]:
-    """The distinct real roots of the product of ``polys``, isolated in disjoint rational intervals, sorted."""
-    import sympy as sp  # deferred: exact real-root isolation is needed only for a frozen set
+    """The distinct real roots of the product of ``polys``, isolated in disjoint rational intervals of width below
+    ``width``, sorted.
 
-    x = sp.Symbol("x")
-    product = sp.Poly(1, x, domain="QQ")
+    FLINT factors the product over the integers: a linear factor is a rational root, kept exact (lo == hi);
+    every other factor's real roots come from FLINT's certified complex root isolation (Arb balls; a real root's
+    ball has an exactly zero imaginary part), taken at doubling precision until every interval is narrower than
+    ``width`` and all of them, over all factors, are disjoint (distinct roots: this ends).  Each ball end is
+    checked to bracket a sign change of its factor in exact arithmetic.  sympy's continued-fraction isolation,
+    used before, took minutes on a 4-state family whose float-converted coefficients have 17-digit numerators.
+    """
+    from flint import fmpq, fmpq_poly  # deferred: exact real-root isolation is needed only for a frozen set
+
+    product = fmpq_poly([1])
     for coeffs in polys:
-        product *= sp.Poly([sp.Rational(c.numerator, c.denominator) for c in reversed(coeffs)], x, domain="QQ")
+        product *= fmpq_poly([fmpq(c.numerator, c.denominator) for c in coeffs])
     if product.degree() <= 0:
         return []
-    eps = sp.Rational(width.numerator, width.denominator)
-    # the square-free part has the same roots, each simple: its isolating intervals are disjoint
-    return [
-        RootInterval(Fraction(int(a.p), int(a.q)), Fraction(int(b.p), int(b.q)))
-        for (a, b), _ in product.sqf_part().intervals(eps=eps)
+    _, factors = product.numer().factor()
+    exact = [
+        RootInterval(Fraction(-int(f[0]), int(f[1])), Fraction(-int(f[0]), int(f[1])))
+        for f, _ in factors
+        if f.degree() == 1
     ]
+    irreducible = [f for f, _ in factors if f.degree() > 1]
+    bits = 64
+    while True:
+        roots = sorted(exact + [r for f in irreducible for r in _real_balls(f, bits)], key=lambda r: r.lo)
+        narrow = all(r.hi - r.lo < width for r in roots)
+        if narrow and all(left.hi < right.lo for left, right in zip(roots, roots[1:])):
+            return roots
+        bits *= 2
+
+
+def _real_balls(factor: Any, bits: int) -> list[RootInterval]:
+    """The real roots of an irreducible integer polynomial of degree >= 2, as rational intervals from its Arb
+    root balls at ``bits`` precision; each interval's ends are checked to give the factor opposite signs."""
+    from flint import fmpq
+
+    from certify.engine.witness.ball_product import lower_end, upper_end, working_precision
+
+    with working_precision(bits):  # the ends too: arb.lower() rounds to the working precision
+        ends = [(lower_end(c.real), upper_end(c.real)) for c, _ in factor.complex_roots() if c.imag == 0]
+    out = []
+    for lo, hi in ends:
+        at_lo, at_hi = (factor(fmpq(x.numerator, x.denominator)) for x in (lo, hi))
+        if not (at_lo * at_hi < 0):  # a simple root strictly inside: FLINT's isolation would be wrong otherwise
+            raise ArithmeticError(f"the root ball [{float(lo)}, {float(hi)}] does not bracket a sign change")
+        out.append(RootInterval(lo, hi))
+    return out
 
 
 @dataclass(frozen=True)

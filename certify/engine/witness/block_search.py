@@ -117,7 +117,7 @@ class PowerTable:
 
 
 def _normalised(M: np.ndarray, log_scale: float) -> tuple[np.ndarray, float]:
-    biggest = float(np.max(np.abs(M))) if M.size else 0.0
+    biggest = float(np.abs(M).max()) if M.size else 0.0  # the method, not np.max: its dispatch is most of the cost
     if not (biggest > 0 and math.isfinite(biggest)):
         return np.zeros_like(M), -math.inf
     return M / biggest, log_scale + math.log(biggest)
@@ -138,6 +138,38 @@ class GrowthScorer:
             self.memo[pattern] = self._score(pattern)
         return self.memo[pattern]
 
+    def two_block_row(self, first: tuple[int, int], letter: int, lengths: Sequence[int]) -> None:
+        """Score (first, (letter, n)) for every n of ``lengths`` (letter != first's) in one stacked product and
+        one stacked eigenvalue call.
+
+        The scores are :meth:`_score`'s bit for bit (numpy's stacked matmul and eigvals compute each slice as the
+        2-d call does, and the sums are taken in the same order); each new pattern counts one evaluation.  The
+        two-block grid is most of a search's evaluations (about 8,000 of 10,000 on the paper's letters), and one
+        call per pattern spends nearly all its time in numpy's per-call overhead on 3 x 3 matrices."""
+        i, m = first
+        todo = [n for n in lengths if canonical(((i, m), (letter, n))) not in self.memo]
+        if not todo:
+            return
+        self.meter.evaluations += len(todo)
+        P, s = self.tables[i].power(m)
+        powers = [self.tables[letter].power(n) for n in todo]
+        scores = [-math.inf] * len(todo)
+        if s != -math.inf:
+            with np.errstate(all="ignore"):
+                products = np.array([Q for Q, _ in powers]) @ P
+                biggest = np.abs(products).max(axis=(1, 2))
+            finite = [k for k, b in enumerate(biggest) if b > 0 and math.isfinite(b) and powers[k][1] != -math.inf]
+            if finite:
+                with np.errstate(all="ignore"):
+                    normed = products[finite] / biggest[finite][:, None, None]
+                    radii = np.abs(np.linalg.eigvals(normed)).max(axis=1)
+                for k, rad in zip(finite, radii.tolist()):
+                    if rad > 0 and math.isfinite(rad):
+                        log_scale = s + powers[k][1] + math.log(float(biggest[k]))
+                        scores[k] = (math.log(rad) + log_scale) / (m + todo[k])
+        for n, score in zip(todo, scores):
+            self.memo[canonical(((i, m), (letter, n)))] = score
+
     def _score(self, pattern: Pattern) -> float:
         n = len(self.tables[0].M)
         M, log_scale = np.eye(n), 0.0
@@ -147,7 +179,7 @@ class GrowthScorer:
             if log_scale == -math.inf:
                 return -math.inf
         with np.errstate(all="ignore"):
-            rad = float(np.max(np.abs(np.linalg.eigvals(M))))
+            rad = float(np.abs(np.linalg.eigvals(M)).max())
         if not (rad > 0 and math.isfinite(rad)):
             return -math.inf
         return (math.log(rad) + log_scale) / sum(r for _, r in pattern)
@@ -265,8 +297,7 @@ class PatternSearch:
                 for m in self.grid:
                     if self._out_of(0.5):
                         return
-                    for n in self.grid:
-                        self.score(((i, m), (j, n)))
+                    self.score.two_block_row((i, m), j, self.grid)
 
     def climb(self, pattern: Pattern) -> Candidate:
         """Integer coordinate search on the block lengths (letters fixed), with doubling/halving steps."""

@@ -6,6 +6,7 @@ with; locally it explores new random examples each run and remembers failures.
 """
 
 import os
+import sys
 
 import pytest
 from hypothesis import settings
@@ -52,6 +53,29 @@ def pytest_collection_modifyitems(items):
 def collected_slow_marks() -> dict[str, bool]:
     """{node id: marked slow} of every test this run collected (see COLLECTED_SLOW_MARKS)."""
     return COLLECTED_SLOW_MARKS
+
+
+def _certify_caches():
+    """Every functools cache of a loaded certify module (frozen_interval, frozen_set, the compiled LMI maps...)."""
+    for name, module in list(sys.modules.items()):
+        if name == "certify" or name.startswith("certify."):
+            for value in list(vars(module).values()):
+                if callable(getattr(value, "cache_clear", None)) and getattr(value, "__module__", None) == name:
+                    yield value
+
+
+@pytest.fixture(autouse=True)
+def _cold_caches_under_mutmut():
+    """Under mutmut, each test starts with every certify cache empty.
+
+    mutmut forks each mutant's run from a process that has already run the tests: a cached function's result
+    (``frozen_interval`` of the paper's system, say) is warm in every child, the cached function returns it
+    without calling the mutated code under it, and the mutant survives without having run.  Outside mutmut the
+    caches stay as they are (clearing them only costs time)."""
+    if os.environ.get("MUTANT_UNDER_TEST"):
+        for cached in _certify_caches():
+            cached.cache_clear()
+    yield
 
 
 @pytest.fixture(scope="session")

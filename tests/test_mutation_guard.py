@@ -1162,3 +1162,20 @@ def test_every_test_that_kills_a_guard_mutant_is_in_the_fast_tier(collected_slow
         slow = _slow_tests(sorted({t.split("::")[0] for t in killers}))
     in_slow = [t for t in killers if any(s == t or s.startswith(t + "[") for s in slow)]
     assert not in_slow, f"guard tests marked slow (they must stay in make test): {in_slow}"
+
+
+def test_the_cache_reset_under_mutmut_reaches_every_cached_proof_step():
+    """conftest's ``_cold_caches_under_mutmut`` clears these before each test in a mutant's run: without it a
+    result cached in mutmut's parent process (the paper's frozen interval) hides the mutated code under it."""
+    from conftest import _certify_caches
+
+    import certify.engine.frozen
+    import certify.engine.frozen_affine
+    import certify.engine.lmi  # noqa: F401
+
+    found = {f"{f.__module__}.{f.__name__}" for f in _certify_caches()}
+    assert {
+        "certify.engine.frozen.frozen_interval",
+        "certify.engine.frozen_affine.frozen_set",
+        "certify.engine.lmi.cached_maps",
+    } <= found

@@ -22,6 +22,7 @@ import pytest
 
 from certify.engine.decide import certify_interval
 from certify.engine.frozen import (
+    _positive_roots,
     charpoly_coefficients,
     cubic_is_schur_exact,
     frozen_interval,
@@ -340,3 +341,17 @@ def test_roots_closer_than_a_float_are_ordered_and_sampled_exactly(gains):
             assert frozen_schur_exact(s, _between(lo, hi, t)), (lo, hi, t)
         # just past the end (10^-20 of the piece's length, far below a float's resolution): not Schur
         assert hi in starts or not frozen_schur_exact(s, _between(lo, hi, "1 + 1/10**20")), (lo, hi)
+
+
+def test_roots_of_two_conditions_10_to_the_minus_30_apart_are_separated_exactly():
+    """sympy isolates sqrt(2) and sqrt(2 + 10^-30) both in (1, 2): the refinement loop of ``_positive_roots`` must
+    run until the two intervals are disjoint and in the roots' order (the order decides which condition bounds
+    the frozen interval), not stop at the first sort."""
+    import sympy as sp
+
+    rho = sp.Symbol("rho", positive=True)
+    close = [rho**2 - 2, rho**2 - 2 - sp.Rational(1, 10**30), sp.Integer(5)]
+    roots = _positive_roots(close, rho)
+    assert [r.conditions for r in roots] == [{0}, {1}]
+    assert roots[0].lo < roots[0].hi < roots[1].lo < roots[1].hi
+    assert roots[0].lo ** 2 < 2 < roots[0].hi ** 2 and roots[1].lo ** 2 < 2 + Fraction(1, 10**30) < roots[1].hi ** 2

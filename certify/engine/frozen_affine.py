@@ -163,12 +163,10 @@ def _real_roots(polys: tuple[tuple[Fraction, ...], ...], width: Fraction) -> lis
 def _real_balls(factor: Any, bits: int) -> list[RootInterval]:
     """The real roots of an irreducible integer polynomial of degree >= 2, as rational intervals from its Arb
     root balls at ``bits`` precision; each interval's ends are checked to give the factor opposite signs."""
-    from flint import fmpq
+    from flint import ctx, fmpq
 
-    from certify.engine.witness.ball_product import lower_end, upper_end, working_precision
-
-    with working_precision(bits):  # the ends too: arb.lower() rounds to the working precision
-        ends = [(lower_end(c.real), upper_end(c.real)) for c, _ in factor.complex_roots() if c.imag == 0]
+    with ctx.workprec(bits):  # the ends too: arb.lower() rounds to the working precision
+        ends = [(_dyadic(c.real.lower()), _dyadic(c.real.upper())) for c, _ in factor.complex_roots() if c.imag == 0]
     out = []
     for lo, hi in ends:
         at_lo, at_hi = (factor(fmpq(x.numerator, x.denominator)) for x in (lo, hi))
@@ -176,6 +174,12 @@ def _real_balls(factor: Any, bits: int) -> list[RootInterval]:
             raise ArithmeticError(f"the root ball [{float(lo)}, {float(hi)}] does not bracket a sign change")
         out.append(RootInterval(lo, hi))
     return out
+
+
+def _dyadic(x: Any) -> Fraction:
+    """An exact arb (an endpoint: radius 0) as the rational m 2^e it is."""
+    mantissa, exponent = (int(v) for v in x.mid().man_exp())
+    return Fraction(mantissa * 2**exponent) if exponent >= 0 else Fraction(mantissa, 2 ** (-exponent))
 
 
 @dataclass(frozen=True)

@@ -67,6 +67,58 @@ def test_no_import_cycles():
     assert len(graph) > 50
 
 
+def package_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
+    """Unit -> the other units its modules import.  A unit is certify.X (a top-level module or package), and inside
+    certify.engine each module or sub-package (certify.engine.witness, certify.engine.frozen_affine): a loop
+    between units is two parts reaching into each other even where no module cycle exists."""
+
+    def package(name: str) -> str:
+        parts = name.split(".")
+        return ".".join(parts[:3] if len(parts) > 2 and parts[1] == "engine" else parts[:2])
+
+    out: dict[str, set[str]] = {}
+    for name, deps in graph.items():
+        out.setdefault(package(name), set()).update(package(d) for d in deps if package(d) != package(name))
+    return out
+
+
+def package_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Every cycle of the package graph found by a depth-first search (each reported once, from where it closes)."""
+    packages = package_graph(graph)
+    state: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        state[v] = 1
+        stack.append(v)
+        for w in sorted(packages.get(v, ())):
+            if state.get(w) == 1:
+                found.append(stack[stack.index(w) :] + [w])
+            elif w not in state:
+                visit(w)
+        stack.pop()
+        state[v] = 2
+
+    for v in sorted(packages):
+        if v not in state:
+            visit(v)
+    return found
+
+
+def test_no_two_packages_import_each_other():
+    # e.g. certify.engine.frozen_affine importing certify.engine.witness, whose modules import certify.engine's
+    assert package_cycles(import_graph()) == []
+
+
+def test_a_package_cycle_fails_the_rule():
+    graph = import_graph()
+    graph["certify.engine.frozen_affine"] = graph["certify.engine.frozen_affine"] | {
+        "certify.engine.witness.ball_product"
+    }
+    assert any("certify.engine.witness" in cycle for cycle in package_cycles(graph))
+
+
 def test_no_probing_of_certifys_own_modules():
     for name, path in modules().items():
         text = path.read_text(encoding="utf-8")

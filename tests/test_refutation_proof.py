@@ -143,6 +143,8 @@ def test_the_batched_two_block_row_scores_every_pattern_as_one_call_does(letters
     assert batched.meter.evaluations == single.meter.evaluations == len(lengths) ** 2
     batched.two_block_row((0, 2), 1, lengths)  # every pattern already scored: nothing counted twice
     assert batched.meter.evaluations == len(lengths) ** 2
+    with pytest.raises(ValueError, match="two letters"):  # (0, m)(0, n) is one block: not a row of this grid
+        batched.two_block_row((0, 2), 0, lengths)
 
 
 def test_search_respects_its_budget():

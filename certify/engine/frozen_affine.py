@@ -10,8 +10,8 @@ real roots of the guardian polynomials (Saydy, Tits and Abed's guardian map for 
 where C_2 is the second compound matrix (its eigenvalues are the products lambda_i lambda_j, i < j).
 Each is a polynomial in rho with rational coefficients (degrees n, n and n(n-1)), found exactly by
 evaluating the determinants at deg + 1 rational points and interpolating.  Their real roots are isolated
-in rational intervals (FLINT's factorisation and certified root isolation, :func:`_real_roots`); between two consecutive roots stability is
-constant and is decided by the exact Schur-Cohn test (:mod:`certify.engine.schur`) at one rational point.
+in rational intervals (FLINT's factorisation and certified root isolation, :func:`_real_roots`); between two
+consecutive roots stability is constant and is decided by the exact Schur-Cohn test (:mod:`certify.engine.schur`) at one rational point.
 A root with stable pieces on both sides is kept as a boundary (an eigenvalue may touch the circle there),
 so the stable set reported is an inner approximation only at such isolated points, never beyond them.
 """
@@ -131,8 +131,9 @@ def _real_roots(polys: tuple[tuple[Fraction, ...], ...], width: Fraction) -> lis
     ``width``, sorted.
 
     FLINT factors the product over the integers: a linear factor is a rational root, kept exact (lo == hi);
-    every other factor's real roots come from FLINT's certified complex root isolation (Arb balls; a real root's
-    ball has an exactly zero imaginary part), taken at doubling precision until every interval is narrower than
+    every other factor's real roots come from FLINT's certified complex root isolation
+    (``arb_fmpz_poly_complex_roots``: disjoint enclosures, one root each, and, as FLINT documents, the real roots
+    first with their imaginary parts set exactly to zero), taken at doubling precision until every interval is narrower than
     ``width`` and all of them, over all factors, are disjoint (distinct roots: this ends).  Each ball end is
     checked to bracket a sign change of its factor in exact arithmetic.  sympy's continued-fraction isolation,
     used before, took minutes on a 4-state family whose float-converted coefficients have 17-digit numerators.

@@ -147,6 +147,8 @@ class GrowthScorer:
         two-block grid is most of a search's evaluations (about 8,000 of 10,000 on the paper's letters), and one
         call per pattern spends nearly all its time in numpy's per-call overhead on 3 x 3 matrices."""
         i, m = first
+        if letter == i:  # one block (i, m + n): its score is the power's, not a product of two
+            raise ValueError(f"two_block_row needs two letters, got {letter} twice")
         todo = [n for n in lengths if canonical(((i, m), (letter, n))) not in self.memo]
         if not todo:
             return

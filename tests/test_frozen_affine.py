@@ -164,6 +164,29 @@ def test_roots_of_different_factors_a_hair_apart_get_disjoint_intervals():
     assert roots[1] == RootInterval(F(4, 3), F(4, 3)) and F(4, 3) < roots[2].lo <= r <= roots[2].hi
 
 
+def _significant_digits(x: F) -> int | None:
+    """Significant decimal digits of x if x is a finite decimal, else None."""
+    for k in range(60):
+        if (x * 10**k).denominator == 1:
+            n = abs((x * 10**k).numerator)
+            return len(str(n).rstrip("0")) if n else 0
+    return None
+
+
+def test_isolating_intervals_are_short_decimals_that_still_isolate():
+    """The README's 4-state family: the Arb ends (binary fractions with 20-digit numerators) are widened to short
+    decimals, each interval still narrower than the width and disjoint from its neighbours."""
+    A0 = [["3/10", "-2/5", "0", "0"], ["2/5", "3/10", "0", "0"], ["0", "0", "0.65", "0.65"], ["0", "0", "0", "0.65"]]
+    A1 = [["3/20", "-1/5", "0", "0"], ["1/5", "3/20", "0", "0"], ["0", "0", "0", "-0.65"], ["0", "0", "0.65", "0"]]
+    boundary = frozen_set(AffineSystem(A0, A1)).boundary
+    assert [float(r) for r in boundary] == pytest.approx([-6, -0.77156, 1.77156, 2], abs=1e-5)
+    for root in boundary:
+        assert root.hi - root.lo < F(1, 10**12)
+        digits = [_significant_digits(x) for x in (root.lo, root.hi)]
+        assert all(d is not None and d <= 15 for d in digits), (root, digits)
+    assert all(left.hi < right.lo for left, right in zip(boundary, boundary[1:]))
+
+
 class _WrongBalls:
     """An integer polynomial whose root isolation returns a ball beside its root (x^2 - 2: a ball around 1.5)."""
 

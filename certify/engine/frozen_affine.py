@@ -30,6 +30,7 @@ import numpy as np
 
 from certify.engine.affine import AffineSystem
 from certify.engine.linalg import ExactMatrix
+from certify.engine.rational import round_down, round_up
 from certify.engine.schur import is_schur_matrix
 from certify.numbers import format_exact
 
@@ -157,8 +158,27 @@ def _real_roots(polys: tuple[tuple[Fraction, ...], ...], width: Fraction) -> lis
         roots = sorted(exact + [r for f in irreducible for r in _real_balls(f, bits)], key=lambda r: r.lo)
         narrow = all(r.hi - r.lo < width for r in roots)
         if narrow and all(left.hi < right.lo for left, right in zip(roots, roots[1:])):
-            return roots
+            return _shortened(roots, width)
         bits *= 2
+
+
+def _shortened(roots: list[RootInterval], width: Fraction) -> list[RootInterval]:
+    """Each isolating interval widened outwards to the fewest significant decimal digits that keep it narrower than
+    ``width`` and disjoint from its neighbours (so it still holds its one root and no other): the Arb ends are
+    binary fractions with 20-digit numerators, unreadable in a report."""
+    out: list[RootInterval] = []
+    for k, root in enumerate(roots):
+        left = out[-1].hi if out else None
+        right = roots[k + 1].lo if k + 1 < len(roots) else None
+        shorter = root
+        if root.lo != root.hi:
+            for digits in range(4, 40):
+                lo, hi = round_down(root.lo, digits), round_up(root.hi, digits)
+                if hi - lo < width and (left is None or left < lo) and (right is None or hi < right):
+                    shorter = RootInterval(lo, hi)
+                    break
+        out.append(shorter)
+    return out
 
 
 def _real_balls(factor: Any, bits: int) -> list[RootInterval]:

@@ -147,6 +147,17 @@ def test_the_batched_two_block_row_scores_every_pattern_as_one_call_does(letters
         batched.two_block_row((0, 2), 0, lengths)
 
 
+def test_scores_through_cached_prefixes_are_the_scores_from_scratch():
+    """A climb's trials share the blocks before the moved one: the scorer reuses those products, and each score is
+    bit for bit the one a fresh scorer (nothing cached) computes."""
+    letters = [PAPER.A(0.1), PAPER.A(100.47)]
+    patterns = [((0, a), (1, b), (0, c), (1, d)) for a in (1, 7, 300) for b in (1, 2) for c in (5, 6) for d in (1, 3)]
+    shared = GrowthScorer(letters, Meter(SearchBudget()))
+    scores = [shared._score(p) for p in patterns]
+    assert shared.prefixes  # the prefixes were kept and reused
+    assert scores == [GrowthScorer(letters, Meter(SearchBudget()))._score(p) for p in patterns]
+
+
 def test_search_respects_its_budget():
     budget = SearchBudget(seconds=0.3, evaluations=10**9, max_block=10**8)
     start = time.perf_counter()

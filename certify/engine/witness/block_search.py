@@ -33,6 +33,8 @@ GRID_RATIO = 1.15
 MAX_BLOCK_CAP = 10**9
 #: cond(V) above which powers use repeated squaring instead of the eigendecomposition
 EIGEN_CONDITION_LIMIT = 1e7
+#: block prefixes whose products a scorer keeps (about 100 bytes each for 3 x 3 letters)
+PREFIX_CACHE_LIMIT = 100_000
 
 
 @dataclass(frozen=True)
@@ -130,6 +132,9 @@ class GrowthScorer:
         self.tables = [PowerTable(M) for M in matrices]
         self.meter = meter
         self.memo: dict[Pattern, float] = {}
+        # (normalised product, log scale) of each block prefix scored: a climb moves one block at a time, so its
+        # trials share the product of the blocks before the moved one (the same operations, the same bits)
+        self.prefixes: dict[Pattern, tuple[np.ndarray, float]] = {}
 
     def __call__(self, pattern: Pattern) -> float:
         pattern = canonical(pattern)
@@ -173,18 +178,30 @@ class GrowthScorer:
             self.memo[canonical(((i, m), (letter, n)))] = score
 
     def _score(self, pattern: Pattern) -> float:
-        n = len(self.tables[0].M)
-        M, log_scale = np.eye(n), 0.0
-        for letter, reps in pattern:
+        M, log_scale, start = self._longest_prefix(pattern)
+        for k in range(start, len(pattern)):
+            letter, reps = pattern[k]
             P, s = self.tables[letter].power(reps)
             M, log_scale = _normalised(P @ M, log_scale + s)
             if log_scale == -math.inf:
                 return -math.inf
+            if k + 1 < len(pattern):
+                self.prefixes[pattern[: k + 1]] = (M, log_scale)
         with np.errstate(all="ignore"):
             rad = float(np.abs(np.linalg.eigvals(M)).max())
         if not (rad > 0 and math.isfinite(rad)):
             return -math.inf
         return (math.log(rad) + log_scale) / sum(r for _, r in pattern)
+
+    def _longest_prefix(self, pattern: Pattern) -> tuple[np.ndarray, float, int]:
+        """(product, log scale, blocks done) of the longest proper prefix already scored (none: the identity)."""
+        if len(self.prefixes) > PREFIX_CACHE_LIMIT:  # a long search visits many prefixes: keep memory bounded
+            self.prefixes.clear()
+        for k in range(len(pattern) - 1, 0, -1):
+            found = self.prefixes.get(pattern[:k])
+            if found is not None:
+                return found[0], found[1], k
+        return np.eye(len(self.tables[0].M)), 0.0, 0
 
 
 def canonical(pattern: Pattern) -> Pattern:

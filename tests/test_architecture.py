@@ -1,6 +1,7 @@
 """The tree's shape: no import cycles among certify's modules, no probing of its own modules."""
 
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -26,6 +27,12 @@ def modules() -> dict[str, Path]:
 
 
 def import_graph() -> dict[str, set[str]]:
+    """Module -> the certify modules it imports; a fresh copy of the tree's graph, parsed once per test run."""
+    return {name: set(deps) for name, deps in _parsed_import_graph().items()}
+
+
+@functools.cache
+def _parsed_import_graph() -> dict[str, frozenset[str]]:
     mods = modules()
     graph = {}
     for name, path in mods.items():
@@ -41,7 +48,7 @@ def import_graph() -> dict[str, set[str]]:
                     t = t.rpartition(".")[0]
                 if t and t != name and t.startswith("certify") and not t.startswith(name + "."):
                     deps.add(t)
-        graph[name] = deps
+        graph[name] = frozenset(deps)
     return graph
 
 

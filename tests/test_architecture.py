@@ -52,18 +52,19 @@ def _parsed_import_graph() -> dict[str, frozenset[str]]:
     return graph
 
 
-def test_no_import_cycles():
-    graph = import_graph()
+def find_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Every cycle a depth-first search of ``graph`` closes, each as the path from where it closes back to it."""
     state: dict[str, int] = {}
     stack: list[str] = []
+    found: list[list[str]] = []
 
-    def visit(v):
+    def visit(v: str) -> None:
         state[v] = 1
         stack.append(v)
-        for w in sorted(graph[v]):
+        for w in sorted(graph.get(v, ())):
             if state.get(w) == 1:
-                raise AssertionError("import cycle: " + " -> ".join(stack[stack.index(w) :] + [w]))
-            if w not in state:
+                found.append(stack[stack.index(w) :] + [w])
+            elif w not in state:
                 visit(w)
         stack.pop()
         state[v] = 2
@@ -71,7 +72,19 @@ def test_no_import_cycles():
     for v in sorted(graph):
         if v not in state:
             visit(v)
+    return found
+
+
+def test_no_import_cycles():
+    graph = import_graph()
+    cycles = find_cycles(graph)
+    assert not cycles, "import cycle: " + " -> ".join(cycles[0])
     assert len(graph) > 50
+
+
+def test_a_module_cycle_is_found():
+    assert find_cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c", "a"]]
+    assert find_cycles({"a": {"b"}, "b": set()}) == []
 
 
 def package_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
@@ -90,27 +103,8 @@ def package_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
 
 
 def package_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
-    """Every cycle of the package graph found by a depth-first search (each reported once, from where it closes)."""
-    packages = package_graph(graph)
-    state: dict[str, int] = {}
-    stack: list[str] = []
-    found: list[list[str]] = []
-
-    def visit(v: str) -> None:
-        state[v] = 1
-        stack.append(v)
-        for w in sorted(packages.get(v, ())):
-            if state.get(w) == 1:
-                found.append(stack[stack.index(w) :] + [w])
-            elif w not in state:
-                visit(w)
-        stack.pop()
-        state[v] = 2
-
-    for v in sorted(packages):
-        if v not in state:
-            visit(v)
-    return found
+    """The cycles between units (:func:`package_graph`)."""
+    return find_cycles(package_graph(graph))
 
 
 def test_no_two_packages_import_each_other():

@@ -229,6 +229,13 @@ def interval(lo: Any, hi: Any, name: str = "rho") -> tuple[Fraction, Fraction]:
     return lo_x, hi_x
 
 
+def arb_midpoint(x: Any) -> Fraction:
+    """The midpoint of an Arb ball (python-flint ``arb``) as the exact rational m 2^e it is: midpoints are binary
+    floats.  Of ``x.lower()`` or ``x.upper()`` (exact balls), it is that end of ``x``."""
+    mantissa, exponent = (int(v) for v in x.mid().man_exp())
+    return Fraction(mantissa * 2**exponent) if exponent >= 0 else Fraction(mantissa, 2 ** (-exponent))
+
+
 def format_exact(x: Fraction) -> str:
     """The shortest exact text for ``x``: "10", "1/10000"; parses back with ``Fraction``."""
     return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"

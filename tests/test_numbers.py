@@ -5,7 +5,7 @@ from fractions import Fraction
 import pytest
 
 from certify.errors import CertifyError, ParameterError
-from certify.numbers import format_exact, interval, parse_exact, positive
+from certify.numbers import arb_midpoint, format_exact, interval, parse_exact, positive
 
 
 @pytest.mark.parametrize(
@@ -112,3 +112,16 @@ def test_argparse_types_use_the_same_rule(flag_type, text):
 
     with pytest.raises(argparse.ArgumentTypeError):
         getattr(arguments, flag_type)(text)
+
+
+def test_arb_midpoint_is_the_exact_binary_rational():
+    from flint import arb
+
+    assert arb_midpoint(arb("0.75")) == Fraction(3, 4)  # m 2^e with e < 0
+    assert arb_midpoint(arb(2**70 + 2**20)) == 2**70 + 2**20  # e > 0: an integer beyond a double's 53 bits
+    assert arb_midpoint(arb(-5) / 2**40) == Fraction(-5, 2**40)
+    ball = arb("1.5 +/- 0.25")  # the radius is stored rounded outwards: the ends are at or beyond 1.25 and 1.75
+    lo, hi = arb_midpoint(ball.lower()), arb_midpoint(ball.upper())
+    assert Fraction(5, 4) - Fraction(1, 10**8) < lo <= Fraction(5, 4) and Fraction(7, 4) <= hi < Fraction(
+        7, 4
+    ) + Fraction(1, 10**8)

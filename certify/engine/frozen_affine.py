@@ -10,8 +10,9 @@ real roots of the guardian polynomials (Saydy, Tits and Abed's guardian map for 
 where C_2 is the second compound matrix (its eigenvalues are the products lambda_i lambda_j, i < j).
 Each is a polynomial in rho with rational coefficients (degrees n, n and n(n-1)), found exactly by
 evaluating the determinants at deg + 1 rational points and interpolating.  Their real roots are isolated
-in rational intervals (FLINT's factorisation and certified root isolation, :func:`_real_roots`); between two
-consecutive roots stability is constant and is decided by the exact Schur-Cohn test (:mod:`certify.engine.schur`) at one rational point.
+in rational intervals (FLINT's factorisation and certified root isolation, :func:`_real_roots`); between
+two consecutive roots stability is constant and is decided by the exact Schur-Cohn test
+(:mod:`certify.engine.schur`) at one rational point.
 A root with stable pieces on both sides is kept as a boundary (an eigenvalue may touch the circle there),
 so the stable set reported is an inner approximation only at such isolated points, never beyond them.
 """
@@ -32,7 +33,7 @@ from certify.engine.affine import AffineSystem
 from certify.engine.linalg import ExactMatrix
 from certify.engine.rational import round_down, round_up
 from certify.engine.schur import is_schur_matrix
-from certify.numbers import format_exact
+from certify.numbers import arb_midpoint, format_exact
 
 
 def determinant(M: Sequence[Sequence[Fraction | int]]) -> Fraction:
@@ -134,10 +135,11 @@ def _real_roots(polys: tuple[tuple[Fraction, ...], ...], width: Fraction) -> lis
     FLINT factors the product over the integers: a linear factor is a rational root, kept exact (lo == hi);
     every other factor's real roots come from FLINT's certified complex root isolation
     (``arb_fmpz_poly_complex_roots``: disjoint enclosures, one root each, and, as FLINT documents, the real roots
-    first with their imaginary parts set exactly to zero), taken at doubling precision until every interval is narrower than
-    ``width`` and all of them, over all factors, are disjoint (distinct roots: this ends).  Each ball end is
-    checked to bracket a sign change of its factor in exact arithmetic.  sympy's continued-fraction isolation,
-    used before, took minutes on a 4-state family whose float-converted coefficients have 17-digit numerators.
+    first with their imaginary parts set exactly to zero), taken at doubling precision until every interval is
+    narrower than ``width`` and all of them, over all factors, are disjoint (distinct roots: this ends).  Each ball
+    end is checked to bracket a sign change of its factor in exact arithmetic.  sympy's continued-fraction
+    isolation, used before, took 33 s to minutes on 4-state families whose float-converted coefficients have
+    17-digit numerators.
     """
     from flint import fmpq, fmpq_poly  # deferred: exact real-root isolation is needed only for a frozen set
 
@@ -187,7 +189,8 @@ def _real_balls(factor: Any, bits: int) -> list[RootInterval]:
     from flint import ctx, fmpq
 
     with ctx.workprec(bits):  # the ends too: arb.lower() rounds to the working precision
-        ends = [(_dyadic(c.real.lower()), _dyadic(c.real.upper())) for c, _ in factor.complex_roots() if c.imag == 0]
+        balls = [c.real for c, _ in factor.complex_roots() if c.imag == 0]
+        ends = [(arb_midpoint(ball.lower()), arb_midpoint(ball.upper())) for ball in balls]
     out = []
     for lo, hi in ends:
         at_lo, at_hi = (factor(fmpq(x.numerator, x.denominator)) for x in (lo, hi))
@@ -195,12 +198,6 @@ def _real_balls(factor: Any, bits: int) -> list[RootInterval]:
             raise ArithmeticError(f"the root ball [{float(lo)}, {float(hi)}] does not bracket a sign change")
         out.append(RootInterval(lo, hi))
     return out
-
-
-def _dyadic(x: Any) -> Fraction:
-    """An exact arb (an endpoint: radius 0) as the rational m 2^e it is."""
-    mantissa, exponent = (int(v) for v in x.mid().man_exp())
-    return Fraction(mantissa * 2**exponent) if exponent >= 0 else Fraction(mantissa, 2 ** (-exponent))
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 from flint import arb, arb_mat, ctx, fmpq
 
 from certify.engine.linalg import Matrix
+from certify.numbers import arb_midpoint
 
 if TYPE_CHECKING:  # the stub's class: flint builds the manager in C
     from flint.flint_base.flint_context import PrecisionManager
@@ -72,10 +73,8 @@ def block_product(blocks: Sequence[Block], bits: int) -> arb_mat:
 
 
 def exact_value(x: arb) -> Fraction:
-    """The midpoint of an arb ball as an exact rational (midpoints are binary floats: m 2^e)."""
-    mantissa, exponent = x.mid().man_exp()
-    m, e = int(mantissa), int(exponent)
-    return Fraction(m * 2**e) if e >= 0 else Fraction(m, 2 ** (-e))
+    """The midpoint of an arb ball as an exact rational (:func:`certify.numbers.arb_midpoint`)."""
+    return arb_midpoint(x)
 
 
 def lower_end(x: arb) -> Fraction:

@@ -154,7 +154,8 @@ class GrowthScorer:
         i, m = first
         if letter == i:  # one block (i, m + n): its score is the power's, not a product of two
             raise ValueError(f"two_block_row needs two letters, got {letter} twice")
-        todo = [n for n in lengths if canonical(((i, m), (letter, n))) not in self.memo]
+        keys = {n: canonical(((i, m), (letter, n))) for n in lengths}
+        todo = [n for n in lengths if keys[n] not in self.memo]
         if not todo:
             return
         self.meter.evaluations += len(todo)
@@ -175,7 +176,7 @@ class GrowthScorer:
                         log_scale = s + powers[k][1] + math.log(float(biggest[k]))
                         scores[k] = (math.log(rad) + log_scale) / (m + todo[k])
         for n, score in zip(todo, scores):
-            self.memo[canonical(((i, m), (letter, n)))] = score
+            self.memo[keys[n]] = score
 
     def _score(self, pattern: Pattern) -> float:
         M, log_scale, start = self._longest_prefix(pattern)

@@ -7,6 +7,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
+from certify.engine import lmi
 from certify.engine.decide import certify_interval
 from certify.engine.exact import check_matrix, verify
 from certify.engine.frozen import frozen_interval
@@ -133,6 +134,58 @@ def test_the_direct_form_maps_svec_as_clarabel_reads_it():
     K = np.full((9, 9), np.nan)
     _, _, status = clarabel_form.solve(K, K, 0.0, 1e-9)
     assert status not in clarabel_form.SOLUTION_PRESENT
+
+
+def test_the_direct_forms_sparse_matrices_are_scipys_arrays_and_solve_identically():
+    """clarabel_form.csc stores what scipy.sparse.csc_matrix stores, and Clarabel returns the same x for both."""
+    import clarabel
+    from scipy import sparse
+
+    from certify.engine import clarabel_form
+
+    rng = np.random.default_rng(7)
+    for shape in [(19, 7), (1, 1), (4, 3), (3, 5)]:
+        M = rng.normal(size=shape) * (rng.random(shape) < 0.5)
+        M[0, -1] = -0.0  # a signed zero is no entry, as in scipy
+        for dense in (M, np.zeros(shape)):
+            ours, theirs = clarabel_form.csc(dense), sparse.csc_matrix(dense)
+            assert ours.shape == theirs.shape and ours.nnz == theirs.nnz
+            for name in ("data", "indices", "indptr"):
+                assert np.array_equal(getattr(ours, name), getattr(theirs, name)), name
+            assert np.array_equal(ours.to_scipy().toarray(), dense)
+
+    s = SampledSystem.paper()
+    K_lo, K_hi = lmi.endpoint_values(s, F(1, 10), F(5))
+    P, q, A, b = clarabel_form.conic_data(K_lo, K_hi, 0.0)
+    cones = [clarabel.ZeroConeT(1)] + [clarabel.PSDTriangleConeT(3) for _ in range(3)]
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    x_ours = clarabel.DefaultSolver(P, q, A, b, cones, settings).solve().x
+    x_scipy = clarabel.DefaultSolver(P.to_scipy(), q, A.to_scipy(), b, cones, settings).solve().x
+    assert np.array_equal(np.asarray(x_ours), np.asarray(x_scipy))  # bit for bit: the same data reaches the solver
+
+
+def test_a_clarabel_that_wants_scipys_matrix_gets_it(monkeypatch):
+    """The fallback: a binding that reads an attribute Csc lacks is given scipy's matrix, and solves the same."""
+    import clarabel
+
+    from certify.engine import clarabel_form
+
+    s = SampledSystem.paper()
+    K_lo, K_hi = lmi.endpoint_values(s, F(1, 10), F(5))
+    expected = clarabel_form.solve(K_lo, K_hi, 0.0, 1e-9)
+    real = clarabel.DefaultSolver
+    given = []
+
+    def strict(P, q, A, b, cones, settings):
+        given.append(type(A).__name__)
+        A.tocsc()  # only scipy's matrix has it
+        return real(P, q, A, b, cones, settings)
+
+    monkeypatch.setattr(clarabel, "DefaultSolver", strict)
+    P_scaled, t, status = clarabel_form.solve(K_lo, K_hi, 0.0, 1e-9)
+    assert given == ["Csc", "csc_matrix"]
+    assert np.array_equal(P_scaled, expected[0]) and t == expected[1] and status == expected[2]
 
 
 # --- the status is a record, the exact check decides (issue 23) --------------------------------------------

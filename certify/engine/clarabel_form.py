@@ -58,6 +58,41 @@ SOLUTION_PRESENT = ("optimal", "optimal_inaccurate")
 
 
 @dataclass(frozen=True)
+class Csc:
+    """A matrix in compressed sparse columns, as the attributes Clarabel's Python binding reads from a scipy
+    ``csc_matrix`` (it copies ``data``, ``indices``, ``indptr``, ``nnz`` and ``shape``, and asks whether the
+    format is canonical: sorted row indices, no duplicates).
+
+    Built here because scipy's constructor (index-dtype checks, a COO detour from dense) cost a fifth of
+    each solve of this tiny problem; :func:`csc` gives the same arrays as ``sparse.csc_matrix(M)``
+    (tests/test_lmi.py compares them, and the solutions).
+    """
+
+    data: np.ndarray
+    indices: np.ndarray
+    indptr: np.ndarray
+    shape: tuple[int, int]
+    has_canonical_format: bool = True
+
+    @property
+    def nnz(self) -> int:
+        return len(self.data)
+
+    def to_scipy(self) -> sparse.csc_matrix:
+        """The same matrix as scipy's (the fallback for a Clarabel that wants more than these attributes)."""
+        return sparse.csc_matrix((self.data, self.indices, self.indptr), shape=self.shape)
+
+
+def csc(M: np.ndarray) -> Csc:
+    """The nonzero entries of the dense M, column by column, row indices ascending (what scipy stores)."""
+    columns = M.T  # column-major traversal of M
+    nonzero = columns != 0
+    indptr = np.zeros(M.shape[1] + 1, dtype=np.int32)
+    np.cumsum(nonzero.sum(axis=1), out=indptr[1:])
+    return Csc(columns[nonzero], np.nonzero(nonzero)[1].astype(np.int32), indptr, (M.shape[0], M.shape[1]))
+
+
+@dataclass(frozen=True)
 class Layout:
     """What the conic data of one state dimension n share: the triangle, the svec scaling, the symmetric basis
     E_k of P~'s entries, the rows that do not depend on the system (trace P~ = 1 and P~ >= 0), and b, q."""
@@ -69,6 +104,7 @@ class Layout:
     fixed_rows: np.ndarray
     b: np.ndarray
     q: np.ndarray
+    zero_objective: Csc  # P = 0 of the (m + 1) x (m + 1) quadratic term
 
     @property
     def size(self) -> int:
@@ -91,7 +127,7 @@ def layout(n: int) -> Layout:
     fixed = np.vstack([trace, np.column_stack([-_svec(E, entries, scale) for E in basis] + [np.zeros(m)])])
     b = np.concatenate([[1.0], np.zeros(3 * m)])
     q = np.concatenate([np.zeros(m), [-1.0]])
-    return Layout(n, entries, scale, tuple(basis), fixed, b, q)
+    return Layout(n, entries, scale, tuple(basis), fixed, b, q, csc(np.zeros((m + 1, m + 1))))
 
 
 def _svec(M: np.ndarray, entries: Sequence[tuple[int, int]], scale: np.ndarray) -> np.ndarray:
@@ -133,14 +169,11 @@ def endpoint_block(K: np.ndarray, contraction: float) -> np.ndarray:
     return np.column_stack([-(sym * lay.scale[:, None]), identity])
 
 
-def conic_data(
-    K_lo: np.ndarray, K_hi: np.ndarray, contraction: float
-) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix, np.ndarray]:
+def conic_data(K_lo: np.ndarray, K_hi: np.ndarray, contraction: float) -> tuple[Csc, np.ndarray, Csc, np.ndarray]:
     """(P, q, A, b) of the problem above for the endpoint maps K_lo, K_hi (P = 0: a linear objective)."""
     lay = layout(math.isqrt(len(K_lo)))
     A = np.vstack([lay.fixed_rows, endpoint_block(K_lo, contraction), endpoint_block(K_hi, contraction)])
-    m = lay.size + 1
-    return sparse.csc_matrix((m, m)), lay.q, sparse.csc_matrix(A), lay.b
+    return lay.zero_objective, lay.q, csc(A), lay.b
 
 
 def status_name(status: Any) -> str:
@@ -171,7 +204,11 @@ def solve(
     options.max_iter = max_iter
     for name, value in {**settings, **limit}.items():
         setattr(options, name, value)
-    solution = clarabel.DefaultSolver(P, q, A, b, cones, options).solve()
+    try:
+        solver = clarabel.DefaultSolver(P, q, A, b, cones, options)
+    except AttributeError:  # a Clarabel whose binding reads more of scipy's matrix than Csc has
+        solver = clarabel.DefaultSolver(P.to_scipy(), q, A.to_scipy(), b, cones, options)
+    solution = solver.solve()
     status = status_name(solution.status)
     x = np.asarray(solution.x, dtype=float)
     lay = layout(n)
@@ -191,6 +228,8 @@ __all__ = [
     "status_name",
     "svec",
     "endpoint_block",
+    "Csc",
+    "csc",
     "conic_data",
     "solve",
 ]

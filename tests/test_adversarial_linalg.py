@@ -16,18 +16,24 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 import pytest
+import sympy
 from _adversarial import ETA, Q_DOWN, Q_UP, givens, leading_minors, rotated, scaled, shift, sylvester_pd, true_min_eig
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from certify.engine import linalg
 from certify.engine.linalg import (
     congruence,
+    integer_form,
     is_positive_definite,
     ldl_pivots,
+    leading_minors_positive,
     matmul,
     min_eig_estimate,
     min_eig_lower_bound,
     safe_float,
     scaled_float,
+    stein,
     subtract,
     to_float,
     transpose,
@@ -231,3 +237,78 @@ def test_mpmath_yardstick_agrees_on_the_constructions():
     M = shift(rotated(Q_UP, (0, 2, 5)), ETA)
     with mpmath.workdps(60):
         assert abs(true_min_eig(M) + mpmath.mpf(1) / 2**70) < mpmath.mpf(10) ** -50
+
+
+# --- the fraction-free decision (Bareiss) against two independent yardsticks ----------------------------
+# M = s L D L^T with L unit lower-triangular: the k-th leading minor is s^k d_1 ... d_k, so M > 0 exactly when
+# every d_i > 0, whatever L mixes in.  D's entries reach a zero or negative pivot at any position (the last
+# included), tiny positive pivots, and s a scale with a 30-digit denominator.
+PIVOTS = st.sampled_from([F(-1), F(0), F(1, 10**30), F(1), F(7, 3), F(10**20)])
+SCALES_FREE = st.sampled_from([F(1), F(1, 3), F(1, 10**30), F(2**70, 3**40)])
+
+
+@st.composite
+def ldl_products(draw, max_n: int = 6):
+    """(M, D): M = s L D L^T exactly, with D's pivots (the answer: M > 0 iff all of D > 0)."""
+    n = draw(st.integers(1, max_n))
+    D = [draw(PIVOTS) for _ in range(n)]
+    L = [[F(1) if i == j else F(draw(st.integers(-3, 3))) if j < i else F(0) for j in range(n)] for i in range(n)]
+    s = draw(SCALES_FREE)
+    M = tuple(tuple(s * sum(L[i][k] * D[k] * L[j][k] for k in range(n)) for j in range(n)) for i in range(n))
+    return M, D
+
+
+@settings(max_examples=300, deadline=None)
+@given(ldl_products())
+@example(case=(((F(1), F(1), F(0)), (F(1), F(1), F(1)), (F(0), F(1), F(1))), [F(1), F(0), F(1)]))  # zero 2nd pivot
+def test_the_integer_decision_is_the_sign_of_every_pivot(case):
+    M, D = case
+    expected = all(d > 0 for d in D)
+    assert is_positive_definite(M) is expected
+    pivots = ldl_pivots(M)  # the Fraction LDL^T: the same decision by another elimination
+    assert (len(pivots) == len(M) and all(d > 0 for d in pivots)) is expected
+
+
+@settings(max_examples=200, deadline=None)
+@given(ldl_products(max_n=4), st.integers(-3, 3), st.integers(0, 3))
+def test_the_integer_decision_agrees_with_sympys_minors_near_singular(case, bump, where):
+    """A pivot moved off zero by 10^-40 at one entry: the answer is no longer known by construction, so it is
+    decided independently from sympy's exact leading minors (no code of certify in that yardstick)."""
+    M, _ = case
+    n = len(M)
+    i = where % n
+    M = tuple(
+        tuple(x + (F(bump, 10**40) if (r, c) == (i, i) else 0) for c, x in enumerate(row)) for r, row in enumerate(M)
+    )
+    S = sympy.Matrix([[sympy.Rational(x.numerator, x.denominator) for x in row] for row in M])
+    expected = all(S[:k, :k].det() > 0 for k in range(1, n + 1))
+    assert is_positive_definite(M) is expected
+
+
+def test_the_integer_form_is_exact_and_its_denominator_the_least():
+    M = ((F(1, 6), F(-3, 4)), (F(5), 2))
+    N, d = integer_form(M)
+    assert d == 12 and N == [[2, -9], [60, 24]]
+    assert integer_form(((0.5, 1), (F(1, 3), -0.25)))[1] == 12  # floats are converted exactly
+    assert leading_minors_positive([[2, 1], [1, 1]]) and not leading_minors_positive([[2, 2], [2, 2]])
+    assert leading_minors_positive([])  # the empty matrix, as ldl_pivots (no pivot to fail)
+
+
+RATIONALS = st.builds(F, st.integers(-(10**8), 10**8), st.integers(1, 10**12))  # not st.fractions: 10x cheaper
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.integers(1, 4).flatmap(
+        lambda n: st.lists(st.lists(RATIONALS, min_size=n, max_size=n), min_size=2 * n, max_size=2 * n)
+    )
+)
+def test_stein_and_congruence_over_integers_equal_the_fraction_products(rows):
+    n = len(rows) // 2
+    A, P = tuple(map(tuple, rows[:n])), tuple(map(tuple, rows[n:]))
+    APA = tuple(
+        tuple(sum((A[k][i] * P[k][m] * A[m][j] for k in range(n) for m in range(n)), F(0)) for j in range(n))
+        for i in range(n)
+    )
+    assert congruence(A, P) == APA
+    assert stein(A, P) == subtract(P, APA)

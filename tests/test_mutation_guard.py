@@ -62,12 +62,28 @@ class Mutant:
 A = "tests/test_adversarial_"
 MUTANTS = (
     Mutant(
-        "pd-last-pivot-zero",
+        "pd-last-minor-zero",
         "valid",
         "certify/engine/linalg.py",
-        "    return len(pivots) == len(M) and all(d > 0 for d in pivots)",
-        "    return len(pivots) == len(M) and all(d > 0 for d in pivots[:-1]) and pivots[-1] >= 0",
+        "        if pivot <= 0:\n            return False",
+        "        if pivot < 0 or (pivot == 0 and k < n - 1):\n            return False",
         (A + "linalg.py::test_singular_psd_with_positive_float_estimate_is_not_positive_definite",),
+    ),
+    Mutant(  # one corner: every leading minor but the last (the whole matrix) is checked
+        "pd-skips-last-minor",
+        "valid",
+        "certify/engine/linalg.py",
+        "    for k in range(n):\n        pivot = work[k][k]",
+        "    for k in range(n - 1):\n        pivot = work[k][k]",
+        (A + "linalg.py::test_float_positive_estimate_on_an_indefinite_matrix",),
+    ),
+    Mutant(  # the Stein matrix P - A^T P A without P's rescaling to the common denominator
+        "stein-unscaled-P",
+        "valid",
+        "certify/engine/linalg.py",
+        "tuple(Fraction(a2 * x - y, denominator)",
+        "tuple(Fraction(x - y, denominator)",
+        ("tests/test_exact.py::test_endpoint_matrices_use_exact_Ad",),
     ),
     Mutant(
         "endpoint-lmi-by-float",
@@ -587,16 +603,16 @@ ONE_OF_THEM = (
         "lmi-endpoints-lower-only",
         "valid",
         "certify/engine/exact.py",
-        "    lo, hi = (subtract(P, congruence(system.A_exact(r), P)) for r in rho)",
-        "    lo, hi = (subtract(P, congruence(system.A_exact(r), P)) for r in (rho[0], rho[0]))",
+        "    lo, hi = (stein(system.A_exact(r), P) for r in rho)",
+        "    lo, hi = (stein(system.A_exact(r), P) for r in (rho[0], rho[0]))",
         ("tests/test_exact.py::test_valid_for_one_endpoint_only_is_rejected_naming_the_endpoint",),
     ),
     Mutant(
         "lmi-endpoints-upper-only",
         "valid",
         "certify/engine/exact.py",
-        "    lo, hi = (subtract(P, congruence(system.A_exact(r), P)) for r in rho)",
-        "    lo, hi = (subtract(P, congruence(system.A_exact(r), P)) for r in (rho[1], rho[1]))",
+        "    lo, hi = (stein(system.A_exact(r), P) for r in rho)",
+        "    lo, hi = (stein(system.A_exact(r), P) for r in (rho[1], rho[1]))",
         ("tests/test_exact.py::test_endpoint_matrices_use_exact_Ad",),
     ),
     Mutant(

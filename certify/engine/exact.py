@@ -6,7 +6,7 @@ P > 0 and P - A_d(rho_i)^T P A_d(rho_i) > 0 at the two endpoints rho_i of
 k1, k2, Tc and rho all ``Fraction``.  The same check holds for any affine family
 A(rho) = A0 + rho A1 of n states (:class:`certify.engine.affine.AffineSystem`): A(rho) is affine in rho
 there too, so the Lemma applies unchanged, with A(rho_i) exact from the family's rational A0, A1.  Positive definiteness is decided by an
-exact LDL^T (:mod:`certify.engine.linalg`).  The Lemma then
+exact LDL^T, computed fraction-free over the integers (:mod:`certify.engine.linalg`).  The Lemma then
 extends the endpoint inequalities to every rho in the interval, which gives
 uniform exponential stability for every rho sequence in it.
 
@@ -38,6 +38,7 @@ from certify.engine.linalg import (
     min_eig_estimate,
     min_eig_lower_bound,
     scaled_float,
+    stein,
     subtract,
     to_float,
 )
@@ -49,7 +50,7 @@ if TYPE_CHECKING:  # the certificate module's loaders use this checker
 
 def endpoint_matrices(system: System, rho: tuple[Fraction, Fraction], P: Matrix) -> tuple[ExactMatrix, ExactMatrix]:
     """P - A_d(rho_i)^T P A_d(rho_i) at rho_L and rho_U (the two LMIs of (lmi)), exactly."""
-    lo, hi = (subtract(P, congruence(system.A_exact(r), P)) for r in rho)
+    lo, hi = (stein(system.A_exact(r), P) for r in rho)
     return lo, hi
 
 

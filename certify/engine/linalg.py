@@ -1,9 +1,11 @@
 """Exact linear algebra on small ``Fraction`` matrices, and rigorous eigenvalue bounds.
 
-Positive definiteness of a symmetric M is decided by the pivots of its LDL^T
-factorisation without pivoting (Sylvester: all leading minors > 0 iff every
-pivot > 0).  A rigorous lower bound t on lambda_min(M) is a rational for which
-M - t I > 0 is proved exactly this way.  Float helpers (:func:`scaled_float`,
+Positive definiteness of a symmetric M is decided by Sylvester's criterion: every leading
+principal minor D_k > 0.  The minors come from fraction-free (Bareiss) elimination of the
+integer matrix N = d M, d > 0 the common denominator, so the decision takes integer products
+and exact integer divisions only; D_k / D_{k-1} are the pivots of M's LDL^T without pivoting
+(:func:`ldl_pivots`, the same test in Fractions).  A rigorous lower bound t on lambda_min(M) is a
+rational for which M - t I > 0 is proved exactly this way.  Float helpers (:func:`scaled_float`,
 :func:`min_eig_estimate`) only steer the search for t; they never decide.
 
 No solver is imported here.
@@ -46,9 +48,47 @@ def transpose(X: Matrix) -> ExactMatrix:
     return tuple(tuple(X[i][j] for i in range(len(X))) for j in range(len(X[0])))
 
 
+def integer_form(M: Matrix) -> tuple[list[list[int]], int]:
+    """(N, d) with M = N / d exactly: d > 0 the lcm of the entries' denominators, N integer.
+
+    An entry that is neither an int nor a Fraction (a float) is first converted exactly by ``Fraction``.
+    """
+    rows = [[x if isinstance(x, (int, Fraction)) else Fraction(x) for x in row] for row in M]
+    d = math.lcm(*[x.denominator for row in rows for x in row])
+    return [[x.numerator * (d // x.denominator) for x in row] for row in rows], d
+
+
+def _integer_product(X: Sequence[Sequence[int]], Y: Sequence[Sequence[int]]) -> list[list[int]]:
+    columns = list(zip(*Y))
+    return [[sum(a * b for a, b in zip(row, column)) for column in columns] for row in X]
+
+
 def congruence(A: Matrix, P: Matrix) -> ExactMatrix:
-    """A^T P A, exactly."""
-    return matmul(transpose(A), matmul(P, A))
+    """A^T P A, exactly: N_A^T N_P N_A / (a^2 p) over integers (A = N_A / a, P = N_P / p), one Fraction per entry.
+
+    The same values as ``matmul(transpose(A), matmul(P, A))`` (Fractions are canonical); the intermediate P A is
+    never normalised.
+    """
+    NA, a = integer_form(A)
+    NP, p = integer_form(P)
+    product = _integer_product(list(zip(*NA)), _integer_product(NP, NA))
+    denominator = a * a * p
+    return tuple(tuple(Fraction(x, denominator) for x in row) for row in product)
+
+
+def stein(A: Matrix, P: Matrix) -> ExactMatrix:
+    """P - A^T P A, exactly: (a^2 N_P - N_A^T N_P N_A) / (a^2 p) over integers, one Fraction per entry.
+
+    The same values as ``subtract(P, congruence(A, P))``, the matrix of the Lyapunov (Stein) inequality (lmi).
+    """
+    NA, a = integer_form(A)
+    NP, p = integer_form(P)
+    product = _integer_product(list(zip(*NA)), _integer_product(NP, NA))
+    a2 = a * a
+    denominator = a2 * p
+    return tuple(
+        tuple(Fraction(a2 * x - y, denominator) for x, y in zip(row_P, row)) for row_P, row in zip(NP, product)
+    )
 
 
 def subtract(X: Matrix, Y: Matrix) -> ExactMatrix:
@@ -82,12 +122,36 @@ def ldl_pivots(M: Matrix) -> tuple[Fraction, ...]:
     return tuple(pivots)
 
 
+def leading_minors_positive(N: Sequence[Sequence[int]]) -> bool:
+    """Sylvester's test of the symmetric integer matrix N: is every leading principal minor D_1..D_n > 0?
+
+    Fraction-free elimination (Bareiss): at step k the pivot work[k][k] is D_{k+1}, and every update
+    (D_{k+1} w_ij - w_ki w_kj) / D_k divides exactly (Sylvester's identity), so the entries stay integers
+    (minors of N).  The elimination keeps N's symmetry, so only the upper triangle is updated and read.  It
+    stops at the first minor <= 0; until then each divisor D_k is > 0.
+    """
+    n = len(N)
+    work = [list(row) for row in N]
+    previous = 1
+    for k in range(n):
+        pivot = work[k][k]
+        if pivot <= 0:
+            return False
+        row_k = work[k]
+        for i in range(k + 1, n):
+            row_i, w_ki = work[i], row_k[i]
+            for j in range(i, n):
+                row_i[j] = (pivot * row_i[j] - w_ki * row_k[j]) // previous
+        previous = pivot
+    return True
+
+
 def is_positive_definite(M: Matrix) -> bool:
-    """Exact test of M > 0 for a symmetric rational M."""
+    """Exact test of M > 0 for a symmetric rational M: symmetric, and Sylvester's test of N = d M."""
     if any(M[i][j] != M[j][i] for i in range(len(M)) for j in range(i)):
         return False
-    pivots = ldl_pivots(M)
-    return len(pivots) == len(M) and all(d > 0 for d in pivots)
+    N, _ = integer_form(M)
+    return leading_minors_positive(N)
 
 
 def to_float(M: Matrix) -> np.ndarray:
@@ -162,6 +226,9 @@ __all__ = [
     "matmul",
     "transpose",
     "congruence",
+    "integer_form",
+    "stein",
+    "leading_minors_positive",
     "subtract",
     "shift",
     "ldl_pivots",

@@ -312,3 +312,27 @@ def test_stein_and_congruence_over_integers_equal_the_fraction_products(rows):
     )
     assert congruence(A, P) == APA
     assert stein(A, P) == subtract(P, APA)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.one_of(
+            st.builds(F, st.integers(-(10**400), 10**400), st.integers(1, 10**400)),
+            st.builds(F, st.integers(-(10**6), 10**6), st.integers(1, 10**6)),
+            st.integers(-(10**30), 10**30),
+            st.floats(allow_nan=False, allow_infinity=False),
+        ),
+        min_size=1,
+        max_size=9,
+    )
+)
+def test_scaled_float_is_the_float_of_each_exactly_scaled_entry(entries):
+    """One integer division per entry gives float(Fraction(x) * 2^-e), the correctly rounded scaled value."""
+    M = (tuple(entries),)
+    scaled, e = scaled_float(M)
+    if all(x == 0 for x in entries):
+        assert e == 0 and not scaled.any()
+        return
+    expected = [float(F(x) * F(2) ** -e) for x in entries]
+    assert scaled.tolist() == [expected] and 0.5 <= float(np.abs(scaled).max()) <= 2

@@ -174,12 +174,18 @@ def scaled_float(M: Matrix) -> tuple[np.ndarray, int]:
     2^e times those of the returned matrix; entries far below the largest
     underflow to 0, which only costs accuracy relative to |M|.
     """
-    biggest = max(abs(Fraction(x)) for row in M for x in row)
+    rows = [[x if isinstance(x, (int, Fraction)) else Fraction(x) for x in row] for row in M]
+    biggest = max(abs(x) for row in rows for x in row)
     if biggest == 0:
         return np.zeros((len(M), len(M[0]))), 0
     e = biggest.numerator.bit_length() - biggest.denominator.bit_length()
-    factor = Fraction(1, 2**e) if e >= 0 else Fraction(2 ** (-e))
-    return to_float([[Fraction(x) * factor for x in row] for row in M]), e
+    # p / (q 2^e) as one correctly rounded integer division: the float of the exact value x 2^-e, as float() of
+    # that Fraction would give, without normalising a Fraction per entry
+    if e >= 0:
+        scaled = [[x.numerator / (x.denominator << e) for x in row] for row in rows]
+    else:
+        scaled = [[(x.numerator << -e) / x.denominator for x in row] for row in rows]
+    return np.array(scaled, dtype=float), e
 
 
 def _ldexp(x: float, e: int) -> float:

@@ -69,7 +69,7 @@ from certify.engine import clarabel_form
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import Certificate, rationalize_symmetric
 from certify.engine.family import rho_interval
-from certify.engine.linalg import ExactMatrix, matmul, subtract, transpose
+from certify.engine.linalg import ExactMatrix, congruence, matmul, subtract
 from certify.engine.system import SampledSystem
 from certify.numbers import format_exact
 from certify.tolerances import LMI_SOLVER_EPS, ROUND_DIGITS
@@ -100,7 +100,7 @@ def scaled_generator(system: Any, rho: Any) -> ExactMatrix:
 def to_original(P_scaled: ExactMatrix, system: Any = None) -> ExactMatrix:
     """P = S^T P~ S: the Lyapunov matrix of the state from the one of eta = S x (exact; S of the paper by default)."""
     S = _exact_matrix(SCALING) if system is None else system.solver_coordinates[0]
-    return matmul(transpose(S), matmul(P_scaled, S))
+    return congruence(S, P_scaled)
 
 
 def to_original_float(P_scaled: np.ndarray, S: np.ndarray | None = None) -> np.ndarray:

@@ -24,9 +24,16 @@ def test_fast_cap_matches_the_closed_form(k1, k2, Tc, mantissa):
         assert abs(fast - exact) <= 1e-8 * exact
 
 
-@given(rho=st.fractions(min_value=0, max_value=10**4, max_denominator=10**6))
-def test_interpolated_jury_polynomials_are_the_conditions(rho):
-    system = SampledSystem("10", "100", "1e-4")
+@given(
+    rho=st.builds(Fraction, st.integers(0, 10**10), st.integers(1, 10**6)),
+    k1=gains,
+    k2=gains,
+    Tc=decades,
+    mantissa=st.sampled_from([1, 3, 7]),
+)
+def test_interpolated_jury_polynomials_are_the_conditions(rho, k1, k2, Tc, mantissa):
+    """Every coefficient exact: the polynomials equal the five conditions at any rational rho, for any loop."""
+    system = SampledSystem(k1, k2, Tc * mantissa)
     polys = _jury_polynomials(system)
     assert all(len(p) == JURY_DEGREE + 1 for p in polys)
     values = derived.frozen_jury(system.k1, system.k2, system.Tc, rho)

@@ -221,20 +221,29 @@ JURY_DEGREE = 4  # the Jury conditions of A_d(rho) are polynomials of degree <= 
 
 
 def _jury_polynomials(system: SampledSystem) -> list[list[Fraction]]:
-    """Exact coefficients (constant first) of each Jury condition in rho, by Newton interpolation at rho = 0..4."""
+    """Exact coefficients (constant first) of each Jury condition in rho, by Newton interpolation at rho = 0..4.
+
+    In integers: with the values at the nodes over their common denominator D, the Newton coefficient of order j
+    is the j-th forward difference over j!, so 4! D times every coefficient is an integer and only the final
+    coefficients become Fractions (the same values as divided differences in Fractions).
+    """
     nodes = range(JURY_DEGREE + 1)
     values = [derived.frozen_jury(system.k1, system.k2, system.Tc, Fraction(r)) for r in nodes]
+    factorial = math.factorial(JURY_DEGREE)
     polys = []
     for i in range(len(values[0])):
-        table = [values[r][i] for r in nodes]  # divided differences at integer nodes, in place
-        for order in range(1, len(table)):
-            for j in range(len(table) - 1, order - 1, -1):
-                table[j] = (table[j] - table[j - 1]) / order
-        coeffs = [Fraction(0)] * len(table)  # expand the Newton form: sum table[j] prod_{m<j} (rho - m)
-        for j in range(len(table) - 1, -1, -1):
+        exact = [Fraction(values[r][i]) for r in nodes]
+        D = math.lcm(*[v.denominator for v in exact])
+        differences = [v.numerator * (D // v.denominator) for v in exact]
+        weights = []  # 4! / j! times the j-th forward difference at 0: integers
+        for j in range(len(differences)):
+            weights.append(differences[0] * (factorial // math.factorial(j)))
+            differences = [b - a for a, b in zip(differences, differences[1:])]
+        coeffs = [0] * len(weights)  # expand the Newton form: sum weights[j] prod_{m<j} (rho - m)
+        for j in range(len(weights) - 1, -1, -1):
             coeffs = [(coeffs[m - 1] if m else 0) - j * coeffs[m] for m in range(len(coeffs))]
-            coeffs[0] += table[j]
-        polys.append(coeffs)
+            coeffs[0] += weights[j]
+        polys.append([Fraction(c, factorial * D) for c in coeffs])
     return polys
 
 

@@ -247,6 +247,7 @@ def _jury_polynomials(system: SampledSystem) -> list[list[Fraction]]:
     return polys
 
 
+@lru_cache(maxsize=64)  # a sweep point asks for its cap, then its search does; SampledSystem is frozen
 def frozen_upper_float(system: SampledSystem) -> float | None:
     """``frozen_interval(system).upper_float`` without sympy (about 1 ms instead of 40): float roots of the Jury
     polynomials, each piece's stability decided exactly at a rational point inside it.  None: rho just above 0

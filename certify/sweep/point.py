@@ -69,7 +69,7 @@ def evaluate_point(point: dict[str, str]) -> dict[str, str]:
     try:
         system = SampledSystem(point["k1"], point["k2"], point["Tc"])
         rho_L = parameter(point["rho_L"], "rho_L")
-        limit = frozen.frozen_upper_float(system)
+        limit = frozen.frozen_upper_float(system)  # its search asks for the same cap
         row.update(_claim_columns(system, None, limit))
         if not frozen.frozen_schur_exact(system, rho_L):
             row.update(status=Verdict.REFUTED.value, reason=REFUTED_REASON)

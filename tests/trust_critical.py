@@ -62,13 +62,13 @@ CORE = Kind(
                 "CheckResult._summary": "debug representation",
             },
         ),
+        # frozen_upper_float (lru_cached, so never one of mutmut's functions) is off the list too: a float estimate of
+        # the frozen end that caps the interval searches (every end they report is verified exactly) and fills the
+        # sweep's float frozen_limit column; the printed frozen interval is frozen_interval's closed form, which is on it
         Module(
             "certify/engine/frozen.py",
             except_={
                 "spectral_radius": "float diagnostic; documented never to decide (the exact Jury test does)",
-                "frozen_upper_float": "float estimate of the frozen end: caps the interval searches (every end they report is "
-                "verified exactly) and fills the sweep's float frozen_limit column; the printed frozen "
-                "interval is frozen_interval's closed form, which is on the list",
                 "_jury_polynomials": "the Jury polynomials frozen_upper_float takes float roots of (as frozen_upper_float)",
             },
         ),

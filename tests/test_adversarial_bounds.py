@@ -14,6 +14,7 @@ from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal, localcontext
 from fractions import Fraction
 
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -71,9 +72,7 @@ def test_printed_bounds_are_rounded_in_their_safe_direction(x, digits):
 
 
 @settings(max_examples=300, deadline=None)
-@given(
-    st.fractions(min_value=-(10**6), max_value=10**6, max_denominator=10**9), st.integers(1, 12), st.integers(-30, 30)
-)
+@given(fractions(min_value=-(10**6), max_value=10**6, max_denominator=10**9), st.integers(1, 12), st.integers(-30, 30))
 def test_printed_bounds_property(x, digits, exponent):
     x = x * F(10) ** exponent
     if x == 0:

@@ -6,8 +6,8 @@ from __future__ import annotations
 from fractions import Fraction as F
 
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from certify.engine import exact
 from certify.engine.region import clip
@@ -28,12 +28,12 @@ def test_paper_box_by_hand():
 
 @settings(max_examples=200, deadline=None)
 @given(
-    st.fractions(F(1, 100), F(5)),
-    st.fractions(F(0), F(1)),
-    st.fractions(F(1, 10), F(20)),
-    st.fractions(F(0), F(1)),
-    st.fractions(F(0), F(1)),
-    st.fractions(F(0), F(1)),
+    fractions(F(1, 100), F(5)),
+    fractions(F(0), F(1)),
+    fractions(F(1, 10), F(20)),
+    fractions(F(0), F(1)),
+    fractions(F(0), F(1)),
+    fractions(F(0), F(1)),
 )
 def test_every_clipped_rho_is_in_the_box(a_lo, a_span, al, al_span, ta, talpha):
     """For any a in the range and any estimate the clip lets through, rho = a alphahat is in the box."""

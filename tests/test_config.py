@@ -4,8 +4,8 @@ import re
 from fractions import Fraction
 
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from certify.auditing.config import REPORTING_ITEMS, apply_overrides, audit_config_from_dict, load_audit_config
 from certify.errors import ConfigError, ParameterError
@@ -124,7 +124,7 @@ def test_as_dict_round_trips():
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.fractions(min_value=-(10**6), max_value=10**6, max_denominator=10**8))
+@given(fractions(min_value=-(10**6), max_value=10**6, max_denominator=10**8))
 def test_decimal_text_is_exact(x):
     assert Fraction(decimal_text(x)) == x
 

@@ -8,6 +8,7 @@ from fractions import Fraction
 
 import pytest
 import sympy as sp
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -203,8 +204,8 @@ def test_independent_recheck_is_not_vacuous(box_result):
 
 
 # invariance at interior rho (what a polynomial certificate does not give) ---------------------------
-_rho = st.fractions(min_value=BOX[0], max_value=BOX[1], max_denominator=10**6)
-_entry_value = st.fractions(min_value=-1, max_value=1, max_denominator=1000)
+_rho = fractions(min_value=BOX[0], max_value=BOX[1], max_denominator=10**6)
+_entry_value = fractions(min_value=-1, max_value=1, max_denominator=1000)
 
 
 @settings(max_examples=25, deadline=None)

@@ -5,6 +5,7 @@ from fractions import Fraction
 
 import pytest
 import sympy as sp
+from _strategies import fractions
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -189,7 +190,7 @@ def test_integer_root_at_perfect_powers_and_their_neighbours(n):
 
 
 @given(
-    x=st.fractions(min_value=F(1, 10**12), max_value=F(10**30), max_denominator=10**12),
+    x=fractions(min_value=F(1, 10**12), max_value=F(10**30), max_denominator=10**12),
     n=st.sampled_from([2, 4, 6, 8]),
     digits=st.integers(min_value=1, max_value=20),
 )

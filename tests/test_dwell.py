@@ -8,6 +8,7 @@ from fractions import Fraction as F
 
 import numpy as np
 import pytest
+from _strategies import fractions
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -33,7 +34,7 @@ def cert():
 
 
 # --------------------------------------------------------------------------- rational bounds
-POSITIVE = st.fractions(F(1, 10**30), F(10**30), max_denominator=10**40)
+POSITIVE = fractions(F(1, 10**30), F(10**30), max_denominator=10**40)
 
 
 @settings(max_examples=300, deadline=None)
@@ -45,13 +46,13 @@ def test_square_root_bounds_enclose_the_root(x, digits):
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.fractions(0, 2, max_denominator=10**6), st.integers(0, 40), st.integers(5, 30))
+@given(fractions(0, 2, max_denominator=10**6), st.integers(0, 40), st.integers(5, 30))
 def test_power_bounds_enclose_the_power(x, n, digits):
     assert rational.pow_lower(x, n, digits) <= x**n <= rational.pow_upper(x, n, digits)
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.fractions(-(10**6), 10**6, max_denominator=10**9), st.integers(1, 12))
+@given(fractions(-(10**6), 10**6, max_denominator=10**9), st.integers(1, 12))
 def test_rounding_directions(x, digits):
     assert rational.round_down(x, digits) <= x <= rational.round_up(x, digits)
 
@@ -79,8 +80,8 @@ def test_dwell_samples_hand_cases():
 
 @settings(max_examples=100, deadline=None)
 @given(
-    st.fractions(F(1, 2), F(999999, 10**6), max_denominator=10**7),
-    st.fractions(F(1, 100), F(99, 100), max_denominator=10**4),
+    fractions(F(1, 2), F(999999, 10**6), max_denominator=10**7),
+    fractions(F(1, 100), F(99, 100), max_denominator=10**4),
 )
 def test_dwell_samples_is_the_least_N(g2, beta):
     n = dwell.dwell_samples(g2, beta)

@@ -4,6 +4,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -32,7 +33,7 @@ def test_ldl_hand_cases():
     assert not is_positive_definite([[diag[i][j] - (F(1, 3) if i == j else 0) for j in range(3)] for i in range(3)])
 
 
-small = st.fractions(min_value=-50, max_value=50, max_denominator=97)
+small = fractions(min_value=-50, max_value=50, max_denominator=97)
 
 
 @settings(max_examples=60, deadline=None)

@@ -6,6 +6,7 @@ from fractions import Fraction as F
 
 import numpy as np
 import pytest
+from _strategies import fractions
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -94,9 +95,9 @@ def test_determinant_and_second_compound_on_known_matrices():
 
 @settings(max_examples=30, deadline=None)
 @given(
-    a0=st.lists(st.fractions(-2, 2, max_denominator=5), min_size=1, max_size=4),
-    a1=st.lists(st.fractions(-2, 2, max_denominator=5), min_size=1, max_size=4),
-    probe=st.fractions(-10, 10, max_denominator=97),
+    a0=st.lists(fractions(-2, 2, max_denominator=5), min_size=1, max_size=4),
+    a1=st.lists(fractions(-2, 2, max_denominator=5), min_size=1, max_size=4),
+    probe=fractions(-10, 10, max_denominator=97),
 )
 @example(  # four states whose float-converted coefficients have 17-digit numerators: sympy's isolation took minutes
     a0=[F(1), F(2, 3), F(-1), F(1)], a1=[F(2), F(1, 4), F(3, 2), F(-1, 2)], probe=F(1, 2)
@@ -130,7 +131,7 @@ def _sympy_real_roots(polys):
 @settings(max_examples=30, deadline=None)
 @given(
     polys=st.lists(
-        st.lists(st.fractions(-9, 9, max_denominator=6), min_size=2, max_size=6).filter(lambda c: c[-1] != 0),
+        st.lists(fractions(-9, 9, max_denominator=6), min_size=2, max_size=6).filter(lambda c: c[-1] != 0),
         min_size=1,
         max_size=3,
     ),

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 import sympy as sp
+from _strategies import fractions as fractions_strategy
 from certify.derivations import convexity, get, identification, iss, labels, observer
 from certify.derivations.factorization import dx2_k, expert_action, q_k, structured_action
 from certify.derivations.forced import eps_u, forcing_direction, forcing_magnitude, nu
@@ -135,7 +136,7 @@ B_DIRECTION = tuple(int(b) for b in forcing_direction())
 
 # --------------------------------------------------------------------------- strategies
 def fractions(lo, hi, den=1000):
-    return st.fractions(min_value=F(lo), max_value=F(hi), max_denominator=den)
+    return fractions_strategy(min_value=F(lo), max_value=F(hi), max_denominator=den)
 
 
 gains = st.sampled_from([F(1, 100), F(1), F(10), F(100), F(1000)]) | fractions(F(1, 100), 1000)

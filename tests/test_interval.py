@@ -2,6 +2,7 @@
 
 from fractions import Fraction
 
+from _strategies import fractions
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -53,11 +54,11 @@ def test_frozen_unstable_lower_end_gives_nothing():
     assert not search.certified and search.rho_hi is None and search.certificate is None
 
 
-gains = st.fractions(min_value=F(1, 2), max_value=200, max_denominator=20)
-periods = st.sampled_from([F(1, 10**6), F(1, 10**4), F(1, 10**3), F(1, 100)]) | st.fractions(
+gains = fractions(min_value=F(1, 2), max_value=200, max_denominator=20)
+periods = st.sampled_from([F(1, 10**6), F(1, 10**4), F(1, 10**3), F(1, 100)]) | fractions(
     min_value=F(1, 10**6), max_value=F(1, 100), max_denominator=10**6
 )
-fractions_of_limit = st.sampled_from([F(1, 100), F(1, 2), F(99, 100), F(1), F(101, 100), F(3, 2)]) | st.fractions(
+fractions_of_limit = st.sampled_from([F(1, 100), F(1, 2), F(99, 100), F(1), F(101, 100), F(3, 2)]) | fractions(
     min_value=F(1, 1000), max_value=F(2), max_denominator=1000
 )
 

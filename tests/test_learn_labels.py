@@ -4,6 +4,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -48,11 +49,11 @@ def test_label_is_exactly_inverse_gain_on_exact_expert_data(a, d):
 
 @settings(max_examples=60, deadline=None)
 @given(
-    a=st.fractions(min_value=Fraction(1, 10), max_value=Fraction(9, 10), max_denominator=1000),
-    d=st.fractions(min_value=-8, max_value=8, max_denominator=100),
-    e=st.fractions(min_value=-2, max_value=2, max_denominator=10**6),
-    x2prev=st.fractions(min_value=-100, max_value=100, max_denominator=10**6),
-    x2=st.fractions(min_value=-100, max_value=100, max_denominator=10**6),
+    a=fractions(min_value=Fraction(1, 10), max_value=Fraction(9, 10), max_denominator=1000),
+    d=fractions(min_value=-8, max_value=8, max_denominator=100),
+    e=fractions(min_value=-2, max_value=2, max_denominator=10**6),
+    x2prev=fractions(min_value=-100, max_value=100, max_denominator=10**6),
+    x2=fractions(min_value=-100, max_value=100, max_denominator=10**6),
 )
 def test_label_identity_on_arbitrary_exact_states(a, d, e, x2prev, x2):
     # any state: dx1 from (dxid), the expert's action from (up); then (alphau) = 1/a whenever q != 0
@@ -112,13 +113,13 @@ def test_bad_label_inputs():
 
 @settings(max_examples=60, deadline=None)
 @given(
-    a=st.fractions(min_value=Fraction(1, 10), max_value=Fraction(1, 9), max_denominator=10**4)
-    | st.fractions(min_value=Fraction(1, 10), max_value=Fraction(9, 10), max_denominator=1000),
-    d=st.fractions(min_value=0, max_value=8, max_denominator=100),
+    a=fractions(min_value=Fraction(1, 10), max_value=Fraction(1, 9), max_denominator=10**4)
+    | fractions(min_value=Fraction(1, 10), max_value=Fraction(9, 10), max_denominator=1000),
+    d=fractions(min_value=0, max_value=8, max_denominator=100),
     Tc=st.sampled_from([Fraction(1, 10**6), Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 100)]),
-    x1prev=st.fractions(min_value=-2, max_value=2, max_denominator=10**6),
-    x2prev=st.fractions(min_value=-100, max_value=100, max_denominator=10**6),
-    u_prev=st.fractions(min_value=-12000, max_value=12000, max_denominator=10**3),
+    x1prev=fractions(min_value=-2, max_value=2, max_denominator=10**6),
+    x2prev=fractions(min_value=-100, max_value=100, max_denominator=10**6),
+    u_prev=fractions(min_value=-12000, max_value=12000, max_denominator=10**3),
 )
 def test_label_identity_through_the_sampled_timing(a, d, Tc, x1prev, x2prev, u_prev):
     # one step of (x1d), (x2d) with Tc down to 1e-6, then the measured backward difference (dxid)

@@ -7,6 +7,7 @@ import mpmath
 import numpy as np
 import sympy as sp
 from _adversarial import exact_product, radius60
+from _strategies import fractions
 from certify.derivations import get
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
@@ -19,11 +20,11 @@ from certify.engine.witness.refutation import refute_structured
 
 F = Fraction
 
-gains = st.fractions(min_value=F(1, 10), max_value=500, max_denominator=100)
-periods = st.sampled_from([F(1, 10**6), F(1, 10**5), F(1, 10**4), F(1, 10**3), F(1, 100)]) | st.fractions(
+gains = fractions(min_value=F(1, 10), max_value=500, max_denominator=100)
+periods = st.sampled_from([F(1, 10**6), F(1, 10**5), F(1, 10**4), F(1, 10**3), F(1, 100)]) | fractions(
     min_value=F(1, 10**6), max_value=F(1, 100), max_denominator=10**6
 )
-rhos = st.fractions(min_value=F(1, 1000), max_value=20000, max_denominator=1000)
+rhos = fractions(min_value=F(1, 1000), max_value=20000, max_denominator=1000)
 
 
 def test_derivations_hold():

@@ -10,6 +10,7 @@ import math
 from fractions import Fraction
 
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -102,9 +103,9 @@ def test_the_enclosure_takes_the_first_multiple_of_16_bisections_within_its_widt
 
 @settings(max_examples=40, deadline=None)
 @given(
-    st.fractions(min_value=F(1, 1000), max_value=50, max_denominator=10**6),
-    st.fractions(min_value=F(1, 10**12), max_value=10, max_denominator=10**12),
-    st.fractions(min_value=F(1, 10**12), max_value=10, max_denominator=10**12),
+    fractions(min_value=F(1, 1000), max_value=50, max_denominator=10**6),
+    fractions(min_value=F(1, 10**12), max_value=10, max_denominator=10**12),
+    fractions(min_value=F(1, 10**12), max_value=10, max_denominator=10**12),
 )
 def test_the_middle_of_three_close_roots_is_isolated_and_refined(r2, gap_low, gap_high):
     """q = (x - r1)(x - r2)(x - r3) with neighbours as close as 1e-12: the interval between them isolates r2."""

@@ -11,6 +11,7 @@ from functools import lru_cache
 import numpy as np
 import pytest
 import sympy as sp
+from _strategies import fractions
 from certify.derivations import Derivation, get
 from certify.derivations import rate as rate_derivation
 from certify.derivations.symbols import Tc as Tc_symbol
@@ -40,8 +41,8 @@ from certify.verdict import Verdict
 FAST = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 SLOW = settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
-small = st.fractions(min_value=-5, max_value=5, max_denominator=20)
-positive_small = st.fractions(min_value=F(1, 1000), max_value=3, max_denominator=1000)
+small = fractions(min_value=-5, max_value=5, max_denominator=20)
+positive_small = fractions(min_value=F(1, 1000), max_value=3, max_denominator=1000)
 periods = st.sampled_from(["1e-3", "3e-4", "1e-4", "1e-5", "1e-6"])
 
 
@@ -81,7 +82,7 @@ def _reduced_points(rho, delta, grid, r):
 
 
 @FAST
-@given(rate_setting(), st.fractions(0, 1, max_denominator=97), st.fractions(0, 1, max_denominator=89))
+@given(rate_setting(), fractions(0, 1, max_denominator=97), fractions(0, 1, max_denominator=89))
 def test_every_admissible_pair_is_a_convex_combination_of_checked_pairs(setting, u, v):
     system, rho, delta, param = setting
     r = rho[0] + (rho[1] - rho[0]) * u
@@ -101,7 +102,7 @@ def test_every_admissible_pair_is_a_convex_combination_of_checked_pairs(setting,
 
 
 @FAST
-@given(rate_setting(), st.fractions(0, 1, max_denominator=50))
+@given(rate_setting(), fractions(0, 1, max_denominator=50))
 def test_the_piece_polynomial_is_the_pointwise_condition(setting, u):
     system, rho, delta, param = setting
     for piece in decrease_pieces(rho, delta, param.grid)[:6]:
@@ -144,7 +145,7 @@ def test_the_exact_condition_is_the_derived_scaled_decrease(Tc, Q0, Q1, r, r_nex
 
 
 @FAST
-@given(rate_setting(), st.fractions(0, 1, max_denominator=31))
+@given(rate_setting(), fractions(0, 1, max_denominator=31))
 def test_the_solver_maps_are_the_tc_scaled_condition(setting, u):
     """The solver's cubic in s (piece_maps, floats) against the exact condition in eta divided by Tc."""
     system, rho, delta, param = setting
@@ -168,11 +169,11 @@ def test_the_solver_maps_are_the_tc_scaled_condition(setting, u):
 
 
 # ---------------------------------------------------------------------------------------------- Sturm and interval positivity
-polynomials = st.lists(st.fractions(min_value=-50, max_value=50, max_denominator=9), min_size=1, max_size=10)
+polynomials = st.lists(fractions(min_value=-50, max_value=50, max_denominator=9), min_size=1, max_size=10)
 
 
 @FAST
-@given(polynomials, st.fractions(-10, 10, max_denominator=7), st.fractions(0, 10, max_denominator=5))
+@given(polynomials, fractions(-10, 10, max_denominator=7), fractions(0, 10, max_denominator=5))
 def test_positive_on_agrees_with_sympy(coefficients, a, width):
     p, b = poly(coefficients), a + width
     assume(p)
@@ -185,8 +186,8 @@ def test_positive_on_agrees_with_sympy(coefficients, a, width):
 @FAST
 @given(
     st.lists(polynomials, min_size=6, max_size=6),
-    st.fractions(-3, 3, max_denominator=7),
-    st.fractions(0, 4, max_denominator=5),
+    fractions(-3, 3, max_denominator=7),
+    fractions(0, 4, max_denominator=5),
 )
 def test_interval_positivity_is_sound(entries, a, width):
     b = a + width
@@ -217,12 +218,12 @@ def test_a_quadratic_certificate_lifts_for_any_delta_down_to_tc_1e6(Tc, position
 # ---------------------------------------------------------------------------------------------- (rateslew)
 @FAST
 @given(
-    st.fractions(F(1, 100), 2, max_denominator=100),
-    st.fractions(0, 3, max_denominator=100),
-    st.fractions(0, 1000, max_denominator=10),
-    st.fractions(F(1, 10), 3, max_denominator=10),
-    st.fractions(0, 20, max_denominator=10),
-    st.fractions(0, 1, max_denominator=100),
+    fractions(F(1, 100), 2, max_denominator=100),
+    fractions(0, 3, max_denominator=100),
+    fractions(0, 1000, max_denominator=10),
+    fractions(F(1, 10), 3, max_denominator=10),
+    fractions(0, 20, max_denominator=10),
+    fractions(0, 1, max_denominator=100),
     periods,
 )
 def test_the_slew_bound(a_min, a_span, a_rate, alpha_L, alpha_span, slew, Tc):

@@ -9,6 +9,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 from _adversarial import exact_product
+from _strategies import fractions
 from flint import arb, fmpq, fmpq_mat
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -65,7 +66,7 @@ def test_schur_cohn_agrees_with_numpy_roots(coefficients):
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.tuples(*[st.fractions(-3, 3, max_denominator=20)] * 3))
+@given(st.tuples(*[fractions(-3, 3, max_denominator=20)] * 3))
 def test_schur_cohn_agrees_with_exact_cubic_jury(c):
     c2, c1, c0 = c
     exact_schur = all(v > 0 for v in derived.cubic_jury(c2, c1, c0))

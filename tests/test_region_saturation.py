@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from fractions import Fraction as F
 
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,7 +21,7 @@ from certify.engine.region import ellipsoid
 
 def fr(lo, hi):
     """Fractions with bounded denominators: exact, and fast enough for hundreds of examples."""
-    return st.fractions(lo, hi, max_denominator=10**6)
+    return fractions(lo, hi, max_denominator=10**6)
 
 
 GAINS = st.one_of(fr(F(1, 10), F(1, 10) + F(1, 1000)), fr(F(1, 10), F(9, 10)), fr(F(1, 100), F(5)))

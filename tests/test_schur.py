@@ -7,12 +7,13 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 import sympy as sp
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from certify.engine.schur import charpoly, has_eigenvalue_outside, is_schur, is_schur_matrix
 
-small = st.fractions(min_value=-3, max_value=3, max_denominator=7)
+small = fractions(min_value=-3, max_value=3, max_denominator=7)
 
 
 def matrices(n_max: int = 5):
@@ -69,7 +70,7 @@ def test_leading_zeros_are_dropped_and_the_zero_polynomial_is_refused():
 
 
 @settings(max_examples=60, deadline=None)
-@given(M=matrices(4), r=st.fractions(min_value=F(1, 10), max_value=3, max_denominator=10))
+@given(M=matrices(4), r=fractions(min_value=F(1, 10), max_value=3, max_denominator=10))
 def test_eigenvalue_outside_a_radius(M, r):
     radius = max(abs(np.linalg.eigvals(np.array(M, dtype=float))))
     if abs(radius - float(r)) > 1e-6:

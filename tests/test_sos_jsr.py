@@ -6,6 +6,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -53,17 +54,17 @@ def golden_bound():
     return bound
 
 
-rhos = st.fractions(min_value=F(1, 100), max_value=200, max_denominator=10**6)
+rhos = fractions(min_value=F(1, 100), max_value=200, max_denominator=10**6)
 
 
 @settings(max_examples=60, deadline=None)
 @given(
-    k1=st.fractions(F(1, 10), 100, max_denominator=100),
-    k2=st.fractions(F(1, 10), 1000, max_denominator=100),
+    k1=fractions(F(1, 10), 100, max_denominator=100),
+    k2=fractions(F(1, 10), 1000, max_denominator=100),
     Tc=st.sampled_from([F(1, 10**3), F(1, 10**4), F(1, 10**6), F(7, 10**5)]),
     lo=rhos,
     width=rhos,
-    lam=st.fractions(0, 1, max_denominator=10**6),
+    lam=fractions(0, 1, max_denominator=10**6),
 )
 def test_A_d_is_exactly_the_convex_combination_of_the_vertex_matrices(k1, k2, Tc, lo, width, lam):
     """(Ad) is affine in rho, so A_d(rho) for rho in [lo, hi] is in the convex hull of A_d(lo), A_d(hi)."""
@@ -76,7 +77,7 @@ def test_A_d_is_exactly_the_convex_combination_of_the_vertex_matrices(k1, k2, Tc
 @settings(max_examples=40, deadline=None)
 @given(
     lams=st.lists(
-        st.one_of(st.sampled_from([F(0), F(1)]), st.fractions(0, 1, max_denominator=1000)), min_size=1, max_size=6
+        st.one_of(st.sampled_from([F(0), F(1)]), fractions(0, 1, max_denominator=1000)), min_size=1, max_size=6
     )
 )
 def test_products_of_interior_matrices_respect_the_vertex_jsr_bound(paper_bound, lams):
@@ -92,7 +93,7 @@ def test_products_of_interior_matrices_respect_the_vertex_jsr_bound(paper_bound,
 @settings(max_examples=40, deadline=None)
 @given(
     lams=st.lists(
-        st.one_of(st.sampled_from([F(0), F(1)]), st.fractions(0, 1, max_denominator=1000)), min_size=1, max_size=8
+        st.one_of(st.sampled_from([F(0), F(1)]), fractions(0, 1, max_denominator=1000)), min_size=1, max_size=8
     )
 )
 def test_products_in_the_convex_hull_of_a_general_set_respect_its_bound(golden_bound, lams):

@@ -3,6 +3,7 @@
 from fractions import Fraction
 
 import pytest
+from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -19,7 +20,7 @@ from certify.engine.sos.polynomial import (
 )
 
 F = Fraction
-rationals = st.fractions(min_value=-3, max_value=3, max_denominator=50)
+rationals = fractions(min_value=-3, max_value=3, max_denominator=50)
 
 
 def matrices(n):

@@ -4,17 +4,18 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from _strategies import fractions
 from hypothesis import given
 from hypothesis import strategies as st
 
 from certify.engine.system import SampledSystem
 from certify.errors import ParameterError
 
-gains = st.fractions(min_value=Fraction(1, 100), max_value=1000, max_denominator=1000)
+gains = fractions(min_value=Fraction(1, 100), max_value=1000, max_denominator=1000)
 periods = st.sampled_from(
     [Fraction(1, 10**6), Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 1000), Fraction(1, 100)]
-) | st.fractions(min_value=Fraction(1, 10**6), max_value=Fraction(1, 100), max_denominator=10**6)
-rhos = st.fractions(min_value=Fraction(1, 1000), max_value=20, max_denominator=1000)
+) | fractions(min_value=Fraction(1, 10**6), max_value=Fraction(1, 100), max_denominator=10**6)
+rhos = fractions(min_value=Fraction(1, 1000), max_value=20, max_denominator=1000)
 
 
 def test_paper_system_is_exact_from_decimal_strings():

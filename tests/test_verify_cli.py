@@ -4,6 +4,7 @@ import json
 from fractions import Fraction
 
 import pytest
+from _strategies import fractions
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -133,7 +134,7 @@ def test_interval_bad_input(capsys, argv, fragment):
 )
 @given(
     st.sampled_from(["1e-6", "1e-5", "1e-4", "1e-3"]),
-    st.fractions(min_value=Fraction(1, 20), max_value=Fraction(1, 2), max_denominator=100),
+    fractions(min_value=Fraction(1, 20), max_value=Fraction(1, 2), max_denominator=100),
     st.sampled_from([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]),
 )
 def test_perturbed_issued_certificates_are_rejected_by_verify(tmp_path, capsys, Tc, fraction_of_limit, entry):

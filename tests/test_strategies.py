@@ -1,0 +1,61 @@
+"""tests/_strategies.py's ``fractions``: the bounds, the reach, and the same shrinking as ``st.fractions``."""
+
+from fractions import Fraction
+
+import pytest
+from _strategies import fractions
+from hypothesis import HealthCheck, find, given, settings
+from hypothesis import strategies as st
+
+F = Fraction
+CASES = [
+    dict(min_value=F(1, 2), max_value=200, max_denominator=20),
+    dict(min_value=F(1, 10**6), max_value=F(1, 100), max_denominator=10**6),
+    dict(min_value=0, max_value=10**4, max_denominator=10**6),
+    dict(min_value=-3, max_value=F(7, 3)),
+    dict(min_value=F(-5, 2), max_denominator=100),
+    dict(max_value=F(1, 3), max_denominator=9),
+    dict(max_denominator=50),
+    dict(),
+]
+IDS = [str(i) for i in range(len(CASES))]
+
+
+@pytest.mark.parametrize("kwargs", CASES, ids=IDS)
+def test_every_draw_is_in_the_bounds_and_the_draws_vary(kwargs):
+    seen = set()
+    lo, hi, md = kwargs.get("min_value"), kwargs.get("max_value"), kwargs.get("max_denominator")
+
+    @settings(max_examples=150, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    @given(fractions(**kwargs))
+    def draw(x):
+        assert isinstance(x, Fraction)
+        assert (lo is None or x >= lo) and (hi is None or x <= hi) and (md is None or x.denominator <= md)
+        seen.add(x)
+
+    draw()
+    assert len(seen) > 30
+
+
+@pytest.mark.slow  # slow: shrinking both strategies to minimal examples (about 6 s); the bounds test stays fast
+@pytest.mark.parametrize("kwargs", CASES, ids=IDS)
+def test_it_shrinks_to_what_st_fractions_shrinks_to(kwargs):
+    """The same two draws (a denominator, then a numerator in the scaled bounds) shrink to the same minimal
+    examples; a condition away from the lower bound checks the numerator's scaling too."""
+    lo, hi = kwargs.get("min_value"), kwargs.get("max_value")
+    middle = F(0) if lo is None and hi is None else (F(lo) + F(hi)) / 3 if lo is not None and hi is not None else F(0)
+    quiet = settings(database=None, max_examples=500, suppress_health_check=list(HealthCheck))
+    for condition in (lambda x: True, lambda x: x > middle):
+        try:
+            expected = find(st.fractions(**kwargs), condition, settings=quiet)
+        except Exception as exc:
+            with pytest.raises(type(exc)):
+                find(fractions(**kwargs), condition, settings=quiet)
+            continue
+        assert find(fractions(**kwargs), condition, settings=quiet) == expected
+
+
+def test_equal_bounds_give_the_one_value_and_crossed_bounds_fail():
+    assert find(fractions(F(1, 3), F(1, 3)), lambda x: True) == F(1, 3)
+    with pytest.raises(ValueError, match="min_value 1 > max_value 0"):
+        fractions(1, 0)

@@ -24,7 +24,6 @@ from functools import lru_cache
 from typing import Any
 
 import numpy as np
-from scipy import sparse
 
 from certify.engine.budget import BUDGET_SPENT, solver_options
 
@@ -78,8 +77,10 @@ class Csc:
     def nnz(self) -> int:
         return len(self.data)
 
-    def to_scipy(self) -> sparse.csc_matrix:
-        """The same matrix as scipy's (the fallback for a Clarabel that wants more than these attributes)."""
+    def to_scipy(self) -> Any:
+        """The same matrix as scipy's ``csc_matrix`` (the fallback for a Clarabel that wants more than these)."""
+        from scipy import sparse  # deferred: scipy.sparse is a fifth of a second of every command's start-up
+
         return sparse.csc_matrix((self.data, self.indices, self.indptr), shape=self.shape)
 
 

@@ -75,10 +75,10 @@ def main() -> None:
     from certify.engine import interval
 
     fresh = SampledSystem("10", "100", "1e-4")  # equal to the paper's: the engine may reuse its problem
-    t0 = time.perf_counter()
     search = interval.max_upper(fresh, "0.1")
-    search_time = time.perf_counter() - t0
-    other = SampledSystem("10", "150", "1e-4")  # a system not seen before in this process
+    # the median of 7, each next to a baseline solve: one 30-ms search alone moved by 2x with the machine's load
+    search_time, paired = _paired_median(lambda: interval.max_upper(fresh, "0.1"), paper, 7)
+    other = SampledSystem("10", "150", "1e-4")  # a system not seen before in this process (its first search)
     t0 = time.perf_counter()
     search_other = interval.max_upper(other, "0.1")
     search_other_time = time.perf_counter() - t0
@@ -88,10 +88,12 @@ def main() -> None:
         ("paper audit, first in process (after import)", audit_cold, f"verdict {first.verdict.value}"),
         ("paper audit, warm (median of 3)", audit_warm, ""),
         ("the same audit without [plant] (no deployed-loop items), warm", audit_bare, ""),
+        ("the baseline again, timed alternately with the next row", paired, "the next row's ratio is to this", paired),
         (
             "max-interval search, paper gains, rho_L = 0.1",
             search_time,
-            f"rho_U* = {float(search.rho_hi):.6g}, {search.iterations} iterations",
+            f"rho_U* = {float(search.rho_hi):.6g}, {search.iterations} iterations (median of 7)",
+            paired,
         ),
         (
             "max-interval search, unseen system k2 = 150",
@@ -114,20 +116,38 @@ def main() -> None:
         rows.append(_large_sweep(args.workers))
     print(f"import of certify.auditing + cvxpy: {t_import:.2f} s (not counted below)")
     print(f"{'what':58s} {'seconds':>9s} {'x baseline':>11s}  notes")
-    for what, secs, note in rows:
-        print(f"{what:58s} {secs:9.3f} {secs / baseline:11.1f}  {note}")
+    for what, secs, note, *base in rows:
+        print(f"{what:58s} {secs:9.3f} {secs / (base[0] if base else baseline):11.1f}  {note}")
     print_goals(rows, baseline)
 
 
+def _paired_median(fn, system, repeat: int) -> tuple[float, float]:
+    """(median seconds of ``fn``, median seconds of the baseline solve), the two timed alternately ``repeat`` times,
+    so that a change of the machine's speed during the run moves both."""
+    from baseline import plain_endpoint_lmi_solve
+
+    runs, plain = [], []
+    for _ in range(repeat):
+        plain.append(plain_endpoint_lmi_solve(system, 0.1, 4.0))
+        t0 = time.perf_counter()
+        fn()
+        runs.append(time.perf_counter() - t0)
+    return statistics.median(runs), statistics.median(plain)
+
+
 def print_goals(rows, baseline: float) -> None:
-    """Each goal of GOALS against the row measured in this run, PASS or MISS (a goal whose row was skipped: not run)."""
-    measured = {what: secs for what, secs, _ in rows}
+    """Each goal of GOALS against the row measured in this run, PASS or MISS (a goal whose row was skipped: not run).
+
+    A row may carry its own baseline (a fourth entry: one timed alternately with it); the others use ``baseline``.
+    """
+    measured = {what: (secs, base[0] if base else baseline) for what, secs, _, *base in rows}
     print("\ngoals (issue 20), against the baseline of this run:")
     for what, limit, unit in GOALS:
         if what not in measured:
             print(f"  {what}: not run (goal <= {limit:g}{unit})")
             continue
-        value = measured[what] / baseline if unit == "x" else measured[what]
+        secs, base = measured[what]
+        value = secs / base if unit == "x" else secs
         verdict = "PASS" if value <= limit else "MISS"
         print(f"  {what}: {value:.1f}{unit} (goal <= {limit:g}{unit}): {verdict}")
     print("  make mutation: <= 15 min with the same mutants and score: timed by `make mutation` itself, not here")

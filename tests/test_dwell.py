@@ -57,6 +57,31 @@ def test_rounding_directions(x, digits):
     assert rational.round_down(x, digits) <= x <= rational.round_up(x, digits)
 
 
+@settings(max_examples=300, deadline=None)
+@given(
+    st.integers(-(10**40), 10**40),
+    st.integers(-(10**30), 10**30).filter(bool),
+    st.integers(1, 10**6),
+    st.integers(1, 20),
+)
+def test_rounding_an_unreduced_quotient_is_rounding_its_fraction(n, d, common, digits):
+    """round_up_quotient reads n/d unreduced (a common factor up to 10^6 is multiplied in) and rounds as round_up."""
+    expected = rational.round_up(F(n, d), digits)
+    assert rational.round_up_quotient(n * common, d * common, digits) == expected
+    assert rational.round_up_quotient(n, d, digits) == expected
+    assert rational.round_up_quotient(-n, -d, digits) == expected  # a negative denominator, as Fraction allows
+
+
+def test_round_up_quotient_hand_cases():
+    assert rational.round_up_quotient(2, 6, 3) == F(334, 1000)  # 1/3, unreduced
+    assert rational.round_up_quotient(-2, 6, 3) == F(-333, 1000)  # rounding up a negative value moves towards 0
+    assert rational.round_up_quotient(0, -5) == 0
+    assert rational.round_up_quotient(10**20, 10, 3) == F(10**19)  # exactly representable: no step up
+    assert rational.round_up_quotient(10**19 + 1, 1, 3) == F(101, 100) * 10**19
+    with pytest.raises(ZeroDivisionError):
+        rational.round_up_quotient(1, 0)
+
+
 def test_rational_bounds_hand_cases():
     assert rational.sqrt_lower(F(2), 4) == F(1414, 1000) and rational.sqrt_upper(F(2), 4) == F(1415, 1000)
     assert rational.sqrt_upper(F(9, 4)) == F(3, 2)  # exact roots are returned exactly

@@ -27,7 +27,11 @@ def _at_least_power(n: int, d: int, e: int) -> bool:
 
 def _exponent10(x: Fraction) -> int:
     """floor(log10(x)) for x > 0, exactly (integer comparisons from an estimate by bit lengths)."""
-    n, d = x.numerator, x.denominator
+    return _exponent10_of(x.numerator, x.denominator)
+
+
+def _exponent10_of(n: int, d: int) -> int:
+    """floor(log10(n/d)) for n, d > 0, whether or not n/d is reduced (only its value is compared)."""
     e = (n.bit_length() - d.bit_length()) * 30103 // 100000  # about log10(2) per bit: corrected below
     while not _at_least_power(n, d, e):
         e -= 1
@@ -37,10 +41,14 @@ def _exponent10(x: Fraction) -> int:
 
 
 def _decimal(x: Fraction, digits: int, up: bool) -> Fraction:
-    """x > 0 rounded to ``digits`` significant decimal digits, upwards or downwards, in integers:
-    ceil or floor of x 10^k over 10^k (k = digits - 1 - floor(log10 x))."""
-    n, d = x.numerator, x.denominator
-    k = digits - 1 - _exponent10(x)
+    """x > 0 rounded to ``digits`` significant decimal digits, upwards or downwards (:func:`_decimal_of`)."""
+    return _decimal_of(x.numerator, x.denominator, digits, up)
+
+
+def _decimal_of(n: int, d: int, digits: int, up: bool) -> Fraction:
+    """n/d > 0 (n, d > 0, not necessarily reduced) rounded to ``digits`` significant decimal digits, upwards or
+    downwards, in integers: ceil or floor of n 10^k / d over 10^k (k = digits - 1 - floor(log10 n/d))."""
+    k = digits - 1 - _exponent10_of(n, d)
     if k >= 0:
         scale = 10**k
         return Fraction(-((-n * scale) // d) if up else (n * scale) // d, scale)
@@ -66,6 +74,23 @@ def round_up(x: Fraction, digits: int = DIGITS) -> Fraction:
     if x < 0:
         return -round_down(-x, digits)
     return _decimal(x, digits, up=True)
+
+
+def round_up_quotient(n: int, d: int, digits: int = DIGITS) -> Fraction:
+    """``round_up(Fraction(n, d), digits)`` for integers n and d != 0, without reducing n/d first.
+
+    The rounding reads only the value n/d, so the gcd that ``Fraction`` would take of two long products is skipped
+    (the dwell recursion rounds one such sum per changing sample, tens of thousands per scenario).
+    """
+    if d == 0:
+        raise ZeroDivisionError(f"round_up_quotient: {n}/0")
+    if d < 0:
+        n, d = -n, -d
+    if n == 0:
+        return Fraction(0)
+    if n < 0:
+        return -_decimal_of(-n, d, digits, up=False)
+    return _decimal_of(n, d, digits, up=True)
 
 
 def _check_nonnegative(x: Fraction, name: str) -> Fraction:
@@ -135,4 +160,13 @@ def pow_lower(x: Fraction, n: int, digits: int = 30) -> Fraction:
     return result
 
 
-__all__ = ["DIGITS", "round_down", "round_up", "sqrt_lower", "sqrt_upper", "pow_upper", "pow_lower"]
+__all__ = [
+    "DIGITS",
+    "round_down",
+    "round_up",
+    "round_up_quotient",
+    "sqrt_lower",
+    "sqrt_upper",
+    "pow_upper",
+    "pow_lower",
+]

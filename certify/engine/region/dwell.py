@@ -35,7 +35,7 @@ from certify import derived
 from certify.display import Displayed
 from certify.engine import contraction
 from certify.engine.linalg import Matrix, min_eig_lower_bound
-from certify.engine.rational import pow_upper, round_down, round_up, sqrt_lower, sqrt_upper
+from certify.engine.rational import pow_upper, round_down, round_up, round_up_quotient, sqrt_lower, sqrt_upper
 from certify.engine.region.domain import Domain
 from certify.engine.region.ellipsoid import (
     action_direction,
@@ -367,7 +367,7 @@ def _step_upper(
         (da_n * c_n, da_d * c_d),
     )
     (n1, d1), (n2, d2), (n3, d3) = terms
-    return round_up(Fraction(n1 * d2 * d3 + n2 * d1 * d3 + n3 * d1 * d2, d1 * d2 * d3), digits)
+    return round_up_quotient(n1 * d2 * d3 + n2 * d1 * d3 + n3 * d1 * d2, d1 * d2 * d3, digits)
 
 
 def comparison_bound(

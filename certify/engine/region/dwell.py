@@ -412,8 +412,10 @@ def comparison_bound(
     def decay(n: int) -> Fraction:
         return decays[n] if n in decays else decays.setdefault(n, _sqrt_pow_upper(g2, n))
 
-    for k in (int(x) for x in changes):
-        ak, akm, dk, dkm = (read(float(x)) for x in (a_arr[k], a_arr[k - 1], d_arr[k], d_arr[k - 1]))
+    # the held values at each change and one sample before, as Python floats in one pass (not one numpy scalar each)
+    columns = (a_arr[changes], a_arr[changes - 1], d_arr[changes], d_arr[changes - 1])
+    for k, a_k, a_km, d_k, d_km in zip(changes.tolist(), *(c.tolist() for c in columns)):
+        ak, akm, dk, dkm = read(a_k), read(a_km), read(d_k), read(d_km)
         previous = level if k - 1 == last else round_up(level * decay(k - 1 - last), digits)  # >= S_{k-1}
         level = _step_upper(previous, gamma, (ak, akm), (dk, dkm), norms, action, digits)
         last = k

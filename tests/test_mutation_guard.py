@@ -1041,6 +1041,7 @@ def _copy_package(dest: Path) -> None:
     for name in {t.split("::")[0].split("/")[-1] for m in MUTANTS for t in m.tests} | {
         "conftest.py",
         "_adversarial.py",
+        "_strategies.py",
         "general_systems.py",
     }:
         shutil.copy2(ROOT / "tests" / name, dest / "tests" / name)

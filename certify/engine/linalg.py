@@ -63,16 +63,22 @@ def _integer_product(X: Sequence[Sequence[int]], Y: Sequence[Sequence[int]]) -> 
     return [[sum(a * b for a, b in zip(row, column)) for column in columns] for row in X]
 
 
+def _integer_congruence(A: Matrix, P: Matrix) -> tuple[list[list[int]], int, list[list[int]], int]:
+    """(N_A^T N_P N_A, a^2, N_P, p) with A = N_A / a and P = N_P / p (:func:`integer_form`): A^T P A is the first
+    over a^2 p."""
+    NA, a = integer_form(A)
+    NP, p = integer_form(P)
+    return _integer_product(list(zip(*NA)), _integer_product(NP, NA)), a * a, NP, p
+
+
 def congruence(A: Matrix, P: Matrix) -> ExactMatrix:
     """A^T P A, exactly: N_A^T N_P N_A / (a^2 p) over integers (A = N_A / a, P = N_P / p), one Fraction per entry.
 
     The same values as ``matmul(transpose(A), matmul(P, A))`` (Fractions are canonical); the intermediate P A is
     never normalised.
     """
-    NA, a = integer_form(A)
-    NP, p = integer_form(P)
-    product = _integer_product(list(zip(*NA)), _integer_product(NP, NA))
-    denominator = a * a * p
+    product, a2, _, p = _integer_congruence(A, P)
+    denominator = a2 * p
     return tuple(tuple(Fraction(x, denominator) for x in row) for row in product)
 
 
@@ -81,10 +87,7 @@ def stein(A: Matrix, P: Matrix) -> ExactMatrix:
 
     The same values as ``subtract(P, congruence(A, P))``, the matrix of the Lyapunov (Stein) inequality (lmi).
     """
-    NA, a = integer_form(A)
-    NP, p = integer_form(P)
-    product = _integer_product(list(zip(*NA)), _integer_product(NP, NA))
-    a2 = a * a
+    product, a2, NP, p = _integer_congruence(A, P)
     denominator = a2 * p
     return tuple(
         tuple(Fraction(a2 * x - y, denominator) for x, y in zip(row_P, row)) for row_P, row in zip(NP, product)

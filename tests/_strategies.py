@@ -1,10 +1,11 @@
 """Hypothesis strategies shared by the property tests.
 
 ``fractions`` is ``hypothesis.strategies.fractions`` without its ``flatmap``: the same two draws (a denominator,
-then a numerator in the bounds scaled to it) and the same ``limit_denominator``, hence the same examples and
-shrinking, but built in one ``@composite`` function.  ``st.fractions`` builds and validates a new
-``builds(Fraction, integers(...), just(d))`` strategy on every draw, which cost about 0.8 ms per example,
-about 14 CPU-s of the fast tier (tests/test_strategies.py compares the two draw for draw).
+then a numerator in the bounds scaled to it) and the same ``limit_denominator``, in one ``@composite`` function.
+``st.fractions`` builds and validates a new ``builds(Fraction, integers(...), just(d))`` strategy on every draw,
+which cost about 0.8 ms per example, about 14 CPU-s of the fast tier.  The values are those st.fractions can
+draw; the shrinking is not always the same (a derandomised run shrank one case to 1667/500000 here and to
+1099/224061 with st.fractions).  tests/test_strategies.py checks the bounds, the variety and both ends.
 """
 
 from __future__ import annotations

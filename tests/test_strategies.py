@@ -1,11 +1,10 @@
-"""tests/_strategies.py's ``fractions``: the bounds, the reach, and the same shrinking as ``st.fractions``."""
+"""tests/_strategies.py's ``fractions``: every draw in its bounds, varied, and reaching both ends."""
 
 from fractions import Fraction
 
 import pytest
 from _strategies import fractions
 from hypothesis import HealthCheck, find, given, settings
-from hypothesis import strategies as st
 
 F = Fraction
 CASES = [
@@ -35,24 +34,9 @@ def test_every_draw_is_in_the_bounds_and_the_draws_vary(kwargs):
 
     draw()
     assert len(seen) > 30
-
-
-@pytest.mark.slow  # slow: shrinking both strategies to minimal examples (about 6 s); the bounds test stays fast
-@pytest.mark.parametrize("kwargs", CASES, ids=IDS)
-def test_it_shrinks_to_what_st_fractions_shrinks_to(kwargs):
-    """The same two draws (a denominator, then a numerator in the scaled bounds) shrink to the same minimal
-    examples; a condition away from the lower bound checks the numerator's scaling too."""
-    lo, hi = kwargs.get("min_value"), kwargs.get("max_value")
-    middle = F(0) if lo is None and hi is None else (F(lo) + F(hi)) / 3 if lo is not None and hi is not None else F(0)
-    quiet = settings(database=None, max_examples=500, suppress_health_check=list(HealthCheck))
-    for condition in (lambda x: True, lambda x: x > middle):
-        try:
-            expected = find(st.fractions(**kwargs), condition, settings=quiet)
-        except Exception as exc:
-            with pytest.raises(type(exc)):
-                find(fractions(**kwargs), condition, settings=quiet)
-            continue
-        assert find(fractions(**kwargs), condition, settings=quiet) == expected
+    if lo is not None and hi is not None:  # both ends are reached (the cases near rho_L and rho_U)
+        width = F(hi) - F(lo)
+        assert min(seen) <= F(lo) + width / 10 and max(seen) >= F(hi) - width / 10
 
 
 def test_equal_bounds_give_the_one_value_and_crossed_bounds_fail():

@@ -24,7 +24,6 @@ The paper's loop keeps its closed-form cap.
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -40,7 +39,6 @@ from certify.engine.certificate import Certificate
 from certify.engine.exact import ExactVerification
 from certify.engine.family import System, frozen_lower_cap, frozen_upper_cap, is_family, rho_point
 from certify.engine.frozen import frozen_schur_exact, frozen_upper_float
-from certify.engine.system import SampledSystem
 from certify.numbers import PARAMETER_MAX, PARAMETER_MIN, format_optional, format_value, positive
 from certify.tolerances import BISECTION_REL_WIDTH, RHO_DIGITS
 
@@ -308,8 +306,8 @@ def _before_limit(system: Any, interval_of: IntervalOf, x: Fraction) -> bool:
     return lo < hi and float(hi) < _frozen_upper(system) and lo >= PARAMETER_MIN
 
 
-@functools.lru_cache(maxsize=64)  # a float cap the searches ask for at every probe; SampledSystem is frozen
-def _frozen_upper(system: SampledSystem) -> float:
+def _frozen_upper(system: System) -> float:
+    """The frozen cap of a SampledSystem as a float, inf when there is none (frozen_upper_float remembers it)."""
     upper = frozen_upper_float(system)  # a cap only: the exact check decides every certified end
     return math.inf if upper is None else upper
 

@@ -25,7 +25,8 @@ def test_every_draw_is_in_the_bounds_and_the_draws_vary(kwargs):
     seen = set()
     lo, hi, md = kwargs.get("min_value"), kwargs.get("max_value"), kwargs.get("max_denominator")
 
-    @settings(max_examples=150, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    # derandomised: the same 150 draws in every run, so the reach below is checked on a fixed sample, not by luck
+    @settings(max_examples=150, deadline=None, database=None, derandomize=True, suppress_health_check=list(HealthCheck))
     @given(fractions(**kwargs))
     def draw(x):
         assert isinstance(x, Fraction)

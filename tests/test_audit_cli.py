@@ -6,6 +6,7 @@ audit never says certified then.
 """
 
 import json
+import re
 from fractions import Fraction
 from types import SimpleNamespace
 
@@ -129,7 +130,38 @@ def test_paper_audit_table_on_stdout_logs_on_stderr(capsys):
     assert "certify audit:" in stderr and "certify audit:" not in stdout
 
 
-def test_failing_exact_verifier_means_not_certified(monkeypatch, capsys):
+# --------------------------------------------------------------------------- soundness under a patched engine
+@pytest.fixture(scope="module")
+def interval_only(tmp_path_factory) -> str:
+    """The paper's audit config without its [plant] table: the checklist of the interval certificate only.
+
+    The soundness tests below patch the interval engine (its exact verifier, its solver, its decision) and assert
+    the audit's verdict and exact item; without [plant] the audit does not also solve the deployed loop's
+    regional SDPs (1.4 s each run), whose own soundness tests are tests/test_region_*.py and
+    tests/test_convex_region.py."""
+    from importlib import resources
+
+    embedded = resources.files("certify.audits")
+    text = embedded.joinpath("paper.toml").read_text()
+    without = re.sub(r"(?ms)^\[plant\]\n.*?(?=^\[)", "", text)
+    assert "[plant]" in text and "[plant]" not in without and "[student]" in without
+    folder = tmp_path_factory.mktemp("interval_only")
+    (folder / "paper_P.json").write_text(embedded.joinpath("paper_P.json").read_text())  # the config's P file
+    (folder / "paper.toml").write_text(without)
+    return str(folder / "paper.toml")
+
+
+def test_the_interval_only_config_is_the_paper_audit_without_the_deployed_loop(interval_only, capsys):
+    code, stdout, _ = run([interval_only, "--json"], capsys)
+    doc = json.loads(stdout)
+    status = {c["id"]: c["status"] for c in doc["checks"]}
+    assert code == ExitCode.CERTIFIED and doc["verdict"] == "certified"
+    assert status["exact"] == status["supplied-P"] == status["frozen"] == status["switching"] == "pass"
+    # the deployed loop's items are skipped (not declared), every other item runs as in the paper audit
+    assert {status[i] for i in ("assumption.rho", "assumption.saturation", "assumption.regimes", "rate")} == {"skip"}
+
+
+def test_failing_exact_verifier_means_not_certified(monkeypatch, capsys, interval_only):
     import certify.engine.exact
 
     real = certify.engine.exact.verify
@@ -139,12 +171,12 @@ def test_failing_exact_verifier_means_not_certified(monkeypatch, capsys):
         return SimpleNamespace(**{**r.__dict__, "valid": False, "reasons": ("patched to fail",)})
 
     monkeypatch.setattr(certify.engine.exact, "verify", failing)
-    code, stdout, _ = run(["--json"], capsys)
+    code, stdout, _ = run([interval_only, "--json"], capsys)
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
 
 
-def test_garbage_solver_cannot_certify(monkeypatch, capsys):
+def test_garbage_solver_cannot_certify(monkeypatch, capsys, interval_only):
     import certify.engine.lmi as lmi
 
     def garbage(system, lo, hi, contraction=0.0):
@@ -157,13 +189,13 @@ def test_garbage_solver_cannot_certify(monkeypatch, capsys):
 
     monkeypatch.setattr(lmi, "solve_endpoint_lmi", garbage)
     monkeypatch.setattr(lmi, "solve_attempt", lambda name, *args: garbage(*args))  # every retry is garbage too
-    code, stdout, _ = run(["--json"], capsys)
+    code, stdout, _ = run([interval_only, "--json"], capsys)
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
     assert {c["id"]: c["status"] for c in doc["checks"]}["exact"] != "pass"
 
 
-def test_an_engine_that_claims_certified_with_a_wrong_P_is_not_believed(monkeypatch, capsys):
+def test_an_engine_that_claims_certified_with_a_wrong_P_is_not_believed(monkeypatch, capsys, interval_only):
     import certify.engine.decide as decide
     from certify.engine.certificate import Certificate
 
@@ -175,21 +207,21 @@ def test_an_engine_that_claims_certified_with_a_wrong_P_is_not_believed(monkeypa
         return SimpleNamespace(verdict="certified", certificate=cert, verification=fake_ok, lmi=None, reason="")
 
     monkeypatch.setattr(decide, "certify_interval", liar)
-    code, stdout, _ = run(["--json"], capsys)
+    code, stdout, _ = run([interval_only, "--json"], capsys)
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified" and code != ExitCode.CERTIFIED
 
 
-def test_interval_beyond_the_frozen_limit_is_refuted(capsys):
-    code, stdout, _ = run(["--rho", "0.1", "200", "--json"], capsys)
+def test_interval_beyond_the_frozen_limit_is_refuted(capsys, interval_only):
+    code, stdout, _ = run([interval_only, "--rho", "0.1", "200", "--json"], capsys)
     doc = json.loads(stdout)
     status = {c["id"]: c["status"] for c in doc["checks"]}
     assert code == ExitCode.REFUTED and doc["verdict"] == "refuted" and status["frozen"] == "fail"
 
 
-def test_exit_code_is_the_verdicts(capsys):
+def test_exit_code_is_the_verdicts(capsys, interval_only):
     # [0.1, 100] is frozen stable (limit ~100.9) but far beyond a common quadratic P
-    code, stdout, _ = run(["--rho", "0.1", "100", "--json"], capsys)
+    code, stdout, _ = run([interval_only, "--rho", "0.1", "100", "--json"], capsys)
     doc = json.loads(stdout)
     assert doc["verdict"] != "certified"
     assert code == {"refuted": ExitCode.REFUTED, "inconclusive": ExitCode.INCONCLUSIVE}[doc["verdict"]]

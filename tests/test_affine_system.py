@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 from fractions import Fraction as F
 
-import control
 import numpy as np
 import pytest
+from _lazy import Lazy
 
 from certify import derived
 from certify.engine.affine import MAX_STATES, AffineSystem, SystemDefinitionError
 from certify.engine.statespace import StateSpaceError
 from certify.engine.system import SampledSystem
 from certify.engine.system_file import SystemFileError, load_system, loads_system
+
+# python-control on first use: collecting this file in every pytest worker need not import it (about 1 s)
+control = Lazy(lambda: importlib.import_module("control"))
 
 
 def test_entries_are_read_exactly_floats_by_their_shortest_repr():
@@ -138,15 +142,17 @@ def test_an_A1_matrix_may_stand_for_the_second_statespace():
 
 
 @pytest.mark.parametrize(
-    ("ss0", "ss1", "needle"),
+    ("inputs", "needle"),
     [
-        (control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), None, "discrete-time"),
-        (_loop(0.0), _loop(1.0, dt=0.02), "same sample time"),
-        ("A", None, "StateSpace"),
-        (_loop(0.0), None, "ss1 is required"),
+        (lambda: (control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), None), "discrete-time"),
+        (lambda: (_loop(0.0), _loop(1.0, dt=0.02)), "same sample time"),
+        (lambda: ("A", None), "StateSpace"),
+        (lambda: (_loop(0.0), None), "ss1 is required"),
     ],
+    ids=["continuous", "two-sample-times", "not-a-statespace", "one-statespace"],
 )
-def test_statespace_input_is_checked(ss0, ss1, needle):
+def test_statespace_input_is_checked(inputs, needle):
+    ss0, ss1 = inputs()  # built in the test, so that collecting the file does not import python-control
     with pytest.raises((SystemDefinitionError, StateSpaceError), match=needle):
         AffineSystem.from_statespace(ss0, ss1)
 

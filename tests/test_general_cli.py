@@ -13,15 +13,16 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 from fractions import Fraction as F
 from pathlib import Path
 
-import control
 import mpmath
 import numpy as np
 import pytest
+from _lazy import Lazy
 from general_systems import ALPHA, FOUR, FOUR_FROZEN, FOUR_JSR_01, PHI, SIX
 
 from certify.cli.app import main
@@ -31,6 +32,9 @@ from certify.engine.frozen import frozen_schur_exact
 from certify.engine.system import SampledSystem
 from certify.engine.system_file import load_system
 from certify.engine.witness.structured import confirm_witness_json
+
+# python-control on first use: collecting this file in every pytest worker need not import it (about 1 s)
+control = Lazy(lambda: importlib.import_module("control"))
 
 
 def _write(tmp_path, system: AffineSystem, name: str, **extra) -> str:

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 import sympy as sp
+from _lazy import Lazy
 from _strategies import fractions as fractions_strategy
 from certify.derivations import convexity, get, identification, iss, labels, observer
 from certify.derivations.factorization import dx2_k, expert_action, q_k, structured_action
@@ -98,40 +99,47 @@ def result(label):
     return get(label).result
 
 
-X1D = Compiled(result("x1d"), (x1_km1, Tc, a_k, x2_km1, d_k), "x1d")
-X2D = Compiled(result("x2d"), (x2_km1, Tc, u_km1), "x2d")
-DXID = Compiled(result("dxid"), (a_k, x2_km1, d_k), "dxid")
-DREPLACE = Compiled(result("dreplace"), (dx1_k, a_k, x2_km1), "dreplace")
-X2RFACT = Compiled(result("x2rfact"), (alpha, k1, e_k, dx1_k, x2_km1), "x2rfact")
-FACTOR = Compiled(result("factor"), (alpha, k1, k2, e_k, dx1_k, x2_k, x2_km1), "factor")
-QDELTA = Compiled(result("qdelta"), (alpha, k2, q_k, dx2_k), "qdelta")
-EXPERT = Compiled(expert_action(e_k, x2_k, d_k, a_k), (k1, k2, e_k, x2_k, d_k, a_k), "expert")  # (x2r), (up)
-STUDENT = Compiled(
-    structured_action(e_k, dx1_k, x2_k, x2_km1, alpha_hat), (k1, k2, e_k, dx1_k, x2_k, x2_km1, alpha_hat), "student"
+X1D = Lazy(lambda: Compiled(result("x1d"), (x1_km1, Tc, a_k, x2_km1, d_k), "x1d"))
+X2D = Lazy(lambda: Compiled(result("x2d"), (x2_km1, Tc, u_km1), "x2d"))
+DXID = Lazy(lambda: Compiled(result("dxid"), (a_k, x2_km1, d_k), "dxid"))
+DREPLACE = Lazy(lambda: Compiled(result("dreplace"), (dx1_k, a_k, x2_km1), "dreplace"))
+X2RFACT = Lazy(lambda: Compiled(result("x2rfact"), (alpha, k1, e_k, dx1_k, x2_km1), "x2rfact"))
+FACTOR = Lazy(lambda: Compiled(result("factor"), (alpha, k1, k2, e_k, dx1_k, x2_k, x2_km1), "factor"))
+QDELTA = Lazy(lambda: Compiled(result("qdelta"), (alpha, k2, q_k, dx2_k), "qdelta"))
+# (x2r), (up)
+EXPERT = Lazy(lambda: Compiled(expert_action(e_k, x2_k, d_k, a_k), (k1, k2, e_k, x2_k, d_k, a_k), "expert"))
+STUDENT = Lazy(
+    lambda: Compiled(
+        structured_action(e_k, dx1_k, x2_k, x2_km1, alpha_hat), (k1, k2, e_k, dx1_k, x2_k, x2_km1, alpha_hat), "student"
+    )
 )
-ACTIONERR = Compiled(result("actionerr"), (k2, q_k, alpha_hat, alpha), "actionerr")
-WINDOWREG = Compiled(result("windowreg"), (a, identification.x2_jm1, d), "windowreg")
+ACTIONERR = Lazy(lambda: Compiled(result("actionerr"), (k2, q_k, alpha_hat, alpha), "actionerr"))
+WINDOWREG = Lazy(lambda: Compiled(result("windowreg"), (a, identification.x2_jm1, d), "windowreg"))
 TWOSAMPLE_ARGS = (identification.dx1_i, identification.dx1_j, identification.x2_im1, identification.x2_jm1)
-TWOSAMPLE = Compiled(result("twosample"), TWOSAMPLE_ARGS, "twosample")
-TWOSAMPLE_D = Compiled(identification.two_sample_solution()[1], TWOSAMPLE_ARGS, "twosample_d")
-ALPHAU = Compiled(result("alphau"), (labels.u_p, k2, dx2_k, q_k), "alphau")
-LABELNOISE = Compiled(result("labelnoise"), (labels.u_noise, labels.nu, alpha, k2, q_k), "labelnoise")
+TWOSAMPLE = Lazy(lambda: Compiled(result("twosample"), TWOSAMPLE_ARGS, "twosample"))
+TWOSAMPLE_D = Lazy(lambda: Compiled(identification.two_sample_solution()[1], TWOSAMPLE_ARGS, "twosample_d"))
+ALPHAU = Lazy(lambda: Compiled(result("alphau"), (labels.u_p, k2, dx2_k, q_k), "alphau"))
+LABELNOISE = Lazy(lambda: Compiled(result("labelnoise"), (labels.u_noise, labels.nu, alpha, k2, q_k), "labelnoise"))
 _abs_u = sp.Symbol("abs_u", nonnegative=True)
-LABELBOUND = Compiled(
-    result("labelbound").subs(sp.Abs(labels.u_noise), _abs_u),
-    (_abs_u, k2, labels.alpha_U, labels.nu_bar, labels.q_min),
-    "labelbound",
+LABELBOUND = Lazy(
+    lambda: Compiled(
+        result("labelbound").subs(sp.Abs(labels.u_noise), _abs_u),
+        (_abs_u, k2, labels.alpha_U, labels.nu_bar, labels.q_min),
+        "labelbound",
+    )
 )
-WRHO = Compiled(result("wrho"), (w_km1,), "wrho")
-EREC = Compiled(result("erec"), (e_k, Tc, w_k), "erec")
-AU = Compiled(result("au"), (k1, k2, rho, e_k, w_k, w_km1), "au")
-WREC = Compiled(result("wrec"), (w_k, Tc, a, u_k), "wrec")
-G = Compiled(forcing_magnitude(), (Tc, k2, rho, nu, a, eps_u), "g")
-JUMP = Compiled(result("jump"), (x2_k, observer.delta_a, observer.delta_d), "jump")
-LUMPED = Compiled(result("lumpedd"), (a, observer.x2, d), "lumpedd")
-DOBERROR = Compiled(result("doberror"), (a, observer.u, observer.d_dot, observer.L, observer.d_tilde), "doberror")
-RHOBOUND = Compiled(result("rhobound"), (iss.a_U, iss.eps_alpha), "rhobound")
-B_DIRECTION = tuple(int(b) for b in forcing_direction())
+WRHO = Lazy(lambda: Compiled(result("wrho"), (w_km1,), "wrho"))
+EREC = Lazy(lambda: Compiled(result("erec"), (e_k, Tc, w_k), "erec"))
+AU = Lazy(lambda: Compiled(result("au"), (k1, k2, rho, e_k, w_k, w_km1), "au"))
+WREC = Lazy(lambda: Compiled(result("wrec"), (w_k, Tc, a, u_k), "wrec"))
+G = Lazy(lambda: Compiled(forcing_magnitude(), (Tc, k2, rho, nu, a, eps_u), "g"))
+JUMP = Lazy(lambda: Compiled(result("jump"), (x2_k, observer.delta_a, observer.delta_d), "jump"))
+LUMPED = Lazy(lambda: Compiled(result("lumpedd"), (a, observer.x2, d), "lumpedd"))
+DOBERROR = Lazy(
+    lambda: Compiled(result("doberror"), (a, observer.u, observer.d_dot, observer.L, observer.d_tilde), "doberror")
+)
+RHOBOUND = Lazy(lambda: Compiled(result("rhobound"), (iss.a_U, iss.eps_alpha), "rhobound"))
+B_DIRECTION = Lazy(lambda: tuple(int(b) for b in forcing_direction()))
 
 
 # --------------------------------------------------------------------------- strategies
@@ -471,15 +479,13 @@ def test_dob_error_on_a_simulated_continuous_loop(a_c, u_c, d_rate, gain_L, d0):
 
 
 # --------------------------------------------------------------------------- matrix convexity (Lemma)
-GAP_ARGS = tuple(sorted(set(convexity.symmetric_P()), key=str)) + (
-    convexity.rho1,
-    convexity.rho2,
-    convexity.lam,
-    k1,
-    k2,
-    Tc,
+GAP_ARGS = Lazy(
+    lambda: (
+        tuple(sorted(set(convexity.symmetric_P()), key=str))
+        + (convexity.rho1, convexity.rho2, convexity.lam, k1, k2, Tc)
+    )
 )
-GAP = to_function(tuple(convexity.matrix_convexity().result), GAP_ARGS, "convexity_gap")
+GAP = Lazy(lambda: to_function(tuple(convexity.matrix_convexity().result), tuple(GAP_ARGS), "convexity_gap"))
 
 
 def matmul(A, B):
@@ -520,14 +526,18 @@ def test_matrix_convexity_expansion_on_exact_matrices(entries, g1, g2, T, r1, r2
 
 
 # --------------------------------------------------------------------------- (iss) on simulated forced recursions
-ISS_SQ = to_function(
-    iss.iss_gain_squared(), (sp.Symbol("p_{22}", real=True), iss.lambda_min, iss.gamma), "iss_gain_squared"
+ISS_SQ = Lazy(
+    lambda: to_function(
+        iss.iss_gain_squared(), (sp.Symbol("p_{22}", real=True), iss.lambda_min, iss.gamma), "iss_gain_squared"
+    )
 )
 _Bn = sp.Symbol("Bn", positive=True)
-TRANSIENT = to_function(
-    iss._bound_sequence()[1].subs(sp.sqrt(sp.Symbol("p_{22}", real=True)), _Bn),
-    (iss.gamma, iss.n_steps, iss.xi0_P, _Bn, iss.g_bar),
-    "transient",
+TRANSIENT = Lazy(
+    lambda: to_function(
+        iss._bound_sequence()[1].subs(sp.sqrt(sp.Symbol("p_{22}", real=True)), _Bn),
+        (iss.gamma, iss.n_steps, iss.xi0_P, _Bn, iss.g_bar),
+        "transient",
+    )
 )
 
 

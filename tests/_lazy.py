@@ -1,0 +1,38 @@
+"""A module constant of a test file computed on its first use, not when the file is imported.
+
+Every pytest worker imports every test module to collect it, but runs only some of them: a constant that costs a
+second (a derivation, a compiled expression) would be paid by both workers of ``make test`` and by any run that
+selects other tests.  ``Lazy(make)`` stands for ``make()``: attribute access, calls, indexing, iteration and
+``len`` go to the value, computed once."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from functools import cached_property
+from typing import Any
+
+
+class Lazy:
+    def __init__(self, make: Callable[[], Any]):
+        self._make = make
+
+    @cached_property
+    def value(self) -> Any:
+        return self._make()
+
+    def __getattr__(self, name: str) -> Any:  # only for names Lazy itself does not have
+        if name in ("_make", "value"):  # make() raised AttributeError: say so, do not recurse
+            raise AttributeError(f"Lazy: computing the value failed ({name})")
+        return getattr(self.value, name)
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self.value(*args, **kwargs)
+
+    def __getitem__(self, index: Any) -> Any:
+        return self.value[index]
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter(self.value)
+
+    def __len__(self) -> int:
+        return len(self.value)

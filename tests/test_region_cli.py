@@ -6,6 +6,7 @@ import sys
 from fractions import Fraction
 
 import pytest
+from cli_runner import run_in_process
 
 from certify.auditing.checklist import Status
 from certify.auditing.config import load_audit_config
@@ -118,10 +119,8 @@ def test_region_command_json_and_certificate(tmp_path, capsys):
 )
 def test_bad_domain_input_is_one_line_exit_2(tmp_path, extra, fragment):
     path = _config(tmp_path, extra)
-    run = subprocess.run(
-        [sys.executable, "-m", "certify", "region", str(path)], capture_output=True, text=True, cwd=tmp_path
-    )
-    assert run.returncode == 2 and fragment in run.stderr and len(run.stderr.strip().splitlines()) == 1, run.stderr
+    code, _, stderr = run_in_process(["region", str(path)], tmp_path, timeout=60)
+    assert code == 2 and fragment in stderr and len(stderr.strip().splitlines()) == 1, stderr
 
 
 def test_u_max_must_be_positive(tmp_path):
@@ -129,10 +128,8 @@ def test_u_max_must_be_positive(tmp_path):
     path.write_text(
         BASE.replace('u_max = "12000"', 'u_max = "0"') + '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n'
     )
-    run = subprocess.run(
-        [sys.executable, "-m", "certify", "region", str(path)], capture_output=True, text=True, cwd=tmp_path
-    )
-    assert run.returncode == 2 and "actuator.u_max must be > 0" in run.stderr
+    code, _, stderr = run_in_process(["region", str(path)], tmp_path, timeout=60)
+    assert code == 2 and "actuator.u_max must be > 0" in stderr and len(stderr.strip().splitlines()) == 1
 
 
 def test_rate_item_on_the_papers_domain(paper_audit):
@@ -166,12 +163,8 @@ def test_negative_slew_is_bad_input(tmp_path):
         tmp_path,
         '[plant]\na_range = ["0.1", "0.9"]\nd_range = ["0", "8"]\n[student]\nclip = ["0.5", "12"]\nslew = "-1"\n',
     )
-    run = subprocess.run(
-        [sys.executable, "-m", "certify", "audit", str(path)], capture_output=True, text=True, cwd=tmp_path
-    )
-    assert (
-        run.returncode == 2 and "student.slew must be >= 0" in run.stderr and len(run.stderr.strip().splitlines()) == 1
-    )
+    code, _, stderr = run_in_process(["audit", str(path)], tmp_path, timeout=60)
+    assert code == 2 and "student.slew must be >= 0" in stderr and len(stderr.strip().splitlines()) == 1
 
 
 @pytest.mark.slow  # slow: an audit and `certify region` each search a 5-s switching refutation (about 13 s)

@@ -116,7 +116,7 @@ def test_certify_interval_certifies_only_through_the_exact_check(monkeypatch):
     assert result.reason.startswith("exact check failed (normalised margin ")
     assert "not positive definite at rho = 1/10" in result.reason
     # every attempt was tried and refused; the first (direct) candidate is the one reported
-    assert [a for a, _ in result.attempts] == ["direct", "cvxpy", "rescaled"] and result.attempt == "direct"
+    assert [a for a, _ in result.attempts] == ["direct", "rescaled", "cvxpy"] and result.attempt == "direct"
     assert result.lmi.attempt == "direct" and result.status == result.lmi.status == result.attempts[0][1]
 
 
@@ -136,7 +136,7 @@ def test_certify_interval_refutes_either_frozen_unstable_end_and_reports_solver_
     monkeypatch.setattr(decide_module.lmi, "solve_attempt", lambda *a, **k: NoCandidate())
     result = certify_interval(PAPER, "0.1", "4")
     assert result.verdict is Verdict.INCONCLUSIVE and result.reason == "solver returned no candidate (infeasible)"
-    assert result.attempts == (("direct", "infeasible"), ("cvxpy", "infeasible"), ("rescaled", "infeasible"))
+    assert result.attempts == (("direct", "infeasible"), ("rescaled", "infeasible"), ("cvxpy", "infeasible"))
     assert result.status == "infeasible" and result.attempt == ""  # a solution without an attempt name: ""
 
 

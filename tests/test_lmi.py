@@ -1,7 +1,6 @@
 """Tc-scaled endpoint LMIs: the scaled identity, residuals of the solved LMI, every Tc from 1e-6 to 1e-2."""
 
 import dataclasses
-import math
 from fractions import Fraction
 
 import numpy as np
@@ -238,7 +237,7 @@ def test_a_finite_candidate_goes_to_the_exact_check_whatever_the_status(monkeypa
     assert check_matrix(s, (F(1, 10), F(4)), result.certificate.P).valid
 
 
-def test_no_finite_candidate_from_the_direct_form_retries_through_cvxpy_then_rescaled(monkeypatch):
+def test_no_finite_candidate_from_the_direct_form_retries_rescaled_then_through_cvxpy(monkeypatch):
     from certify.engine import clarabel_form, lmi
 
     real = clarabel_form.solve
@@ -253,17 +252,18 @@ def test_no_finite_candidate_from_the_direct_form_retries_through_cvxpy_then_res
     monkeypatch.setattr(clarabel_form, "solve", direct_nan)
     s = SampledSystem.paper()
     result = certify_interval(s, "0.1", "4")
-    assert result.verdict == "certified" and result.attempt == "cvxpy"
-    assert [a for a, _ in result.attempts] == ["direct", "cvxpy"] and result.attempts[0][1] == "numerical_error"
-    assert result.certificate.meta["attempt"] == "cvxpy"
-    assert result.certificate.meta["interface"] == lmi.INTERFACES["cvxpy"]
-    # cvxpy gives nothing either: the rescaled direct form (blocks of largest entry 1) certifies
-    nothing = lambda *a, **k: lmi.LmiSolution(None, None, -math.inf, "solver_error", "CLARABEL", 0.0, (F(1, 10), F(4)))
-    monkeypatch.setattr(lmi, "_solve_stated", nothing)
-    result = certify_interval(s, "0.1", "4")
+    # the rescaled direct form (blocks of largest entry 1) certifies
     assert result.verdict == "certified" and result.attempt == "rescaled"
-    assert [a for a, _ in result.attempts] == ["direct", "cvxpy", "rescaled"]
+    assert [a for a, _ in result.attempts] == ["direct", "rescaled"] and result.attempts[0][1] == "numerical_error"
     assert result.certificate.meta["attempt"] == "rescaled" and check_matrix(s, result.rho, result.certificate.P).valid
+    assert result.certificate.meta["interface"] == lmi.INTERFACES["rescaled"]
+    # the rescaled form gives nothing either: the same problem through cvxpy certifies
+    monkeypatch.setattr(clarabel_form, "solve", lambda *a, **k: (None, None, "numerical_error"))
+    result = certify_interval(s, "0.1", "4")
+    assert result.verdict == "certified" and result.attempt == "cvxpy"
+    assert [a for a, _ in result.attempts] == ["direct", "rescaled", "cvxpy"]
+    assert result.certificate.meta["attempt"] == "cvxpy" and check_matrix(s, result.rho, result.certificate.P).valid
+    assert result.certificate.meta["interface"] == lmi.INTERFACES["cvxpy"]
 
 
 def test_a_candidate_that_fails_the_exact_check_is_retried_and_the_first_that_passes_is_taken(monkeypatch):
@@ -279,7 +279,7 @@ def test_a_candidate_that_fails_the_exact_check_is_retried_and_the_first_that_pa
 
     monkeypatch.setattr(lmi, "solve_attempt", attempt)
     result = certify_interval(s, "0.1", "4")
-    assert result.verdict == "certified" and result.attempt == "cvxpy" and len(result.attempts) == 2
+    assert result.verdict == "certified" and result.attempt == "rescaled" and len(result.attempts) == 2
     # every attempt fails: inconclusive, reported with the first checked candidate (the direct one)
     monkeypatch.setattr(
         lmi, "solve_attempt", lambda name, *args: dataclasses.replace(real(name, *args), P=junk, P_scaled=junk)
@@ -294,9 +294,9 @@ def test_the_retry_loop_stops_at_the_first_accepted_and_at_a_refused_clean_conve
 
     s = SampledSystem.paper()
     seen = []
-    check = lambda solution: (seen.append(solution.attempt) or solution.attempt == "rescaled", solution.attempt)
+    check = lambda solution: (seen.append(solution.attempt) or solution.attempt == "cvxpy", solution.attempt)
     tried = lmi.solve_until(s, "0.1", "4", check)
-    assert tried.accepted and tried.outcome == "rescaled" and seen == ["direct", "cvxpy", "rescaled"]
+    assert tried.accepted and tried.outcome == "cvxpy" and seen == ["direct", "rescaled", "cvxpy"]
     assert [a for a, _ in tried.history] == list(lmi.ATTEMPTS)
     seen.clear()
     tried = lmi.solve_until(s, "0.1", "4", check, retry_converged=False)  # direct converged ("optimal"): stop

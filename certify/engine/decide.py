@@ -9,8 +9,8 @@
 * **inconclusive** -- anything else (solver trouble, margin <= 0, rounding broke it).
 
 The solver's status decides nothing: every finite candidate is checked exactly, and when the direct
-solve gives none that passes, the retries of :func:`certify.engine.lmi.solve_until` run (the same
-problem through cvxpy, then rescaled).  The result names the attempt and the solver's status.
+solve gives none that passes, the retries of :func:`certify.engine.lmi.solve_until` run (the direct
+form rescaled, then the same problem through cvxpy).  The result names the attempt and the solver's status.
 
 A :class:`CertifyResult` refuses to be built as certified without an exactly
 valid verification.

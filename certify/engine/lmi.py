@@ -32,11 +32,12 @@ Modelling decisions
   the contraction problems (:mod:`certify.engine.contraction`); a test compares the two.
 * **The status is a hint.**  Every finite candidate is a candidate, whatever Clarabel's status
   (it stopped with InsufficientProgress on intervals whose P passes the exact check with margin
-  0.15-0.6).  :func:`solve_until` retries when the direct form gives nothing usable: the same
-  problem through cvxpy (its own canonicalisation and equilibration), then the direct form with
-  each endpoint block rescaled to entries of order one (near rho_U^2 Tc k1 k2 ~ 4e7 at Tc = 1e-6,
-  the blocks differ by that factor); the first candidate the caller's check accepts is taken, and
-  the attempt that produced it is named (:data:`ATTEMPTS`).
+  0.15-0.6).  :func:`solve_until` retries when the direct form gives nothing usable: the direct
+  form with each endpoint block rescaled to entries of order one (near rho_U^2 Tc k1 k2 ~ 4e7 at
+  Tc = 1e-6, the blocks differ by that factor), then the same problem through cvxpy (its own
+  canonicalisation and equilibration, at four times a direct solve's cost: so it runs last); the
+  first candidate the caller's check accepts is taken, and the attempt that produced it is named
+  (:data:`ATTEMPTS`).
 
 * **Any system.**  The same problem is posed for any affine family A(rho) = A0 + rho A1 of
   :class:`certify.engine.affine.AffineSystem` (n from 1 to 16): its solver hints replace Tc and S, J
@@ -318,9 +319,11 @@ def _solve_stated(system: Any, rho_lo: Any, rho_hi: Any, contraction: float = 0.
     return endpoint_problem(system.n).solve(system, rho_lo, rho_hi, contraction)
 
 
-#: The attempts of :func:`solve_until`, in order: the direct conic form (the fast path), the same problem through
-#: cvxpy, the direct form with rescaled endpoint blocks (:func:`solve_rescaled`).
-ATTEMPTS = ("direct", "cvxpy", "rescaled")
+#: The attempts of :func:`solve_until`, in order: the direct conic form (the fast path), the direct form with
+#: rescaled endpoint blocks (:func:`solve_rescaled`), the same problem through cvxpy.  Cheapest first: past the
+#: solver's edge the exact probes of a search fail all three, and a cvxpy solve costs four direct ones (moving it
+#: last made a sweep point 12% faster with the same 82 results).
+ATTEMPTS = ("direct", "rescaled", "cvxpy")
 
 
 def solve_attempt(name: str, system: Any, lo: Any, hi: Any, contraction: float = 0.0) -> LmiSolution:

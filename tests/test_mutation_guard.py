@@ -1041,7 +1041,9 @@ def _copy_package(dest: Path) -> None:
     for name in {t.split("::")[0].split("/")[-1] for m in MUTANTS for t in m.tests} | {
         "conftest.py",
         "_adversarial.py",
+        "_lazy.py",
         "_strategies.py",
+        "cli_runner.py",
         "general_systems.py",
     }:
         shutil.copy2(ROOT / "tests" / name, dest / "tests" / name)

@@ -21,8 +21,10 @@ class Lazy:
         return self._make()
 
     def __getattr__(self, name: str) -> Any:  # only for names Lazy itself does not have
-        if name in ("_make", "value"):  # make() raised AttributeError: say so, do not recurse
-            raise AttributeError(f"Lazy: computing the value failed ({name})")
+        # pytest's collection probes every module attribute for __test__, __wrapped__, _mock_name, ...: a private
+        # name never computes the value (else collecting the module would); "value" here means make() failed
+        if name.startswith("_") or name == "value":
+            raise AttributeError(f"Lazy: no attribute {name!r} before its value is computed")
         return getattr(self.value, name)
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:

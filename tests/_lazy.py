@@ -2,8 +2,9 @@
 
 Every pytest worker imports every test module to collect it, but runs only some of them: a constant that costs a
 second (a derivation, a compiled expression) would be paid by both workers of ``make test`` and by any run that
-selects other tests.  ``Lazy(make)`` stands for ``make()``: attribute access, calls, indexing, iteration and
-``len`` go to the value, computed once."""
+selects other tests.  ``Lazy(make)`` stands for ``make()``: public attribute access, calls, indexing, iteration
+and ``len`` go to the value, computed once.  A private name (pytest's collection asks every module attribute for
+``__test__``, ``__wrapped__``, ...) is not looked up on the value, so collection never computes it."""
 
 from __future__ import annotations
 
@@ -21,8 +22,7 @@ class Lazy:
         return self._make()
 
     def __getattr__(self, name: str) -> Any:  # only for names Lazy itself does not have
-        # pytest's collection probes every module attribute for __test__, __wrapped__, _mock_name, ...: a private
-        # name never computes the value (else collecting the module would); "value" here means make() failed
+        # a private name never computes the value (see the module docstring); "value" here means make() failed
         if name.startswith("_") or name == "value":
             raise AttributeError(f"Lazy: no attribute {name!r} before its value is computed")
         return getattr(self.value, name)

@@ -72,19 +72,14 @@ def block_product(blocks: Sequence[Block], bits: int) -> arb_mat:
         return product
 
 
-def exact_value(x: arb) -> Fraction:
-    """The midpoint of an arb ball as an exact rational (:func:`certify.numbers.arb_midpoint`)."""
-    return arb_midpoint(x)
-
-
 def lower_end(x: arb) -> Fraction:
     """An exact rational <= every point of the ball x (its lower endpoint)."""
-    return exact_value(x.lower())
+    return arb_midpoint(x.lower())
 
 
 def upper_end(x: arb) -> Fraction:
     """An exact rational >= every point of the ball x (its upper endpoint)."""
-    return exact_value(x.upper())
+    return arb_midpoint(x.upper())
 
 
 def shortest_decimal(lo: Fraction, hi: Fraction) -> Fraction:
@@ -104,7 +99,6 @@ def shortest_decimal(lo: Fraction, hi: Fraction) -> Fraction:
 __all__ = [
     "Block",
     "block_product",
-    "exact_value",
     "identity",
     "lower_end",
     "power",

@@ -24,8 +24,9 @@ from fractions import Fraction
 
 from flint import acb_mat, arb, fmpq
 
-from certify.engine.witness.ball_product import Block, block_product, exact_value, shortest_decimal, working_precision
+from certify.engine.witness.ball_product import Block, block_product, shortest_decimal, working_precision
 from certify.engine.witness.schur_cohn import root_of_modulus_at_least
+from certify.numbers import arb_midpoint
 
 METHOD = "arb ball product by repeated squaring; Schur-Cohn test on charpoly(r z), every comparison certain"
 START_BITS = 128
@@ -95,7 +96,7 @@ def radius_estimate(blocks: Sequence[Block], bits: int = START_BITS) -> arb | No
 
 def _moderate(x: arb) -> Fraction:
     """The exact midpoint of a ball of moderate size (the callers cap it)."""
-    return exact_value(x.mid())
+    return arb_midpoint(x)
 
 
 def prove_best_radius(

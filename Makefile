@@ -25,7 +25,9 @@ unexport PYTHONDONTWRITEBYTECODE
 TEST_THREADS := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMBA_NUM_THREADS=1 RAYON_NUM_THREADS=1
 
 # The fast tier: every module, the trust-critical tests included; not the tests marked slow (each says why).
-# --dist loadscope: a module's tests run on one worker, so a module-scoped fixture that solves runs once.
+# --dist loadscope: a module's tests run on one worker, so a module-scoped fixture that solves runs once; the modules
+# of one tests/conftest.py SHARED_STATE_GROUPS entry (the paper's audit and derivations; the simulator) share one
+# worker, and the longest units go first (LONGEST_FIRST).
 PYTEST := $(TEST_THREADS) $(BIN)/python -m pytest -q -n 2 --dist loadscope
 test: $(STAMP)
 	$(PYTEST) -m "not slow"

@@ -84,3 +84,87 @@ def paper_audit():
     import certify
 
     return certify.audit()
+
+
+#: Test modules that share one expensive per-process state, run on one xdist worker: the paper's audit (the
+#: session fixture above) and every derivation (computed once per process, each a few seconds of sympy); the
+#: simulator's compiled numba kernels and torch.  Split across workers, each worker pays for them again.
+SHARED_STATE_GROUPS = {
+    "paper": (
+        "test_api",
+        "test_audit_cli",
+        "test_paper_audit",
+        "test_printed_claims",
+        "test_rate_class",
+        "test_region_cli",
+        "test_derivations",
+        "test_derive_cli",
+        "test_derived",
+        "test_identities",
+        "test_paper_check",
+        "test_rate_properties",
+        "test_necessary",
+    ),
+    "simulation": (
+        "test_sim_cli",
+        "test_sim_clip",
+        "test_sim_controllers",
+        "test_sim_discretization",
+        "test_sim_faithfulness",
+        "test_sim_features",
+        "test_sim_region",
+        "test_sim_schedules",
+        "test_falsify",
+        "test_observer_map",
+        "test_learn_ablation",
+        "test_learn_labels",
+        "test_learn_model",
+        "test_learn_pipeline",
+        "test_learn_realizability",
+    ),
+}
+_GROUP_OF = {f"tests/{m}.py": group for group, modules in SHARED_STATE_GROUPS.items() for m in modules}
+
+
+#: Work units handed out first, longest first (seconds measured over both tiers, make check): xdist's loadscope
+#: orders units by test count, which put the 100-s test_quadratic_tightness (5 tests) last and left the other
+#: worker idle for 52 s.  A unit not named keeps xdist's order after these.
+LONGEST_FIRST = (
+    "tests/test_mutation_guard.py",  # 167 s
+    "tests/test_quadratic_tightness.py",  # 100 s
+    "paper",  # 95 s (64 s in the fast tier)
+    "tests/test_budget_bounds.py",  # 48 s
+    "simulation",  # 45 s (24 s in the fast tier)
+)
+
+
+def shared_state_group(nodeid: str) -> str | None:
+    """The SHARED_STATE_GROUPS entry a test's module belongs to, or None."""
+    return _GROUP_OF.get(nodeid.split("::", 1)[0])
+
+
+@pytest.hookimpl(optionalhook=True)  # without xdist (mutmut runs plain pytest) no such hook exists
+def pytest_xdist_make_scheduler(config, log):
+    """--dist loadscope, with the modules of one SHARED_STATE_GROUPS entry as one work unit and LONGEST_FIRST first.
+
+    Measured on the fast tier: derivations computed by both workers 31 -> 4 (2.0 s of sympy), the simulator's numba
+    kernels (3 s) and the paper's audit (2 s) computed by one worker instead of both."""
+    if config.getoption("dist") != "loadscope":
+        return None
+    from xdist.scheduler import LoadScopeScheduling
+
+    class SharedStateScheduling(LoadScopeScheduling):
+        ordered = False  # LONGEST_FIRST applied to the work queue (once, when the first unit is handed out)
+
+        def _split_scope(self, nodeid: str) -> str:
+            return shared_state_group(nodeid) or super()._split_scope(nodeid)
+
+        def _assign_work_unit(self, node) -> None:
+            if not self.ordered:
+                for unit in reversed(LONGEST_FIRST):
+                    if unit in self.workqueue:
+                        self.workqueue.move_to_end(unit, last=False)
+                self.ordered = True
+            super()._assign_work_unit(node)
+
+    return SharedStateScheduling(config, log)

@@ -89,6 +89,23 @@ def test_physical_flags_give_their_units():
     assert checked >= 12
 
 
+def test_a_parser_built_for_one_command_parses_it_as_the_full_parser_does():
+    """main() builds only the named command's arguments: its help, the top-level help and a parse are the full
+    parser's; another command is listed but has no arguments of its own."""
+    from certify.cli.app import build_parser
+
+    def subparsers(parser):
+        return next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction").choices
+
+    full, region = build_parser(), build_parser("region")
+    assert region.format_help() == full.format_help()
+    assert subparsers(region)["region"].format_help() == subparsers(full)["region"].format_help()
+    argv = ["region", "--clip", "1", "10", "--fast", "--json"]
+    assert vars(region.parse_args(argv)) == vars(full.parse_args(argv))
+    assert [a.dest for a in subparsers(region)["audit"]._actions] == ["help"]
+    assert len(subparsers(full)["audit"]._actions) > 5
+
+
 def _interrupted_after_start(argv: list[str], delay: float) -> tuple[int, str]:
     """``python -X importtime -m certify argv``, SIGINT ``delay`` s after certify's first module is imported.
 

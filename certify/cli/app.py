@@ -85,7 +85,9 @@ def _json_error(message: str, code: ExitCode) -> None:
     sys.stdout.flush()
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every subcommand; with ``command``, only that one's arguments are added (the others are
+    listed by name and help: a command line parses one command, and adding all arguments costs about 5 ms)."""
     parser = _Parser(
         prog="certify",
         description="Formal verification and certificate auditing of a learned sampled-data controller.",
@@ -98,7 +100,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for mod in commands():
         p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP))
-        mod.add_arguments(p)
+        if command is None or mod.NAME == command:
+            mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
     return parser
 
@@ -123,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     _Parser.json_errors = "--json" in argv
     args = _early_args(argv)
     try:
-        parser = build_parser()  # imports every command module (about a second): inside the try
+        parser = build_parser(early_command(argv))  # imports every command module (about a second): inside the try
         release_sigint()  # a Ctrl-C held back during the imports (certify.cli.start) is raised here
         args = parser.parse_args(argv)  # argparse exits 2 on bad flags, as the contract says
         if not getattr(args, "_run", None):

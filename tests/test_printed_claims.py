@@ -427,13 +427,14 @@ def _check_proved(lines: list[str], out: dict) -> None:
         check(m, out)
 
 
-def _region_json(*argv: str) -> dict:
+def _region_text_and_document(out, *argv: str) -> dict:
+    """``certify region ARGV --fast --out OUT`` printed as text: its document (OUT/deployed_loop.json, the one --json
+    prints: tests/test_region_cli.py), its exit code and its stdout lines (``text``)."""
     stdout = io.StringIO()
     with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(io.StringIO()):
-        code = main(["region", *argv, "--fast", "--json"])
-    doc = json.loads(stdout.getvalue())
-    doc["exit_code"] = code
-    return doc
+        code = main(["region", *argv, "--fast", "--out", str(out)])
+    doc = json.loads((out / "deployed_loop.json").read_text(encoding="utf-8"))
+    return {**doc, "exit_code": code, "text": stdout.getvalue().splitlines()}
 
 
 def _context(doc: dict) -> dict:
@@ -453,15 +454,14 @@ def _context(doc: dict) -> dict:
     }
 
 
-@pytest.fixture(scope="module")
-def paper_region() -> dict:
-    # the paper's clip (0.5, 12): sos6 box, the convex region on the given clip, the ellipsoid on the recommended clip
-    return _region_json()
+# paper_region (tests/conftest.py): the paper's clip (0.5, 12): sos6 box, the convex region on the given clip, the
+# ellipsoid on the recommended clip
 
 
 @pytest.fixture(scope="module")
-def tight_region() -> dict:
-    return _region_json("--clip", "10/9", "10")  # a quadratic box: every assumption proved for the given clip
+def tight_region(tmp_path_factory) -> dict:
+    # a quadratic box: every assumption proved for the given clip
+    return _region_text_and_document(tmp_path_factory.mktemp("tight") / "o", "--clip", "10/9", "10")
 
 
 @pytest.mark.parametrize("which", ["paper_region", "tight_region"])
@@ -509,10 +509,9 @@ def test_the_dwell_claim_budgets_the_a_changes_its_sentence_admits(tight_region)
     assert not region.dwell_holds(N - 1, J, J / F(claims["x2_bound"]))  # N is the least (to this test's rounding)
 
 
-def test_the_text_output_prints_the_same_proved_sentences(capsys, tight_region):
-    assert main(["region", "--clip", "10/9", "10", "--fast"]) == tight_region["exit_code"]
-    text = [line[len("proved    ") :] for line in capsys.readouterr().out.splitlines() if line.startswith("proved ")]
-    assert text == tight_region["proved"]
+def test_the_text_output_prints_the_same_proved_sentences(tight_region):
+    text = [line[len("proved    ") :] for line in tight_region["text"] if line.startswith("proved ")]
+    assert text and text == tight_region["proved"]
 
 
 def test_the_audit_deployed_loop_items_are_implied_by_the_certificates(paper_audit):

@@ -185,12 +185,14 @@ def test_a_refuted_box_is_refuted_not_inconclusive(tmp_path):
     assert run.returncode == 1 and json.loads(run.stdout)["verdict"] == "refuted"
 
 
-def test_region_out_writes_the_convex_region_of_the_papers_clip_and_verify_checks_it(tmp_path, capsys):
+def test_region_out_writes_the_convex_region_of_the_papers_clip_and_verify_checks_it(paper_region, tmp_path, capsys):
     """The paper's clip (0.5, 12): --out holds convex_region.json (certify.convex-region/1); certify verify re-checks
     it exactly (exit 0), and the same file claiming a larger reference step is refused (exit 1)."""
-    out = tmp_path / "o"
-    assert main(["region", "--fast", "--out", str(out)]) == 0
-    capsys.readouterr()
+    out = paper_region["out"]  # certify region --fast --json --out of the paper's config (tests/conftest.py)
+    assert paper_region["exit_code"] == 0
+    assert json.loads((out / "deployed_loop.json").read_text()) == {
+        k: v for k, v in paper_region.items() if k not in ("exit_code", "out")
+    }  # the document --out writes is the one --json prints
     kind, cert = kinds.read(out / "convex_region.json")
     assert kind.schema == "certify.convex-region/1" and kind.check(cert).valid is True
     assert cert.domain.clip == (Fraction(1, 2), 12)

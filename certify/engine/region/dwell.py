@@ -26,6 +26,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -321,6 +322,7 @@ class ComparisonBound:
 SCHEDULE_DIGITS = 12
 
 
+@lru_cache(maxsize=4096)  # a pure function of the float; the scenarios hold few distinct values, read ~30000 times
 def schedule_value(x: float) -> Fraction:
     """A float schedule value as the decimal it stands for, to SCHEDULE_DIGITS digits: the rate limiter's
     0.5 - 0.4 = 0.09999999999999998 is the regime a = 0.1, not a gain below the domain."""

@@ -11,6 +11,9 @@ $(STAMP): pyproject.toml requirements-test.txt
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements-test.txt
 	$(BIN)/python -m pip install --quiet -e '.[test]'
+	# the bytecode a non-editable install would write (pip compiles what it installs, not an editable source
+	# tree): otherwise both test workers compile every module on the first run of a clone (about 3 CPU-s)
+	$(BIN)/python -m compileall -q certify derivations paper_checks audits
 	touch $(STAMP)
 
 audit: $(STAMP)

@@ -103,8 +103,8 @@ def paper_region(tmp_path_factory):
     return {**json.loads(stdout.getvalue()), "exit_code": code, "out": out}
 
 
-#: Test modules that share one expensive per-process state, run on one xdist worker: the paper's audit (the
-#: session fixture above) and every derivation (computed once per process, each a few seconds of sympy); the
+#: Test modules that share one expensive per-process state, run on one xdist worker: the paper's audit and region
+#: (the session fixtures above) and every derivation (computed once per process, each a few seconds of sympy); the
 #: simulator's compiled numba kernels and torch.  Split across workers, each worker pays for them again.
 SHARED_STATE_GROUPS = {
     "paper": (

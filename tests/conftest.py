@@ -90,17 +90,13 @@ def paper_audit():
 def paper_region(tmp_path_factory):
     """``certify region --fast --json --out DIR`` of the paper's config, run once per test process: the JSON document
     it printed (with its ``exit_code``) and DIR (``paper_region["out"]``, which tests must not change)."""
-    import contextlib
-    import io
     import json
 
-    from certify.cli.app import main
+    from cli_runner import run_in_process
 
     out = tmp_path_factory.mktemp("paper_region") / "o"
-    stdout = io.StringIO()
-    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(io.StringIO()):
-        code = main(["region", "--fast", "--json", "--out", str(out)])
-    return {**json.loads(stdout.getvalue()), "exit_code": code, "out": out}
+    code, stdout, _ = run_in_process(["region", "--fast", "--json", "--out", str(out)], out.parent, timeout=120)
+    return {**json.loads(stdout), "exit_code": code, "out": out}
 
 
 #: Test modules that share one expensive per-process state, run on one xdist worker: the paper's audit and region

@@ -11,8 +11,6 @@ of (jumpdir).  A new proved sentence without a template fails the test.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import math
 import re
@@ -20,9 +18,9 @@ from fractions import Fraction as F
 from importlib import resources
 
 import pytest
+from cli_runner import run_in_process
 
 import certify
-from certify.cli.app import main
 from certify.engine import kinds
 
 NUMBER = r"([0-9][0-9./e+-]*)"  # a decimal, or an exact p/q
@@ -430,11 +428,9 @@ def _check_proved(lines: list[str], out: dict) -> None:
 def _region_text_and_document(out, *argv: str) -> dict:
     """``certify region ARGV --fast --out OUT`` printed as text: its document (OUT/deployed_loop.json, the one --json
     prints: tests/test_region_cli.py), its exit code and its stdout lines (``text``)."""
-    stdout = io.StringIO()
-    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(io.StringIO()):
-        code = main(["region", *argv, "--fast", "--out", str(out)])
+    code, stdout, _ = run_in_process(["region", *argv, "--fast", "--out", str(out)], out.parent, timeout=120)
     doc = json.loads((out / "deployed_loop.json").read_text(encoding="utf-8"))
-    return {**doc, "exit_code": code, "text": stdout.getvalue().splitlines()}
+    return {**doc, "exit_code": code, "text": stdout.splitlines()}
 
 
 def _context(doc: dict) -> dict:

@@ -106,6 +106,60 @@ def test_uncertifiable_box_gives_no_certificate():
     assert result.certificate is None and not result.valid
 
 
+def _direct_primal_value(objective: str, c: float) -> float:
+    """The optimum of the P-form SDP written out directly in cvxpy (the matrix products, no precomputed map): the
+    reference for the compiled, parametrised problem."""
+    import cvxpy as cp
+    import numpy as np
+
+    S, J, G, corners, t2 = region_lmi._floats(PAPER, TIGHT)
+    Tc = float(PAPER.Tc)
+    P = cp.Variable((3, 3), symmetric=True)
+    cons = [P >> 0]
+    for Gi in G:
+        M = (P - J @ P @ J) / Tc - (Gi.T @ P @ J + J @ P @ Gi) - Tc * (Gi.T @ P @ Gi) - c * P
+        cons.append((M + M.T) / 2 >> 0)
+    for vt in corners:
+        block = cp.bmat([[np.array([[t2]]), vt.reshape(1, 3)], [vt.reshape(3, 1), P]])
+        cons.append((block + block.T) / 2 >> 0)
+    direction = ellipsoid.step_direction() if objective == "reference_step" else ellipsoid.jump_direction(PAPER)
+    d = S @ np.array([float(x) for x in direction])
+    problem = cp.Problem(cp.Minimize(d @ P @ d), cons)
+    problem.solve(solver=cp.CLARABEL)
+    return float(problem.value)
+
+
+@pytest.mark.parametrize("objective", ["reference_step", "regime_jump"])
+def test_the_compiled_primal_problem_has_the_optimum_of_the_direct_statement(objective):
+    import numpy as np
+
+    c = 1.0
+    P, status = region_lmi._primal(PAPER, TIGHT, c, objective, None)  # optimal or optimal_inaccurate: both converge
+    assert P is not None, status
+    S = np.array(region_lmi.SCALING, dtype=float)
+    direction = ellipsoid.step_direction() if objective == "reference_step" else ellipsoid.jump_direction(PAPER)
+    d = S @ np.array([float(x) for x in direction])
+    direct = _direct_primal_value(objective, c)
+    assert abs(float(d @ P @ d) - direct) <= 1e-6 * abs(direct), (float(d @ P @ d), direct)
+
+
+def test_the_compiled_primal_problem_never_returns_an_earlier_solve():
+    """One compiled problem serves every solve: a solve the budget skips, or one that finds nothing, returns no P,
+    not the last solve's."""
+    from certify.engine.budget import BUDGET_SPENT, Budget
+
+    assert region_lmi.primal_problem("direction") is region_lmi.primal_problem("direction")
+    P, _ = region_lmi._primal(PAPER, TIGHT, 1.0, "reference_step", None)
+    assert P is not None
+    with Budget(0).bounding():
+        P, status = region_lmi._primal(PAPER, TIGHT, 1.0, "reference_step", None)
+    assert P is None and status == BUDGET_SPENT
+    wide = Domain.of(("1/10", "9/10"), ("0", "8"), ("0.5", "12"), "12000")  # no P: its box is not certifiable
+    region_lmi._primal(PAPER, TIGHT, 1.0, "reference_step", None)
+    P, status = region_lmi._primal(PAPER, wide, 1.0, "reference_step", None)
+    assert P is None, status
+
+
 def test_first_sample_bounds_the_reference_step(solved):
     # at rest a step Delta r gives u_0 = k2 k1 alphahat Delta r; with alphahat = alpha_U it must stay <= u_max
     b = solved.certificate.claims.reference_step

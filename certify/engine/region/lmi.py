@@ -17,6 +17,9 @@ Objectives (each a linear function of P~, so a single SDP):
 * ``"initial_set"`` -- max volume of E: max log det Q~ in the dual form Q = P^{-1}
   ((Q~ - A~ Q~ A~^T)/Tc >= c Q~, v~^T Q~ v~ <= (u_max/k2)^2), equivalent by congruence.
 
+The P-form SDP is compiled once per objective form (:class:`PrimalProblem`, cvxpy DPP: the ends' decrease maps,
+corners and directions are parameters): a fresh problem per solve spent about 40 ms of a 45-ms solve compiling.
+
 The solver's P is only a candidate, and every finite one is a candidate whatever the solver's status:
 it is rounded to ROUND_DIGITS decimals in eta, mapped to xi exactly (P = S^T P~ S), scaled up by
 (1 + delta) until the corner Schur complements are exactly >= 0 (they are active at the optimum), and
@@ -28,8 +31,10 @@ from __future__ import annotations
 import math
 import time
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from typing import Any, TypeGuard
 
 import numpy as np
@@ -78,6 +83,7 @@ def _solve(problem: Any) -> str:
                 tol_gap_rel=LMI_SOLVER_EPS,
                 tol_feas=LMI_SOLVER_EPS,
                 max_iter=300,
+                warm_start=False,  # a reused Clarabel solver made results depend on the solve history
                 **limit,
                 accept_unknown=True,  # keep the iterate of an InsufficientProgress stop (cvxpy: optimal_inaccurate)
             )
@@ -86,45 +92,108 @@ def _solve(problem: Any) -> str:
         return f"solver_error: {exc}"
 
 
+def _decrease_map(J: np.ndarray, G: np.ndarray, Tc: float) -> np.ndarray:
+    """K with vec(M) = K vec(P~) (column-major) for M = (P~ - J P~ J)/Tc - (G^T P~ J + J P~ G) - Tc G^T P~ G:
+    the decrease side of the ends' LMI, linear in P~, so one compiled problem serves every system and box."""
+
+    def decrease(P: np.ndarray) -> np.ndarray:
+        return np.asarray((P - J @ P @ J) / Tc - (G.T @ P @ J + J @ P @ G) - Tc * (G.T @ P @ G))
+
+    basis = [np.eye(9)[j].reshape(3, 3, order="F") for j in range(9)]
+    return np.column_stack([decrease(E).reshape(9, order="F") for E in basis])
+
+
+class PrimalProblem:
+    """The P-form SDP of :func:`_primal`, parametrised (DPP) and compiled once per objective form: ``"direction"``
+    (min d^T P~ d) or ``"balanced"`` (min tau with both directions' values under tau / target^2).
+
+    Parameters: the two ends' decrease maps (:func:`_decrease_map`), the contraction c, the four corner vectors
+    v~ and (u_max/k2)^2 of the Schur blocks, and the objective's d d^T (and 1/target^2).
+    """
+
+    def __init__(self, form: str, corners: int = 4):
+        import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
+
+        self.P = P = cp.Variable((3, 3), symmetric=True)
+        self.K = [cp.Parameter((9, 9)) for _ in range(2)]
+        self.c = cp.Parameter(nonneg=True)
+        self.corners = [cp.Parameter(3) for _ in range(corners)]
+        self.t2 = cp.Parameter(nonneg=True)
+        self.outer = [cp.Parameter((3, 3)) for _ in range(1 if form == "direction" else 2)]
+        cons = [P >> 0]
+        for K in self.K:
+            M = cp.reshape(K @ cp.vec(P, order="F"), (3, 3), order="F") - self.c * P
+            cons.append((M + M.T) / 2 >> 0)
+        for v in self.corners:
+            block = cp.bmat(
+                [
+                    [cp.reshape(self.t2, (1, 1), order="F"), cp.reshape(v, (1, 3), order="F")],
+                    [cp.reshape(v, (3, 1), order="F"), P],
+                ]
+            )
+            cons.append((block + block.T) / 2 >> 0)
+        values = [cp.sum(cp.multiply(W, P)) for W in self.outer]  # d^T P~ d = <d d^T, P~>
+        self.inverse_targets: list[Any] = []
+        if form == "direction":
+            goal = values[0]
+        else:
+            self.tau = cp.Variable()
+            self.inverse_targets = [cp.Parameter(nonneg=True) for _ in range(2)]
+            cons += [value <= self.tau * w for value, w in zip(values, self.inverse_targets)]
+            goal = self.tau
+        self.problem = cp.Problem(cp.Minimize(goal), cons)
+
+    def solve(
+        self,
+        maps: Sequence[np.ndarray],
+        c: float,
+        corners: Sequence[np.ndarray],
+        t2: float,
+        directions: Sequence[np.ndarray],
+        targets: tuple[float, float] | None,
+    ) -> tuple[np.ndarray | None, str]:
+        for parameter, value in [*zip(self.K, maps), *zip(self.corners, corners)]:
+            parameter.value = value
+        self.c.value, self.t2.value = c, t2
+        for W, d in zip(self.outer, directions):
+            W.value = np.outer(d, d)
+        for w, target in zip(self.inverse_targets, targets or ()):
+            w.value = 1 / target**2
+        self.P.value = None  # a reused problem keeps the last values: a failed or skipped solve must not return them
+        status = _solve(self.problem)
+        if not _finite(self.P.value):  # whatever the status, a finite P is a candidate: the exact check decides
+            return None, status
+        return (self.P.value + self.P.value.T) / 2, status
+
+
+@lru_cache(maxsize=4)
+def primal_problem(form: str, corners: int = 4) -> PrimalProblem:
+    """The compiled problem of one objective form in this process."""
+    return PrimalProblem(form, corners)
+
+
 def _primal(
     system: SampledSystem, domain: Domain, c: float, objective: str, targets: tuple[float, float] | None
 ) -> tuple[np.ndarray | None, str]:
-    """P-form SDP; returns (P in xi as floats or None, status)."""
-    import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
-
+    """P-form SDP (the reference step, the regime jump, or the balanced objective); returns (P~ as floats or
+    None, status)."""
     S, J, G, corners, t2 = _floats(system, domain)
-    Tc = float(system.Tc)
-    P = cp.Variable((3, 3), symmetric=True)
-    cons = [P >> 0]
-    for Gi in G:
-        M = (P - J @ P @ J) / Tc - (Gi.T @ P @ J + J @ P @ Gi) - Tc * (Gi.T @ P @ Gi) - c * P
-        cons.append((M + M.T) / 2 >> 0)
-    for vt in corners:
-        block = cp.bmat([[np.array([[t2]]), vt.reshape(1, 3)], [vt.reshape(3, 1), P]])
-        cons.append((block + block.T) / 2 >> 0)
+    maps = [_decrease_map(J, Gi, float(system.Tc)) for Gi in G]
     step = S @ np.array([float(x) for x in ellipsoid.step_direction()])
     jump = S @ np.array([float(x) for x in ellipsoid.jump_direction(system)])
-    if objective == "reference_step":
-        goal = step @ P @ step
-    elif objective == "regime_jump":
-        goal = jump @ P @ jump
-    else:  # balanced: the same fraction of both own optima
+    if objective == "balanced":
         if targets is None:
             raise ValueError("the balanced objective needs both own optima (targets)")
-        tau = cp.Variable()
-        goal = tau
-        cons += [step @ P @ step <= tau / targets[0] ** 2, jump @ P @ jump <= tau / targets[1] ** 2]
-    problem = cp.Problem(cp.Minimize(goal), cons)
-    status = _solve(problem)
-    if not _finite(P.value):  # whatever the status, a finite P is a candidate: the exact check decides
-        return None, status
-    Ps = (P.value + P.value.T) / 2
-    return Ps, status
+        problem, directions = primal_problem("balanced", len(corners)), [step, jump]
+    else:
+        problem = primal_problem("direction", len(corners))
+        directions = [step if objective == "reference_step" else jump]
+    return problem.solve(maps, c, corners, t2, directions, targets)
 
 
 def _finite(value: np.ndarray | None) -> TypeGuard[np.ndarray]:
-    """A solver value that can be rounded and checked (each problem here is fresh: after a solver error or an
-    infeasible stop its values are None)."""
+    """A solver value that can be rounded and checked (after a solver error or an infeasible stop the values are
+    None: the dual problem is fresh, the primal one is cleared before each solve)."""
     return value is not None and bool(np.all(np.isfinite(value)))
 
 

@@ -293,6 +293,33 @@ def test_the_claims_hold_in_a_float_simulation_of_the_recursion(region):
                 assert max(abs(100 * v @ xi) for v in corners) <= 12000
 
 
+def test_the_float_lyapunov_function_is_the_certificates_exact_form(region):
+    """lyapunov_float (what the greedy adversaries of the falsification read) is V(T xi) of the certificate: at
+    rational states, in batches and alone, it equals the exact form evaluated in Fractions to float accuracy."""
+    T, Q, basis = region.norm.coordinates, region.norm.Q, region.norm.basis
+    V = {}
+    for i, left in enumerate(basis):
+        for j, right in enumerate(basis):
+            m = tuple(a + b for a, b in zip(left, right))
+            V[m] = V.get(m, 0) + Q[i][j]
+    rng = np.random.default_rng(3)
+    states = [[Fraction(int(x), 1000) for x in rng.integers(-2000, 2000, 3)] for _ in range(7)]
+    states += [[Fraction(1), Fraction(0), Fraction(0)], [Fraction(-1, 10**4), Fraction(8), Fraction(8)]]
+
+    def exact(xi):
+        y = [sum(T[r][c] * xi[c] for c in range(3)) for r in range(3)]
+        return sum(coeff * y[0] ** m[0] * y[1] ** m[1] * y[2] ** m[2] for m, coeff in V.items())
+
+    batch = np.array([[float(x) for x in xi] for xi in states]).T
+    values = region.lyapunov_float(batch)
+    assert values.shape == (len(states),)
+    for k, xi in enumerate(states):
+        want = float(exact(xi))
+        assert abs(values[k] - want) <= 1e-12 * abs(want), (k, values[k], want)
+        alone = region.lyapunov_float(batch[:, k : k + 1])
+        assert alone.shape == (1,) and abs(alone[0] - want) <= 1e-12 * abs(want)
+
+
 def test_degree_two_is_the_ellipsoid_inside_this_kind():
     """On the tight clip (1/0.9, 10), whose box has a quadratic certificate, degree 2 of this kind is a valid
     regional certificate with the ellipsoid's claims shape (a reference step of order 1: u_0 = k2 k1 alpha_U b

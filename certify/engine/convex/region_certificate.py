@@ -35,6 +35,7 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -144,10 +145,21 @@ class ConvexRegionCertificate(ContentHashed, Displayed):
         """V(T xi) in floats for states xi of shape (3, batch): the simulator's adversaries only, never a proof."""
         import numpy as np
 
-        T = np.array([[float(x) for x in row] for row in self.norm.coordinates])
+        T, exponents, coefficients = self._float_form
         y = T @ np.asarray(xi, dtype=float)
+        powers = [y[k][None, ...] ** np.arange(self.norm.degree + 1)[:, None] for k in range(len(y))]
+        monomials = np.prod([powers[k][exponents[:, k]] for k in range(len(y))], axis=0)
+        return coefficients @ monomials
+
+    @cached_property
+    def _float_form(self) -> tuple[Any, Any, Any]:
+        """(T, the exponents and the float coefficients of V's monomials), once per certificate: a greedy adversary
+        evaluates V at every sample, and expanding the exact Gram form each time was 90% of a falsification."""
+        import numpy as np
+
+        T = np.array([[float(x) for x in row] for row in self.norm.coordinates])
         V = gram_form(self.norm.Q, self.norm.basis)
-        return sum(float(c) * np.prod([y[k] ** e for k, e in enumerate(m)], axis=0) for m, c in V.items())
+        return T, np.array(list(V), dtype=int), np.array([float(c) for c in V.values()])
 
 
 # reading -----------------------------------------------------------------------------------------------

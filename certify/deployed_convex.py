@@ -108,12 +108,13 @@ class ConvexEvidence(Displayed):
 def falsify(region: ConvexRegion, greedy: bool = False) -> ConvexEvidence | None:
     """Try to break every claim of a valid convex region in simulation (:func:`certify.sim.falsify.falsify`).
 
-    ``greedy`` adds the greedy-u and greedy-V adversaries; greedy-V evaluates the certificate's V in Python at
-    every sample (measured on the paper's clip: 76 s with them, 7.6 s without; the same verdicts and ratios).
+    ``greedy`` adds the greedy-u and greedy-V adversaries, compiled into the simulator's loop with the certificate's
+    polynomial V (measured on the paper's clip: 0.48 s with them, 0.48 s without; when greedy-V called the
+    certificate's V from Python at every sample it took 9-10 s).
     """
     if region.certificate is None:
         return None
-    # falsify takes a convex regional certificate too (its adversaries read the certificate's own V, lyapunov_float)
+    # falsify takes a convex regional certificate too (greedy-V reads the certificate's own V, float_lyapunov)
     cert = cast(Any, region.certificate)
     near = falsify_mod.falsify(cert, greedy=greedy)
     far = falsify_mod.falsify(cert, factor=BREAK_FACTOR, greedy=False, ratios=False)

@@ -13,7 +13,7 @@ from certify.errors import ParameterError
 from certify.sim import falsify
 from certify.sim.cases import constant_case
 from certify.sim.controllers import CallablePolicy, GreedyClip, Student, alpha_sequence_student
-from certify.sim.engine import PlantConfig, simulate
+from certify.sim.engine import PlantConfig, compiled_level, simulate
 from certify.sim.estimators import ConstantEstimator, SequenceEstimator
 from certify.sim.reference import reference_run
 from certify.sim.schedules import held_values
@@ -96,6 +96,64 @@ def test_compiled_greedy_adversaries_equal_the_python_callbacks(cert, prefix):
     assert np.array_equal(u_fast, u_slow)  # identical sample by sample: the same law, the same choice
     assert not np.array_equal(u_fast[0], u_fast[1])  # the two adversaries differ, so each choice is tested
     assert np.isin(fast[:, prefix:, 5], [float(x) for x in cert.domain.clip]).all()  # it records the end it chose
+
+
+@pytest.fixture(scope="module")
+def convex_cert():
+    """The convex regional certificate of the paper's clip (a degree-6 sos-convex norm: its V is a polynomial)."""
+    from certify.engine.convex.region_solve import solve_convex_region
+
+    domain = Domain.of(("1/10", "9/10"), ("0", "8"), ("1/2", "12"), "12000")
+    result = solve_convex_region(PAPER, domain, degree=6, objective="reference_step")
+    assert result.valid, result.status
+    return result.certificate
+
+
+def test_compiled_polynomial_greedy_v_equals_the_python_callback(convex_cert):
+    """greedy-V of a convex certificate runs in the engine's loop with the polynomial V(T xi): sample by sample the
+    same choice as the Python policy that evaluates the certificate's lyapunov_float (an a-step at 0.05 s, d = 4)."""
+    from certify.sim.cases import Case
+    from certify.sim.schedules import Constant, Step
+
+    case = Case("a-step", Step(0.05, 0.5, 0.8), Constant(4.0), 0.3, window=(0.05, 0.3), r=0.0)
+    config = falsify.plant_config(convex_cert)
+    n = int(round(case.horizon / config.Tc)) + 1
+    a_held, d_held = held_values(case.a, n, config.Tc), held_values(case.d, n, config.Tc)
+    clip = convex_cert.domain.clip
+    compiled = [
+        GreedyClip(clip, None, 0, 1.0, "greedy-V", level=convex_cert.float_lyapunov),
+        GreedyClip(clip, None, 0, 1.0, "greedy-u"),
+    ]
+    python = CallablePolicy(falsify.GreedyAdversary(convex_cert, a_held, d_held, True, 0, 1.0), inputs="history")
+    fast = simulate([case], compiled, config, record=True).records
+    slow = simulate([case], [python], config, record=True).records
+    assert np.array_equal(fast[0, :, 2], slow[0, :, 2])  # the same u at every sample
+    assert not np.array_equal(fast[0, :, 5], fast[1, :, 5])  # greedy-V chooses otherwise than greedy-u
+    chosen = fast[0, :, 5]
+    assert (chosen == float(clip[0])).any() and (chosen == float(clip[1])).any()  # both ends are taken
+    # and the compiled V is the certificate's float V, bit for bit, at states of every size
+    rng = np.random.default_rng(5)
+    states = rng.normal(size=(3, 40)) * np.array([[1.0], [10.0], [10.0]]) * rng.uniform(0.01, 10, 40)
+    assert np.array_equal(compiled_level(compiled[0], states), convex_cert.lyapunov_float(states))
+
+
+@pytest.mark.parametrize(
+    "level, message",
+    [
+        ((np.eye(2), [[2, 0, 0]], [1.0]), "3x3"),
+        ((np.eye(3), [[2, 0, 0]], [np.inf]), "finite numbers"),
+        ((np.eye(3), [[2, 0]], [1.0]), "exponents"),
+        ((np.eye(3), [[9, 0, 0]], [1.0]), "exponents"),
+        ((np.eye(3), [[2.0, 0, 0]], [1.0]), "exponents"),
+        ((np.eye(3), np.zeros((46, 3), int), np.ones(46)), "1 to 45"),
+        ("V", "level must be"),
+    ],
+)
+def test_greedy_clip_rejects_a_bad_polynomial_level(level, message):
+    with pytest.raises(ParameterError, match=message):
+        GreedyClip((0.5, 12.0), level=level)
+    with pytest.raises(ParameterError, match="not both"):
+        GreedyClip((0.5, 12.0), np.eye(3), level=(np.eye(3), [[2, 0, 0]], [1.0]))
 
 
 def test_greedy_clip_rejects_bad_parameters():

@@ -20,6 +20,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -141,18 +142,28 @@ class CallablePolicy:
         return self.name
 
 
+#: the most terms of a polynomial greedy-V level (a form of degree 8 in 3 variables has 45)
+MAX_LEVEL_TERMS = 45
+#: the largest exponent of one variable in a polynomial greedy-V level
+MAX_LEVEL_EXPONENT = 8
+
+
 @dataclass(frozen=True, eq=False)
 class GreedyClip:
     """The structured law (studentlaw) with alpha_k in ``clip`` = (alpha_L, alpha_U) chosen per sample by the loop:
-    the end that maximises |u_k| (``P`` None: ``greedy-u``) or V(xi_{k+1}) = xi_{k+1}^T P xi_{k+1} (``greedy-V``,
-    privileged: xi_{k+1} from the held a_{k+1}, d_{k+1}); ties go to alpha_U.  Before sample ``start`` alpha is
-    ``settle_alpha`` (the settling phase of an a-step trial).  Evidence only (:mod:`certify.sim.falsify`)."""
+    the end that maximises |u_k| (``P`` and ``level`` None: ``greedy-u``) or V(xi_{k+1}) (``greedy-V``, privileged:
+    xi_{k+1} from the held a_{k+1}, d_{k+1}), with V = xi^T P xi or, for a convex regional certificate, the
+    polynomial ``level`` = (T, exponents, coefficients): V = sum_m c_m prod_r (T xi)_r^(e_mr)
+    (:attr:`certify.engine.convex.region_certificate.ConvexRegionCertificate.float_lyapunov`); ties go to alpha_U.
+    Before sample ``start`` alpha is ``settle_alpha`` (the settling phase of an a-step trial).  Evidence only
+    (:mod:`certify.sim.falsify`)."""
 
     clip: tuple[float, float] | tuple[Fraction, Fraction]  # floats after __post_init__
     P: np.ndarray | None = None
     start: int = 0
     settle_alpha: float = 1.0
     name: str = "greedy"
+    level: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def __post_init__(self):
         lo, hi = (finite_float(x, "clip") for x in self.clip)
@@ -164,6 +175,10 @@ class GreedyClip:
             if P.shape != (3, 3) or not np.all(np.isfinite(P)):
                 raise ParameterError(f"P must be a finite 3x3 matrix, got shape {P.shape}")
             object.__setattr__(self, "P", P)
+        if self.level is not None:
+            if self.P is not None:
+                raise ParameterError("give P or level, not both")
+            object.__setattr__(self, "level", _checked_level(self.level))
         if isinstance(self.start, bool) or not isinstance(self.start, int) or self.start < 0:
             raise ParameterError(f"start must be a non-negative integer, got {self.start!r}")
         object.__setattr__(self, "settle_alpha", finite_float(self.settle_alpha, "settle_alpha"))
@@ -171,6 +186,31 @@ class GreedyClip:
     @property
     def label(self) -> str:
         return self.name
+
+
+def _checked_level(level: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(T, exponents, coefficients) of a polynomial greedy-V level as float, int and float arrays, or ParameterError."""
+    try:
+        T_raw, exponents_raw, coefficients_raw = level
+    except (TypeError, ValueError):
+        raise ParameterError(f"level must be (T, exponents, coefficients), got {type(level).__name__}") from None
+    T = np.asarray(T_raw, dtype=float)
+    exponents = np.asarray(exponents_raw)
+    coefficients = np.asarray(coefficients_raw, dtype=float)
+    terms = len(coefficients)
+    if T.shape != (3, 3) or not np.all(np.isfinite(T)):
+        raise ParameterError(f"level T must be a finite 3x3 matrix, got shape {T.shape}")
+    if coefficients.shape != (terms,) or not 0 < terms <= MAX_LEVEL_TERMS or not np.all(np.isfinite(coefficients)):
+        raise ParameterError(f"level coefficients must be 1 to {MAX_LEVEL_TERMS} finite numbers, got {terms}")
+    if (
+        exponents.shape != (terms, 3)
+        or not np.issubdtype(exponents.dtype, np.integer)
+        or not ((exponents >= 0) & (exponents <= MAX_LEVEL_EXPONENT)).all()
+    ):
+        raise ParameterError(
+            f"level exponents must be {terms} x 3 integers in [0, {MAX_LEVEL_EXPONENT}], got shape {exponents.shape}"
+        )
+    return T, exponents.astype(np.int64), coefficients
 
 
 def alpha_sequence_student(alpha) -> Student:

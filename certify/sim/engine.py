@@ -32,7 +32,16 @@ from certify.console import progress as bar
 from certify.errors import ParameterError
 from certify.numbers import finite_float
 from certify.sim.cases import Case
-from certify.sim.controllers import CallablePolicy, Controller, Expert, GreedyClip, MLPPolicy, Observer, Student
+from certify.sim.controllers import (
+    MAX_LEVEL_TERMS,
+    CallablePolicy,
+    Controller,
+    Expert,
+    GreedyClip,
+    MLPPolicy,
+    Observer,
+    Student,
+)
 from certify.sim.estimators import ConstantEstimator, MLPEstimator, OracleEstimator, SequenceEstimator
 from certify.sim.features import DELAYS, HISTORY, N_FEATURES
 from certify.sim.laws import law_functions
@@ -43,9 +52,14 @@ from certify.tolerances import SIM_WINDOW_EDGE
 
 # controller kinds in the compiled loop
 K_EXPERT, K_OBSERVER, K_STUDENT, K_MLP, K_CALLABLE, K_GREEDY = 0, 1, 2, 3, 4, 5
-#: columns of the greedy adversary's parameters per item: alpha_L, alpha_U, start, settle alpha, use V, P (9)
+#: columns of the greedy adversary's parameters per item: alpha_L, alpha_U, start, settle alpha, its score (0 |u|,
+#: 1 the quadratic V = xi^T P xi, 2 a polynomial V(T xi)), P (9), T (9), the polynomial's term count, then per term
+#: its three exponents and its coefficient
 G_LO, G_HI, G_START, G_SETTLE, G_USE_V, G_P = range(6)
-N_GREEDY = G_P + 9
+G_T = G_P + 9
+G_TERMS = G_T + 9
+G_TERM0 = G_TERMS + 1
+N_GREEDY = G_TERM0 + 4 * MAX_LEVEL_TERMS
 # estimator kinds of a student
 E_ORACLE, E_CONSTANT, E_MLP, E_SEQUENCE = 0, 1, 2, 3
 # recorded channels
@@ -100,11 +114,34 @@ def _kernel():
         return y
 
     @numba.njit(cache=False, fastmath=False)
+    def power(y, exponent):
+        p = 1.0
+        for _ in range(exponent):
+            p *= y
+        return p
+
+    @numba.njit(cache=False, fastmath=False)
+    def polynomial_level(g, b, xi0, xi1, xi2):
+        # V(T xi) term by term, in the order of ConvexRegionCertificate.lyapunov_float (the same floats)
+        y0 = g[b, G_T] * xi0 + g[b, G_T + 1] * xi1 + g[b, G_T + 2] * xi2
+        y1 = g[b, G_T + 3] * xi0 + g[b, G_T + 4] * xi1 + g[b, G_T + 5] * xi2
+        y2 = g[b, G_T + 6] * xi0 + g[b, G_T + 7] * xi1 + g[b, G_T + 8] * xi2
+        v = 0.0
+        for m in range(int(g[b, G_TERMS])):
+            t = G_TERM0 + 4 * m
+            mono = power(y0, int(g[b, t])) * power(y1, int(g[b, t + 1])) * power(y2, int(g[b, t + 2]))
+            v = v + g[b, t + 3] * mono
+        return v
+
+    @numba.njit(cache=False, fastmath=False)
     def next_level(g, b, e, x2m, u, a, d, Tc):
         # xi_{k+1} = [e - Tc (a x2 + d), a (x2 + Tc u) + d, a x2 + d] and xi^T P xi (P row-major in g[b, G_P:])
+        # or a polynomial V(T xi)
         xi0 = e - Tc * (a * x2m + d)
         xi1 = a * (x2m + Tc * u) + d
         xi2 = a * x2m + d
+        if g[b, G_USE_V] > 1.5:
+            return polynomial_level(g, b, xi0, xi1, xi2)
         v = 0.0
         for i in range(3):
             xi_i = xi0 if i == 0 else (xi1 if i == 1 else xi2)
@@ -330,7 +367,7 @@ def _kernel():
             ps[b] = p
             dhats[b] = dhat
 
-    return run
+    return run, polynomial_level
 
 
 @dataclass(frozen=True)
@@ -567,8 +604,26 @@ def _pack_greedy(controllers: Sequence[Controller], controller_of: np.ndarray) -
             out[b, G_START], out[b, G_SETTLE] = ctrl.start, ctrl.settle_alpha
             if ctrl.P is not None:
                 out[b, G_USE_V] = 1.0
-                out[b, G_P:] = ctrl.P.reshape(9)
+                out[b, G_P : G_P + 9] = ctrl.P.reshape(9)
+            elif ctrl.level is not None:
+                T, exponents, coefficients = ctrl.level
+                out[b, G_USE_V] = 2.0
+                out[b, G_T : G_T + 9] = T.reshape(9)
+                out[b, G_TERMS] = len(coefficients)
+                terms = np.column_stack([exponents, coefficients]).reshape(-1)
+                out[b, G_TERM0 : G_TERM0 + len(terms)] = terms
     return out
+
+
+def compiled_level(ctrl: GreedyClip, xi: np.ndarray) -> np.ndarray:
+    """The V(T xi) that the compiled loop's greedy-V of ``ctrl`` (a polynomial ``level``) computes, at the states
+    xi of shape (3, batch): what the tests compare with the certificate's own float V."""
+    if ctrl.level is None:
+        raise ParameterError("compiled_level needs a GreedyClip with a polynomial level")
+    _, polynomial_level = _kernel()
+    row = _pack_greedy([ctrl], np.zeros(1, dtype=np.int64))
+    states = np.asarray(xi, dtype=float)
+    return np.array([polynomial_level(row, 0, *states[:, k]) for k in range(states.shape[1])])
 
 
 def _window_metrics(acc: np.ndarray, diverged: np.ndarray, sat_count: np.ndarray) -> tuple[WindowMetrics, ...]:
@@ -657,7 +712,7 @@ def simulate(
     feat_rec = np.full((B, min(record_features, N), N_FEATURES), np.nan)
     seq_bank, seq_len, seq_of = _pack_sequences(controllers, controller_of)
     greedy = _pack_greedy(controllers, controller_of)
-    run = _kernel()
+    run, _ = _kernel()
     callable_items = [
         (ctrl, np.flatnonzero(controller_of == j))
         for j, ctrl in enumerate(controllers)

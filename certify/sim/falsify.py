@@ -11,8 +11,8 @@ each claim is run at ``factor`` (0.99) times its bound against adversaries:
   switching at the sample rate (p = 0.5, 0.1, 0.01);
 * state-feedback adversaries (:class:`certify.sim.controllers.GreedyClip`, compiled into the engine's loop):
   at every sample the end of the clip that maximises |u_k| (``greedy-u``) or the next Lyapunov value
-  V(xi_{k+1}) (``greedy-V``, privileged: it knows a, d and P); for a convex certificate, whose V is a Python
-  function, ``greedy-V`` is :class:`GreedyAdversary` through :class:`certify.sim.controllers.CallablePolicy`.
+  V(xi_{k+1}) (``greedy-V``, privileged: it knows a, d and P, or for a convex certificate its polynomial V);
+  :class:`GreedyAdversary` is the same choice as a per-sample Python policy, the reference the tests compare with.
 
 None may saturate or diverge; if one does, the proof has a bug.  :func:`conservatism` bisects in
 simulation for the smallest size that saturates under these adversaries and reports it over the
@@ -32,10 +32,10 @@ from certify.display import Displayed
 from certify.engine.region.certificate import RegionCertificate
 from certify.engine.region.domain import Domain
 from certify.sim.cases import Case
-from certify.sim.controllers import CallablePolicy, GreedyClip, Student
+from certify.sim.controllers import GreedyClip, Student
 from certify.sim.engine import PlantConfig, simulate
 from certify.sim.estimators import SequenceEstimator
-from certify.sim.schedules import Constant, Signal, Step, held_values
+from certify.sim.schedules import Constant, Signal, Step
 
 FACTOR = 0.99
 BANG_BANG_PERIODS = (1, 2, 3, 5, 10, 30, 100, 300, 1000)
@@ -92,9 +92,10 @@ def _prefixed(prefix, values):
 
 
 class GreedyAdversary:
-    """alphahat_k in {alpha_L, alpha_U} maximising |u_k| (``P`` None) or V(xi_{k+1}) = xi^T P xi (privileged).
+    """alphahat_k in {alpha_L, alpha_U} maximising |u_k| or V(xi_{k+1}) (xi^T P xi, or a convex certificate's V).
 
-    Called once per sample by the engine's step-synchronous path with the 27 history features of one case.
+    Called once per sample by the engine's step-synchronous path with the 27 history features of one case: the
+    Python reference of the compiled :class:`certify.sim.controllers.GreedyClip` (tests/test_falsify.py).
     Before sample ``start`` it applies ``settle_alpha`` (the settling phase of an a-step trial).
     """
 
@@ -168,22 +169,16 @@ def _run(cert: RegionCertificate, case: Case, prefix_samples: int, settle_alpha:
     sequences = open_loop_adversaries(cert.domain.clip, max(1, n - prefix_samples), prefix)
     controllers: list = [Student(s) for s in sequences]
     names = [s.name for s in sequences]
-    convex_level = getattr(cert, "lyapunov_float", None)  # a convex certificate's own V: a Python function
     if greedy:
-        # compiled into the loop (one run with the open-loop adversaries); greedy-V of a convex certificate calls its V
+        # compiled into the loop (one run with the open-loop adversaries); a convex certificate's V is a polynomial
         controllers.append(GreedyClip(cert.domain.clip, None, prefix_samples, settle_alpha, "greedy-u"))
-        names.append("greedy-u")
-        if convex_level is None:
-            controllers.append(GreedyClip(cert.domain.clip, cert.P_float(), prefix_samples, settle_alpha, "greedy-V"))
-            names.append("greedy-V")
-    out = list(zip(names, simulate([case], controllers, config).metrics))
-    if greedy and convex_level is not None:
-        a_held, d_held = held_values(case.a, n, config.Tc), held_values(case.d, n, config.Tc)
-        policy = CallablePolicy(
-            GreedyAdversary(cert, a_held, d_held, True, prefix_samples, settle_alpha), inputs="history", name="greedy-V"
+        convex_level = getattr(cert, "float_lyapunov", None)
+        P = None if convex_level is not None else cert.P_float()
+        controllers.append(
+            GreedyClip(cert.domain.clip, P, prefix_samples, settle_alpha, "greedy-V", level=convex_level)
         )
-        out.append(("greedy-V", simulate([case], [policy], config).metrics[0]))
-    return out
+        names += ["greedy-u", "greedy-V"]
+    return list(zip(names, simulate([case], controllers, config).metrics))
 
 
 def _trial(

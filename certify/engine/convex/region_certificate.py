@@ -142,24 +142,37 @@ class ConvexRegionCertificate(ContentHashed, Displayed):
         atomic_write_text(path, json.dumps(self.to_json(), indent=1) + "\n", flag=flag, force=force)
 
     def lyapunov_float(self, xi: Any) -> Any:
-        """V(T xi) in floats for states xi of shape (3, batch): the simulator's adversaries only, never a proof."""
+        """V(T xi) in floats for states xi of shape (3, batch): the simulator's adversaries only, never a proof.
+
+        Evaluated in the order of the simulator's compiled greedy-V (:mod:`certify.sim.engine`), so both give the
+        same floats: y_r = T_r0 xi_0 + T_r1 xi_1 + T_r2 xi_2, powers by repeated products, V summed term by term.
+        """
         import numpy as np
 
-        T, exponents, coefficients = self._float_form
-        y = T @ np.asarray(xi, dtype=float)
-        powers = [y[k][None, ...] ** np.arange(self.norm.degree + 1)[:, None] for k in range(len(y))]
-        monomials = np.prod([powers[k][exponents[:, k]] for k in range(len(y))], axis=0)
-        return coefficients @ monomials
+        T, exponents, coefficients = self.float_lyapunov
+        xi = np.asarray(xi, dtype=float)
+        y = [T[r, 0] * xi[0] + T[r, 1] * xi[1] + T[r, 2] * xi[2] for r in range(3)]
+        powers = []
+        for yk in y:
+            column = [np.ones_like(yk)]
+            for _ in range(self.norm.degree):
+                column.append(column[-1] * yk)
+            powers.append(column)
+        value = np.zeros_like(y[0])
+        for (e0, e1, e2), c in zip(exponents, coefficients):
+            value = value + c * (powers[0][e0] * powers[1][e1] * powers[2][e2])
+        return value
 
     @cached_property
-    def _float_form(self) -> tuple[Any, Any, Any]:
-        """(T, the exponents and the float coefficients of V's monomials), once per certificate: a greedy adversary
-        evaluates V at every sample, and expanding the exact Gram form each time was 90% of a falsification."""
+    def float_lyapunov(self) -> tuple[Any, Any, Any]:
+        """(T, the exponents (terms x 3) and the float coefficients of V's monomials), once per certificate: a greedy
+        adversary evaluates V at every sample, and expanding the exact Gram form each time was 90% of a
+        falsification."""
         import numpy as np
 
         T = np.array([[float(x) for x in row] for row in self.norm.coordinates])
         V = gram_form(self.norm.Q, self.norm.basis)
-        return T, np.array(list(V), dtype=int), np.array([float(c) for c in V.values()])
+        return T, np.array(list(V), dtype=np.int64).reshape(-1, 3), np.array([float(c) for c in V.values()])
 
 
 # reading -----------------------------------------------------------------------------------------------

@@ -39,6 +39,27 @@ def clarabel_stops_early(monkeypatch):
     )
 
 
+@pytest.fixture
+def clarabel_binding_stops_early(monkeypatch):
+    """The same lie for the solves that call Clarabel's binding directly (the rate LMI's conic form): every
+    ``clarabel.DefaultSolver(...).solve()`` reports InsufficientProgress and keeps its converged iterate."""
+    import clarabel
+
+    real = clarabel.DefaultSolver
+
+    class StopsEarly:
+        def __init__(self, *args, **kwargs):
+            self._solver = real(*args, **kwargs)
+
+        def solve(self):
+            return _StoppedEarly(self._solver.solve())
+
+        def __getattr__(self, name):
+            return getattr(self._solver, name)
+
+    monkeypatch.setattr(clarabel, "DefaultSolver", StopsEarly)
+
+
 #: node id -> marked slow, for every test this run collected, before -m, -k or --deselect drop any (filled by the
 #: hook below; test_mutation_guard.py reads it instead of collecting the suite again in a subprocess)
 COLLECTED_SLOW_MARKS: dict[str, bool] = {}

@@ -7,7 +7,7 @@ from fractions import Fraction as F
 
 import pytest
 
-from certify.engine.budget import Budget
+from certify.engine.budget import BUDGET_SPENT, Budget
 from certify.engine.decide import certify_interval
 from certify.engine.frozen import frozen_schur_exact
 from certify.engine.rate.certificate import RateCertificate
@@ -145,10 +145,78 @@ def test_a_certified_result_needs_a_valid_verification():
         RateResult(Verdict.CERTIFIED, (F(1, 10), F(1)), F(0), None, None, None)
 
 
-def test_a_finite_candidate_is_checked_exactly_whatever_the_solver_status(clarabel_stops_early):
+def test_a_finite_candidate_is_checked_exactly_whatever_the_solver_status(clarabel_binding_stops_early):
     """Clarabel stopping with InsufficientProgress: the finite vertex values it returned still go to the exact
-    checker, which alone certifies (issue 23; cvxpy names the kept iterate "optimal_inaccurate")."""
+    checker, which alone certifies (issue 23; the kept iterate is named "optimal_inaccurate", as cvxpy names it)."""
     result = certify_rate(COARSE, "0.1", "10.89", "0", cells=1)
     assert result.verdict is Verdict.CERTIFIED and result.solution.status == "optimal_inaccurate"
     assert result.certificate.meta["status"] == "optimal_inaccurate"
     assert check_rate_certificate(result.certificate).valid
+
+
+# --------------------------------------------------------------------------- the conic form of the rate LMI
+RATE_PROBLEMS = [
+    (SampledSystem.paper(), "0.1", "50", "1/2", 2),
+    (SampledSystem.paper(), "0.05", "10.8", "1/100", 4),
+    (SampledSystem.paper(), "0.1", "20", "0", 1),
+    (SampledSystem("10", "150", "1e-3"), "0.2", "30", "1", 2),
+    (SampledSystem.paper().affine(), "0.1", "50", "1/2", 2),
+]
+
+
+@pytest.mark.parametrize("system, lo, hi, delta, cells", RATE_PROBLEMS)
+def test_the_conic_form_is_the_cvxpy_statement_of_the_problem(system, lo, hi, delta, cells):
+    """conic_data writes Clarabel's form of the rate LMI directly: the same problem as its cvxpy statement (the
+    same optimum and vertex values; with the cvxpy of this project's tests, the same matrices bit for bit)."""
+    import cvxpy as cp
+    import numpy as np
+
+    from certify.engine.family import rho_interval
+    from certify.engine.rate.parametrisation import uniform_grid
+    from certify.engine.rate.pieces import decrease_pieces
+    from certify.engine.rate.solve import conic_data, cvxpy_statement, solve_rate_lmi
+    from certify.tolerances import LMI_SOLVER_EPS
+
+    rho = rho_interval(system, lo, hi)
+    grid = uniform_grid(*rho, cells)
+    pieces = decrease_pieces(rho, F(delta), grid)
+    data = conic_data(system, grid, pieces)
+    problem, Q, t = cvxpy_statement(system, grid, pieces)
+    theirs, _, _ = problem.get_problem_data(cp.CLARABEL)
+    assert data.A.shape == theirs["A"].shape and list(data.cone_orders) == theirs["dims"].psd
+    assert data.equalities == theirs["dims"].zero and np.array_equal(data.b, theirs["b"])
+    problem.solve(solver=cp.CLARABEL, tol_gap_abs=LMI_SOLVER_EPS, tol_gap_rel=LMI_SOLVER_EPS, tol_feas=LMI_SOLVER_EPS)
+    solution = solve_rate_lmi(system, lo, hi, delta, cells)
+    assert solution.status == problem.status == "optimal"
+    assert solution.margin == pytest.approx(float(t.value), rel=1e-6, abs=1e-9)
+    for mine, Qv in zip(solution.vertices_scaled, Q):
+        assert np.allclose(mine, Qv.value, rtol=1e-5, atol=1e-8 * np.abs(Qv.value).max())
+
+
+def test_a_rate_solve_that_clarabel_cannot_finish_gives_no_candidate(monkeypatch):
+    """A status cvxpy would report as a solver error (here NumericalError) is one here: a named status, no
+    candidate; a spent budget starts no solve."""
+    import clarabel
+
+    from certify.engine.rate.solve import solve_rate_lmi
+
+    real = clarabel.DefaultSolver
+
+    class NumericalError:
+        def __init__(self, *args, **kwargs):
+            self._solution = real(*args, **kwargs).solve()
+            self.status = "NumericalError"
+
+        def solve(self):
+            return self
+
+        def __getattr__(self, name):
+            return getattr(self._solution, name)
+
+    monkeypatch.setattr(clarabel, "DefaultSolver", NumericalError)
+    failed = solve_rate_lmi(COARSE, "0.1", "10", "0", cells=1)
+    assert failed.status == "solver_error: Clarabel stopped with NumericalError" and not failed.ok
+    monkeypatch.undo()
+    with Budget(0).bounding():
+        skipped = solve_rate_lmi(COARSE, "0.1", "10", "0", cells=1)
+    assert skipped.status == BUDGET_SPENT and not skipped.ok

@@ -21,10 +21,12 @@ Modelling decisions
   C0 - t I = G00,  C1 = F00 - G00 + G01 + G10,  C2 = F01 + F10 - G01 - G10 + G11,  C3 = F11 - G11.
   So the solver imposes the condition on the continuum (a sampled version let it put dips between
   samples that the exact check then refused); the only conservatism left is the class of P.
-* **No DPP.**  A parametrised problem was measured at 8 s (4 cells) to 40 s (8 cells) to compile,
-  because each sample's weights touch every vertex.  Instead every solve builds the problem anew as
-  one sparse equality E x = e over the stacked vector x of all Q_j, t and the PSD slacks (F, G per
-  piece), which keeps cvxpy's canonicalisation to 0.05-0.5 s for 1-4 cells.
+* **No modelling layer.**  A parametrised cvxpy problem was measured at 8 s (4 cells) to 40 s (8 cells)
+  to compile, because each sample's weights touch every vertex.  The problem is one sparse equality
+  E x = e over the stacked vector x of all Q_j, t and the PSD slacks (F, G per piece); cvxpy's
+  canonicalisation of it (:func:`cvxpy_statement`) took 0.05 s of a 0.1-s solve for 2 cells, so
+  :func:`conic_data` writes Clarabel's form directly, as cvxpy's canonical form has it (each symmetric
+  block by its triangle).
 * **Normalisation.**  t > 0: a strictly feasible candidate with room for rounding; t <= 0: this
   normalised class has none (up to solver accuracy).
 
@@ -33,8 +35,8 @@ Only :func:`certify.engine.rate.check.check_rate_certificate` turns a candidate 
 
 from __future__ import annotations
 
+import math
 import time
-import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -219,10 +221,8 @@ def _piece_equations(eq: _Equations, coefficients: list[dict[int, np.ndarray]], 
         eq.add(_minus(c3, (f(n + i, n + j), 1.0), (g(n + i, n + j), -1.0)))
 
 
-def _build(system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePiece]) -> tuple[Any, list[Any], Any]:
-    import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
-    from scipy import sparse
-
+def _equations(system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePiece]) -> _Equations:
+    """E x = e of the problem (the module docstring) over the stacked x of the Q_j, t and the PSD slacks."""
     maps = vertex_maps(system)
     n = system.n
     eq = _Equations(len(grid), n)
@@ -231,6 +231,19 @@ def _build(system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePi
     )  # sum_j trace Q_j = N + 1
     for piece in pieces:
         _piece_equations(eq, piece_maps(system, grid, piece, maps), piece.hi == piece.lo)
+    return eq
+
+
+def cvxpy_statement(
+    system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePiece]
+) -> tuple[Any, list[Any], Any]:
+    """(problem, Q_j variables, t) of the same problem in cvxpy: the statement :func:`conic_data` writes in
+    Clarabel's form directly (tests/test_rate_search.py solves both)."""
+    import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
+    from scipy import sparse
+
+    eq = _equations(system, grid, pieces)
+    n = system.n
     Q = [cp.Variable((n, n), PSD=True, name=f"Q{v}") for v in range(len(grid))]
     t = cp.Variable(name="margin")
     slacks = [cp.Variable((order, order), PSD=True) for _, order in eq.blocks]
@@ -241,50 +254,125 @@ def _build(system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePi
     return cp.Problem(cp.Maximize(t), [E @ x == np.array(eq.rhs)]), Q, t
 
 
+@dataclass(frozen=True)
+class ConicData:
+    """The problem in Clarabel's form  min q^T z  s.t.  A z + s = b,  s in (zero cone, PSD triangle cones).
+
+    z = [t, then the upper triangle (row by row) of each Q_j and of each slack block]: every symmetric block
+    carries its n(n+1)/2 entries once, as cvxpy's canonical form of :func:`cvxpy_statement` does, so the
+    equality rows are E's columns of (i, j) and (j, i) added and each block's PSD rows are -svec of its entries.
+    """
+
+    A: Any  # scipy csc_matrix
+    b: np.ndarray
+    q: np.ndarray
+    equalities: int
+    cone_orders: tuple[int, ...]
+    vertex_entries: tuple[tuple[tuple[int, ...], ...], ...]  # z index of Q_j[i, k], per vertex
+
+
+def conic_data(system: System, grid: Sequence[Fraction], pieces: Sequence[DecreasePiece]) -> ConicData:
+    """The Clarabel data of the problem (no modelling layer: cvxpy's canonicalisation was half of each solve)."""
+    from scipy import sparse
+
+    eq = _equations(system, grid, pieces)
+    n = system.n
+    blocks = [(n * n * v, n) for v in range(len(grid))] + list(eq.blocks)
+    column_of = np.zeros(eq.size, dtype=np.int64)  # x (full vecs) -> z (triangles); t is z[0]
+    psd_rows: list[int] = []
+    psd_cols: list[int] = []
+    psd_vals: list[float] = []
+    z = 1
+    vertex_entries = []
+    for offset, order in blocks:
+        index = {}
+        for i in range(order):
+            for k in range(i, order):
+                index[(i, k)] = z
+                z += 1
+        for i in range(order):
+            for k in range(order):
+                column_of[offset + i + order * k] = index[(min(i, k), max(i, k))]
+        for i, k in _triangle(order):  # Clarabel's order: upper triangle, column major, off-diagonals x sqrt 2
+            psd_rows.append(len(eq.rhs) + len(psd_rows))
+            psd_cols.append(index[(i, k)])
+            psd_vals.append(-1.0 if i == k else -math.sqrt(2.0))
+        if offset < eq.t:
+            vertex_entries.append(tuple(tuple(index[(min(i, k), max(i, k))] for k in range(n)) for i in range(n)))
+    column_of[eq.t] = 0
+    E = sparse.csr_matrix((eq.vals, (eq.rows, eq.cols)), shape=(len(eq.rhs), eq.size))
+    gather = sparse.csr_matrix((np.ones(eq.size), (np.arange(eq.size), column_of)), shape=(eq.size, z))
+    psd = sparse.csr_matrix((psd_vals, (psd_rows, psd_cols)), shape=(len(psd_rows) + len(eq.rhs), z))[len(eq.rhs) :]
+    A = sparse.vstack([E @ gather, psd], format="csc")
+    b = np.concatenate([np.array(eq.rhs), np.zeros(len(psd_rows))])
+    q = np.zeros(z)
+    q[0] = -1.0  # maximise t
+    return ConicData(A, b, q, len(eq.rhs), tuple(order for _, order in blocks), tuple(vertex_entries))
+
+
+def _triangle(order: int) -> list[tuple[int, int]]:
+    return [(i, k) for k in range(order) for i in range(k + 1)]
+
+
+#: Clarabel's status -> the name cvxpy gives it (with ``accept_unknown``: InsufficientProgress with a solution is
+#: optimal_inaccurate); a status cvxpy reports as a solver error is one here too
+_STATUS = {
+    "Solved": "optimal",
+    "AlmostSolved": "optimal_inaccurate",
+    "PrimalInfeasible": "infeasible",
+    "AlmostPrimalInfeasible": "infeasible_inaccurate",
+    "DualInfeasible": "unbounded",
+    "AlmostDualInfeasible": "unbounded_inaccurate",
+    "MaxIterations": "user_limit",
+    "MaxTime": "user_limit",
+}
+#: statuses whose iterate is returned as a candidate (cvxpy's SOLUTION_PRESENT)
+_SOLUTION_PRESENT = ("optimal", "optimal_inaccurate", "user_limit")
+
+
+def _solve_conic(data: ConicData, limit: dict[str, Any]) -> tuple[str, np.ndarray | None]:
+    """(status, z or None) of one Clarabel solve with the settings the cvxpy statement would be solved with."""
+    import clarabel  # deferred on purpose: the exact checker never loads a solver
+    from scipy import sparse
+
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = LMI_SOLVER_EPS
+    settings.max_iter = 200
+    for name, value in limit.items():
+        setattr(settings, name, value)
+    size = len(data.q)
+    cones = [clarabel.ZeroConeT(data.equalities)] + [clarabel.PSDTriangleConeT(m) for m in data.cone_orders]
+    solution = clarabel.DefaultSolver(sparse.csc_matrix((size, size)), data.q, data.A, data.b, cones, settings).solve()
+    raw = str(solution.status).split(".")[-1]
+    present = solution.x is not None and solution.z is not None
+    status = "optimal_inaccurate" if raw == "InsufficientProgress" and present else _STATUS.get(raw)
+    if status is None:
+        return f"solver_error: Clarabel stopped with {raw}", None
+    return status, (np.asarray(solution.x, dtype=float) if status in _SOLUTION_PRESENT else None)
+
+
 def solve_rate_lmi(system: Any, rho_lo: Any, rho_hi: Any, delta: Any, cells: int = DEFAULT_CELLS) -> RateSolution:
     """Maximise the Tc-scaled margin of (ratedecrease) for P piecewise affine on ``cells`` uniform cells (1: affine)."""
-    import cvxpy as cp  # deferred on purpose: the exact checker never loads a solver
-
     rho = rho_interval(system, rho_lo, rho_hi)
     rate = nonnegative(delta, "delta")
     grid = uniform_grid(*rho, cells)
     kind = AFFINE if cells == 1 else PIECEWISE_AFFINE
     pieces = decrease_pieces(rho, rate, grid)
     start = time.perf_counter()
-    problem, Q, t = _build(system, grid, pieces)
+    data = conic_data(system, grid, pieces)
     limit = solver_options("a rate-class solve")
-    try:
-        if limit is None:  # the command's budget is spent: no solve, no candidate
-            raise _BudgetSpent
-        with warnings.catch_warnings():  # "solution may be inaccurate": the status says so, the exact check decides
-            warnings.simplefilter("ignore", UserWarning)
-            problem.solve(
-                solver=cp.CLARABEL,
-                tol_gap_abs=LMI_SOLVER_EPS,
-                tol_gap_rel=LMI_SOLVER_EPS,
-                tol_feas=LMI_SOLVER_EPS,
-                max_iter=200,
-                **limit,
-                accept_unknown=True,  # keep the iterate of an InsufficientProgress stop (cvxpy: optimal_inaccurate)
-            )
-        status = str(problem.status)
-    except cp.error.SolverError as exc:
-        status = f"solver_error: {exc}"
-    except _BudgetSpent:
-        status = BUDGET_SPENT
+    if limit is None:  # the command's budget is spent: no solve, no candidate
+        status, z = BUDGET_SPENT, None
+    else:
+        status, z = _solve_conic(data, limit)
     seconds = time.perf_counter() - start
-    values = [q.value for q in Q]
-    present = status in cp.settings.SOLUTION_PRESENT
-    # whatever the status, finite values are a candidate: the exact check decides (a fresh problem: after a solver
-    # error or an infeasible stop its values are None)
-    if t.value is None or not np.isfinite(t.value) or any(v is None or not np.all(np.isfinite(v)) for v in values):
+    present = status in _SOLUTION_PRESENT
+    # whatever the status, finite values are a candidate: the exact check decides
+    if z is None or not np.all(np.isfinite(z)):
         return RateSolution(None, grid, kind, rho, rate, float("-inf"), status, len(pieces), seconds, present)
-    vertices = tuple((v + v.T) / 2 for v in values)
-    return RateSolution(vertices, grid, kind, rho, rate, float(t.value), status, len(pieces), seconds, present)
-
-
-class _BudgetSpent(Exception):
-    """The command's budget was spent before the solve could start."""
+    vertices = tuple(np.array([[z[c] for c in row] for row in entries]) for entries in data.vertex_entries)
+    return RateSolution(vertices, grid, kind, rho, rate, float(z[0]), status, len(pieces), seconds, present)
 
 
 def candidate_certificate(
@@ -317,4 +405,14 @@ def candidate_certificate(
     return RateCertificate(system, solution.rho, solution.delta, solution.kind, matrices, grid, meta=info)
 
 
-__all__ = ["DEFAULT_CELLS", "RateSolution", "candidate_certificate", "piece_maps", "solve_rate_lmi", "vertex_maps"]
+__all__ = [
+    "DEFAULT_CELLS",
+    "ConicData",
+    "RateSolution",
+    "candidate_certificate",
+    "conic_data",
+    "cvxpy_statement",
+    "piece_maps",
+    "solve_rate_lmi",
+    "vertex_maps",
+]

@@ -236,3 +236,23 @@ def test_upper_bound_strategies_plug_in():
     )
     assert {u.strategy for u in enclosure.proved_uppers} == {"infinity-norm", "quadratic"}
     assert enclosure.upper.strategy == "quadratic" and enclosure.upper.value < 6  # |A_2|_inf = 6
+
+
+def test_the_lyndon_test_is_the_rotation_definition_and_counts_by_witts_formula():
+    """smp's candidates are the Lyndon words (each cyclic class once): every word over 1-3 letters up to length 8
+    is Lyndon exactly when it is strictly smaller than all its proper rotations, and there are
+    (1/n) sum_{d | n} mu(d) k^(n/d) of each length n (Witt's formula)."""
+    import itertools
+
+    from certify.engine.jsr.smp import _is_lyndon
+
+    def mobius(n):
+        return int(sp.mobius(n))
+
+    for letters in (1, 2, 3):
+        for length in range(1, 9):
+            words = list(itertools.product(range(letters), repeat=length))
+            lyndon = [w for w in words if _is_lyndon(w)]
+            assert lyndon == [w for w in words if all(w < w[i:] + w[:i] for i in range(1, length))]
+            witt = sum(mobius(d) * letters ** (length // d) for d in range(1, length + 1) if length % d == 0)
+            assert len(lyndon) * length == witt, (letters, length)

@@ -53,7 +53,13 @@ def canonical(word: Sequence[int]) -> Word:
 
 
 def _is_lyndon(word: Word) -> bool:
-    return all(word < word[i:] + word[:i] for i in range(1, len(word)))
+    """``word`` is strictly smaller than each of its proper rotations: Duval's scan, in one pass, finds its first
+    Lyndon factor, which is the whole word exactly when it is one (the rotations test was a tenth of a JSR search)."""
+    k, j = 0, 1
+    while j < len(word) and word[k] <= word[j]:
+        k = 0 if word[k] < word[j] else k + 1
+        j += 1
+    return j == len(word) and k == 0
 
 
 def _growth(products: np.ndarray, logs: np.ndarray, length: int) -> np.ndarray:

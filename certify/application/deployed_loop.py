@@ -200,7 +200,6 @@ def deployed_loop(
     region_clip: Any = None,
     dwell_jump: Any = None,
     convex_region: bool = True,
-    convex_greedy: bool = False,
     scenarios: bool = True,
     falsify: bool = True,
     greedy: bool = True,
@@ -216,10 +215,10 @@ def deployed_loop(
     ``residuals``: None or (nu_bar, eps_u_bar) of (g).  ``region_clip`` overrides the clip the regional
     analysis uses (default: the given clip if its box is certified, else the recommended clip).
     ``convex_region``: when the given clip's box has no quadratic certificate (and is not refuted), solve the
-    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 1 s);
-    ``convex_greedy`` adds the greedy adversaries to its falsification (about 70 s more on the paper's clip).  The
-    remaining switches skip parts (scenario classification, falsification, the trade-off curve, the own
-    optima) or bound the work of the protected-range chain (links each way; 0 skips it).
+    convex regional certificate on the given clip too (:mod:`certify.deployed_convex`, about 1 s).  ``greedy``
+    adds the greedy-u and greedy-V adversaries to both falsifications (compiled into the simulator's loop: about
+    0.5 s on the paper's clip).  The remaining switches skip parts (scenario classification, falsification, the
+    trade-off curve, the own optima) or bound the work of the protected-range chain (links each way; 0 skips it).
     """
     domain = Domain.of(a_range, d_range, clip, u_max)
     res = (
@@ -231,7 +230,7 @@ def deployed_loop(
     analysed, reason = _analysed_clip(quadratic_box, base["recommended"], region_clip)
     wanted = convex_region and not quadratic_box.certified and base["box"].result.verdict is not Verdict.REFUTED
     convex = deployed_convex.solve(system, domain) if wanted else None
-    evidence = deployed_convex.falsify(convex, greedy=convex_greedy) if falsify and convex else None
+    evidence = deployed_convex.falsify(convex, greedy=greedy) if falsify and convex else None
     base.update(analysed_clip=analysed, analysed_reason=reason, convex=convex, convex_falsification=evidence)
     if analysed is None:
         return _finish(DeployedLoopResult(region=None, **base))

@@ -119,7 +119,6 @@ def run(args) -> int:
         box_certifier=classes.certifier(refute=True),
         region_clip=region_clip,
         falsify=not args.fast,
-        convex_greedy=True,  # certify region is the full evidence: greedy-u and greedy-V on B too (about 70 s)
         tradeoff_points=0 if args.fast else 6,
     )
     doc = region_document(result)

@@ -46,6 +46,7 @@ import numpy as np
 
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import rationalize_symmetric
+from certify.engine.clarabel_form import STATUS_NAMES, triangle
 from certify.engine.family import System, is_family, rho_interval
 from certify.engine.lmi import scaled_generator, to_original
 from certify.engine.rate.certificate import RateCertificate
@@ -293,7 +294,7 @@ def conic_data(system: System, grid: Sequence[Fraction], pieces: Sequence[Decrea
         for i in range(order):
             for k in range(order):
                 column_of[offset + i + order * k] = index[(min(i, k), max(i, k))]
-        for i, k in _triangle(order):  # Clarabel's order: upper triangle, column major, off-diagonals x sqrt 2
+        for i, k in triangle(order):  # Clarabel's order: upper triangle, column major, off-diagonals x sqrt 2
             psd_rows.append(len(eq.rhs) + len(psd_rows))
             psd_cols.append(index[(i, k)])
             psd_vals.append(-1.0 if i == k else -math.sqrt(2.0))
@@ -310,22 +311,8 @@ def conic_data(system: System, grid: Sequence[Fraction], pieces: Sequence[Decrea
     return ConicData(A, b, q, len(eq.rhs), tuple(order for _, order in blocks), tuple(vertex_entries))
 
 
-def _triangle(order: int) -> list[tuple[int, int]]:
-    return [(i, k) for k in range(order) for i in range(k + 1)]
-
-
-#: Clarabel's status -> the name cvxpy gives it (with ``accept_unknown``: InsufficientProgress with a solution is
-#: optimal_inaccurate); a status cvxpy reports as a solver error is one here too
-_STATUS = {
-    "Solved": "optimal",
-    "AlmostSolved": "optimal_inaccurate",
-    "PrimalInfeasible": "infeasible",
-    "AlmostPrimalInfeasible": "infeasible_inaccurate",
-    "DualInfeasible": "unbounded",
-    "AlmostDualInfeasible": "unbounded_inaccurate",
-    "MaxIterations": "user_limit",
-    "MaxTime": "user_limit",
-}
+#: the Clarabel statuses cvxpy reports as a solver error (no candidate through cvxpy, none here)
+_SOLVER_ERRORS = ("InsufficientProgress", "NumericalError", "CallbackTerminated", "Unsolved")
 #: statuses whose iterate is returned as a candidate (cvxpy's SOLUTION_PRESENT)
 _SOLUTION_PRESENT = ("optimal", "optimal_inaccurate", "user_limit")
 
@@ -346,9 +333,12 @@ def _solve_conic(data: ConicData, limit: dict[str, Any]) -> tuple[str, np.ndarra
     solution = clarabel.DefaultSolver(sparse.csc_matrix((size, size)), data.q, data.A, data.b, cones, settings).solve()
     raw = str(solution.status).split(".")[-1]
     present = solution.x is not None and solution.z is not None
-    status = "optimal_inaccurate" if raw == "InsufficientProgress" and present else _STATUS.get(raw)
-    if status is None:
+    if raw == "InsufficientProgress" and present:  # cvxpy's accept_unknown: the kept iterate
+        status = "optimal_inaccurate"
+    elif raw in _SOLVER_ERRORS or raw not in STATUS_NAMES:
         return f"solver_error: Clarabel stopped with {raw}", None
+    else:
+        status = STATUS_NAMES[raw]  # cvxpy's names
     return status, (np.asarray(solution.x, dtype=float) if status in _SOLUTION_PRESENT else None)
 
 

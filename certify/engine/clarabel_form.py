@@ -183,6 +183,20 @@ def status_name(status: Any) -> str:
     return STATUS_NAMES.get(raw, f"clarabel_{raw}")
 
 
+def clarabel_settings(eps: float, max_iter: int, overrides: dict[str, Any]) -> Any:
+    """Clarabel's settings as cvxpy would pass them: quiet, gap and feasibility tolerances ``eps``, ``max_iter``, then
+    ``overrides`` (the solver attempt's, the budget's time limit)."""
+    import clarabel  # deferred on purpose: certify verify and the exact checker never load a solver
+
+    options = clarabel.DefaultSettings()
+    options.verbose = False
+    options.tol_gap_abs = options.tol_gap_rel = options.tol_feas = eps
+    options.max_iter = max_iter
+    for name, value in overrides.items():
+        setattr(options, name, value)
+    return options
+
+
 def solve(
     K_lo: np.ndarray, K_hi: np.ndarray, contraction: float, eps: float, max_iter: int = 200, **settings: Any
 ) -> tuple[np.ndarray | None, float | None, str]:
@@ -199,12 +213,7 @@ def solve(
     n = math.isqrt(len(K_lo))
     P, q, A, b = conic_data(K_lo, K_hi, contraction)
     cones = [clarabel.ZeroConeT(1)] + [clarabel.PSDTriangleConeT(n) for _ in range(3)]
-    options = clarabel.DefaultSettings()
-    options.verbose = False
-    options.tol_gap_abs = options.tol_gap_rel = options.tol_feas = eps
-    options.max_iter = max_iter
-    for name, value in {**settings, **limit}.items():
-        setattr(options, name, value)
+    options = clarabel_settings(eps, max_iter, {**settings, **limit})
     try:
         solver = clarabel.DefaultSolver(P, q, A, b, cones, options)
     except AttributeError:  # a Clarabel whose binding reads more of scipy's matrix than Csc has
@@ -232,5 +241,6 @@ __all__ = [
     "Csc",
     "csc",
     "conic_data",
+    "clarabel_settings",
     "solve",
 ]

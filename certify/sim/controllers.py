@@ -208,7 +208,8 @@ def _checked_level(level: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         or not ((exponents >= 0) & (exponents <= MAX_LEVEL_EXPONENT)).all()
     ):
         raise ParameterError(
-            f"level exponents must be {terms} x 3 integers in [0, {MAX_LEVEL_EXPONENT}], got shape {exponents.shape}"
+            f"level exponents must be {terms} x 3 integers in [0, {MAX_LEVEL_EXPONENT}], got {exponents.dtype} of shape "
+            f"{exponents.shape}" + (f" in [{exponents.min()}, {exponents.max()}]" if exponents.size else "")
         )
     return T, exponents.astype(np.int64), coefficients
 

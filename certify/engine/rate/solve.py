@@ -46,7 +46,7 @@ import numpy as np
 
 from certify.engine.budget import BUDGET_SPENT, solver_options
 from certify.engine.certificate import rationalize_symmetric
-from certify.engine.clarabel_form import STATUS_NAMES, triangle
+from certify.engine.clarabel_form import STATUS_NAMES, clarabel_settings, triangle
 from certify.engine.family import System, is_family, rho_interval
 from certify.engine.lmi import scaled_generator, to_original
 from certify.engine.rate.certificate import RateCertificate
@@ -322,12 +322,7 @@ def _solve_conic(data: ConicData, limit: dict[str, Any]) -> tuple[str, np.ndarra
     import clarabel  # deferred on purpose: the exact checker never loads a solver
     from scipy import sparse
 
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = LMI_SOLVER_EPS
-    settings.max_iter = 200
-    for name, value in limit.items():
-        setattr(settings, name, value)
+    settings = clarabel_settings(LMI_SOLVER_EPS, 200, limit)
     size = len(data.q)
     cones = [clarabel.ZeroConeT(data.equalities)] + [clarabel.PSDTriangleConeT(m) for m in data.cone_orders]
     solution = clarabel.DefaultSolver(sparse.csc_matrix((size, size)), data.q, data.A, data.b, cones, settings).solve()

@@ -92,22 +92,12 @@ def _solve(problem: Any) -> str:
         return f"solver_error: {exc}"
 
 
-def _decrease_map(J: np.ndarray, G: np.ndarray, Tc: float) -> np.ndarray:
-    """K with vec(M) = K vec(P~) (column-major) for M = (P~ - J P~ J)/Tc - (G^T P~ J + J P~ G) - Tc G^T P~ G:
-    the decrease side of the ends' LMI, linear in P~, so one compiled problem serves every system and box."""
-
-    def decrease(P: np.ndarray) -> np.ndarray:
-        return np.asarray((P - J @ P @ J) / Tc - (G.T @ P @ J + J @ P @ G) - Tc * (G.T @ P @ G))
-
-    basis = [np.eye(9)[j].reshape(3, 3, order="F") for j in range(9)]
-    return np.column_stack([decrease(E).reshape(9, order="F") for E in basis])
-
-
 class PrimalProblem:
     """The P-form SDP of :func:`_primal`, parametrised (DPP) and compiled once per objective form: ``"direction"``
     (min d^T P~ d) or ``"balanced"`` (min tau with both directions' values under tau / target^2).
 
-    Parameters: the two ends' decrease maps (:func:`_decrease_map`), the contraction c, the four corner vectors
+    Parameters: the two ends' decrease maps (:func:`certify.engine.lmi.endpoint_values`: vec((P~ - A~^T P~ A~)/Tc)
+    = K vec P~, the map the endpoint LMI uses), the contraction c, the four corner vectors
     v~ and (u_max/k2)^2 of the Schur blocks, and the objective's d d^T (and 1/target^2).
     """
 
@@ -177,8 +167,8 @@ def _primal(
 ) -> tuple[np.ndarray | None, str]:
     """P-form SDP (the reference step, the regime jump, or the balanced objective); returns (P~ as floats or
     None, status)."""
-    S, J, G, corners, t2 = _floats(system, domain)
-    maps = [_decrease_map(J, Gi, float(system.Tc)) for Gi in G]
+    S, _, _, corners, t2 = _floats(system, domain)
+    maps = lmi.endpoint_values(system, *domain.rho_box)
     step = S @ np.array([float(x) for x in ellipsoid.step_direction()])
     jump = S @ np.array([float(x) for x in ellipsoid.jump_direction(system)])
     if objective == "balanced":

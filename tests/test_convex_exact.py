@@ -1,6 +1,8 @@
 """The exact checker of ``certify.convex/1`` on hand-made certificates (no solver): every vertex, the Hessian
 identity, H > 0 exactly (not by float), Q > 0, decay <= 1 for a family, both ends of the family's interval."""
 
+import dataclasses
+import json
 from fractions import Fraction
 
 import pytest
@@ -9,12 +11,13 @@ from _strategies import fractions
 from hypothesis import given
 from hypothesis import strategies as st
 
-from certify.engine.convex.certificate import ConvexCertificate
+from certify.engine.convex.certificate import ConvexCertificate, load, loads
 from certify.engine.convex.check import check_convex_certificate
 from certify.engine.convex.hessian import hessian_basis, hessian_form
 from certify.engine.convex.roots import integer_root, root_lower, root_upper
 from certify.engine.sos.coordinates import identity
 from certify.engine.sos.polynomial import gram_form
+from certify.errors import CertificateFormatError
 
 F = Fraction
 
@@ -222,3 +225,120 @@ def test_the_decay_bound_takes_the_smallest_margin_whichever_vertex_has_it(order
     V = lambda x, y: x**4 + x**2 * y**2 + y**4
     assert V(F(1, 2), 0) == V(1, 0) / 16  # the yardstick: A_1 at (1, 0)
     assert check.decay_upper >= F(1, 16)
+
+
+def _scaled(M, factor):
+    return tuple(tuple(factor * x for x in row) for row in M)
+
+
+@pytest.mark.parametrize(("q_factor", "scale"), [(2, 1), (1, 2), (3, 5)], ids=["Q=2I", "scale=2", "Q=3I,scale=5"])
+def test_the_decay_bound_divides_by_the_gershgorin_bound_of_Q_and_multiplies_by_scale(q_factor, scale):
+    """V = q (x^4 + x^2 y^2 + y^4) with A = diag(1/2, 1/3): V(A y) <= V(y)/16, with equality at y = (1, 0), whatever
+    q and scale.  S = q (V - V(A y)) / scale: the proved c = 1 - scale min lambda(S) / lambda_max(Q) must be >= 1/16
+    (sound) and within 1e-6 of it (the formula: min lambda(S) = q 15/(16 scale), lambda_max(Q) = q; a bound that
+    multiplied by lambda_max(Q), divided by scale or over-estimated lambda_max(Q) misses one of the two)."""
+    q, scale = F(q_factor), F(scale)
+    hand = hand_certificate()
+    cert = ConvexCertificate(
+        degree=4,
+        coordinates=identity(2),
+        Q=_scaled(hand.Q, q),
+        H=_scaled(hand.H, q),
+        S=(_scaled(hand.S[0], q / scale),),
+        matrices=(hand.matrices[0],),
+        scale=scale,
+    )
+    check = check_convex_certificate(cert)
+    assert check.valid, check.reasons
+    assert F(1, 16) <= check.decay_upper <= F(1, 16) + F(1, 10**6)
+    assert check.jsr_upper >= 0.5  # (1/16)^(1/4): the spectral radius of diag(1/2, 1/3)
+
+
+def test_the_check_report_names_every_field_with_its_exact_value():
+    """``to_json`` is what ``certify check`` and the reports print: every key, the exact decay and its proved bound."""
+    check = check_convex_certificate(hand_certificate())
+    out = check.to_json()
+    assert set(out) == {"valid", "reasons", "degree", "decay", "decay_upper", "jsr_upper", "margins", "seconds"}
+    assert out["valid"] is True and out["reasons"] == [] and out["degree"] == 4 and out["decay"] == "1"
+    assert F(out["decay_upper"]) == check.decay_upper and out["jsr_upper"] == check.jsr_upper
+    assert out["margins"] == list(check.margins) and len(out["margins"]) == 2 and out["seconds"] == check.seconds
+    bad = check_convex_certificate(hand_certificate(matrices=(_m([[2, 0], [0, 1]]), _m([[F(1, 3), 0], [0, F(1, 2)]]))))
+    assert bad.to_json()["valid"] is False and bad.to_json()["decay_upper"] is None and bad.to_json()["reasons"]
+
+
+def _family_text(**replace) -> str:
+    obj = family_certificate().to_json()
+    obj.update(replace)
+    return json.dumps(obj)
+
+
+def test_a_family_file_round_trips_and_its_rho_must_be_two_exact_ends():
+    assert loads(_family_text()) == family_certificate()
+    for rho in (["0", "1", "2"], ["0"], "01", {"0": "1"}):
+        with pytest.raises(CertificateFormatError, match=r"rho must be a list \[rho_L, rho_U\]"):
+            loads(_family_text(rho=rho))
+
+
+@pytest.mark.parametrize("end", [0, 1])
+def test_a_bad_rho_end_is_named_in_the_error(end):
+    rho = ["0", "1"]
+    rho[end] = "one"
+    with pytest.raises(CertificateFormatError, match=rf"rho\[{end}\]"):
+        loads(_family_text(rho=rho))
+
+
+def test_a_file_error_names_the_file(tmp_path):
+    path = tmp_path / "norm.json"
+    path.write_text(_family_text()[:-1], encoding="utf-8")  # truncated: not JSON
+    with pytest.raises(CertificateFormatError, match="norm.json"):
+        load(path)
+    with pytest.raises(CertificateFormatError, match="convex certificate"):
+        loads("{")
+    path.write_bytes(b"\xff\xfe{")
+    with pytest.raises(CertificateFormatError, match="norm.json is not UTF-8 text"):
+        load(path)
+
+
+def test_a_matrices_file_round_trips_with_its_meta_and_its_hash_covers_every_matrix():
+    """The vertex-matrices mode (no family, no rho) through JSON: the same certificate, its meta kept, still valid;
+    the stored hash covers each vertex matrix (a changed entry of the second one is a different content)."""
+    cert = dataclasses.replace(hand_certificate(), meta={"generator": "hand", "note": "x^4 + x^2 y^2 + y^4"})
+    obj = cert.to_json()
+    assert "rho" not in obj and "family" not in obj and len(obj["matrices"]) == 2
+    back = loads(json.dumps(obj))
+    assert back == cert and back.matrices == cert.matrices and back.family is None and back.rho is None
+    assert back.meta == cert.meta and back.stored_sha256 == cert.sha256()
+    assert check_convex_certificate(back).valid
+    other = hand_certificate(matrices=(cert.matrices[0], _m([[F(1, 3), 0], [0, F(1, 4)]])))
+    assert other.sha256() != cert.sha256()
+    obj["matrices"][1][1][1] = "1/4"
+    assert (
+        check_convex_certificate(loads(json.dumps(obj))).reasons[-1] == "the stored sha256 does not match the content"
+    )
+
+
+@pytest.mark.parametrize(
+    "stored", ["0" * 63, "X" * 64, "A" * 64, 5, ["a"] * 64, None], ids=["63", "X", "upper", "int", "list", "null"]
+)
+def test_a_stored_hash_must_be_64_lower_case_hex_digits(stored):
+    obj = hand_certificate().to_json()
+    obj["sha256"] = stored
+    with pytest.raises(CertificateFormatError, match="sha256 must be 64 lower-case hex digits"):
+        loads(json.dumps(obj))
+
+
+@pytest.mark.parametrize("field", ["decay", "scale"])
+def test_a_bad_decay_or_scale_is_named_in_the_error(field):
+    obj = hand_certificate().to_json()
+    obj[field] = "half"
+    with pytest.raises(CertificateFormatError, match=rf"^{field} must be"):
+        loads(json.dumps(obj))
+
+
+def test_a_family_file_without_its_interval_is_refused_by_name():
+    obj = family_certificate().to_json()
+    del obj["rho"]
+    with pytest.raises(
+        CertificateFormatError, match="missing field 'rho' \\(a family certificate needs its interval\\)"
+    ):
+        loads(json.dumps(obj))

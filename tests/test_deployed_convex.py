@@ -155,3 +155,50 @@ def test_without_a_dwell_claim_the_regimes_item_says_why_and_claims_nothing(regi
     finding = items.assumption_regimes(SimpleNamespace(deployed=_deployed(region, dwell=False)))
     assert finding.status is Status.INCONCLUSIVE and finding.data == {}
     assert finding.detail == "no dwell-time theorem: no dwell time keeps the state in B"
+
+
+def _loop(box="certified", convex=None, certificate=True, analysed_clip=(F(1, 2), F(12)), dwell=1):
+    """A duck-typed DeployedLoopResult for ``_verdict``: the box's verdict, the convex region, the ellipsoid
+    certificate, the clip it was found for (DOMAIN's clip (1/2, 12) by default) and its dwell samples."""
+    return SimpleNamespace(
+        analysed_clip=analysed_clip,
+        domain=DOMAIN,
+        box=SimpleNamespace(result=SimpleNamespace(verdict=Verdict(box)), certified=box == "certified"),
+        convex=convex,
+        certificate=object() if certificate else None,
+        analysed_reason="the recommended clip",
+        dwell=None if dwell is None else SimpleNamespace(samples=None if dwell == "none" else dwell),
+    )
+
+
+NO_REGION = "no regional certificate for the given clip ({})"
+ELLIPSOID = "rho coverage, no saturation from E and the dwell time are proved for the given clip"
+BALL = "rho coverage, no saturation from B (the unit ball of a convex norm) and the dwell time are proved for the given clip"
+
+
+def test_the_region_verdict_of_every_branch(region):
+    """Each line of ``certify region``'s verdict with its reason: a refuted box wins over every certificate, the
+    convex region only with its dwell claim, the ellipsoid only on a certified box, for the given clip, with a dwell."""
+    invalid = _tampered(
+        region, lambda o: o["claims"].__setitem__("regime_jump", str(2 * F(o["claims"]["regime_jump"])))
+    )
+    inconclusive, certified = Verdict.INCONCLUSIVE, Verdict.CERTIFIED
+    cases = [
+        (
+            _loop(box="refuted", convex=region),
+            (Verdict.REFUTED, "the rho box of the clip is refuted: some rho sequence in it diverges"),
+        ),
+        (_loop(convex=region, certificate=False, dwell=None), (certified, BALL)),
+        (_loop(box="inconclusive"), (inconclusive, "the rho box of the clip is not certified")),
+        (_loop(box="inconclusive", convex=invalid), (inconclusive, "the rho box of the clip is not certified")),
+        (_loop(certificate=False), (inconclusive, NO_REGION.format("the recommended clip"))),
+        (_loop(certificate=False, convex=invalid), (inconclusive, NO_REGION.format(deployed_convex.summary(invalid)))),
+        (_loop(analysed_clip=(F(8594, 10000), F(12))), (inconclusive, NO_REGION.format("the recommended clip"))),
+        (_loop(analysed_clip=None), (inconclusive, NO_REGION.format("the recommended clip"))),
+        (_loop(dwell=None), (inconclusive, "no dwell time for the declared regime changes")),
+        (_loop(dwell="none"), (inconclusive, "no dwell time for the declared regime changes")),
+        (_loop(), (certified, ELLIPSOID)),
+        (_loop(convex=invalid), (certified, ELLIPSOID)),
+    ]
+    for i, (loop, expected) in enumerate(cases):
+        assert _verdict(loop) == expected, i

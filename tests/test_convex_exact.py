@@ -342,3 +342,55 @@ def test_a_family_file_without_its_interval_is_refused_by_name():
         CertificateFormatError, match="missing field 'rho' \\(a family certificate needs its interval\\)"
     ):
         loads(json.dumps(obj))
+
+
+def _identity(n, value=1):
+    return tuple(tuple(F(value) if i == j else F(0) for j in range(n)) for i in range(n))
+
+
+@pytest.mark.parametrize("n", [1, 8], ids=["n=1", "n=MAX_DIMENSION"])
+def test_the_smallest_and_largest_state_dimensions_are_accepted(n):
+    """V = |y|^2 (degree 2) for A = I/2 in dimension 1 and in the largest one a file may hold (8): Q = I, the
+    Hessian form 2 |u|^2 has H = 2 I, and V - V(A y) = 3/4 |y|^2 has S = 3/4 I."""
+    from certify.engine.convex.certificate import MAX_DIMENSION
+
+    assert MAX_DIMENSION == 8
+    cert = ConvexCertificate(
+        degree=2,
+        coordinates=identity(n),
+        Q=_identity(n),
+        H=_identity(n, 2),
+        S=(_identity(n, F(3, 4)),),
+        matrices=(_identity(n, F(1, 2)),),
+    )
+    assert check_convex_certificate(cert).valid
+    assert loads(json.dumps(cert.to_json())) == cert
+
+
+@pytest.mark.parametrize(
+    "vertex",
+    [[], [[]], ["1"], [5], [["1"] * 9 for _ in range(9)]],
+    ids=["empty", "empty-row", "text-row", "number-row", "9x9"],
+)
+def test_a_vertex_matrix_that_is_not_n_x_n_with_n_from_1_to_8_is_refused(vertex):
+    obj = hand_certificate().to_json()
+    obj["matrices"][0] = vertex
+    with pytest.raises(CertificateFormatError, match=r"^matrices\[0\] must be n x n with 1 <= n <= 8"):
+        loads(json.dumps(obj))
+
+
+def test_each_failed_step_says_which_in_its_own_words():
+    """Q not > 0, T singular, a first vertex's S not > 0 (its own lambda_min printed), and a stored hash that does not
+    match: each reason names its step (the verdict alone would not tell a reviewer what to fix)."""
+    Q = _diag3(1, 1, -1)
+    check = check_convex_certificate(hand_certificate(V_Q=Q))
+    assert not check.valid and check.reasons[0] == "Q is not positive definite (lambda_min ~ -1)"
+    singular = dataclasses.replace(hand_certificate(), coordinates=_m([[1, 0], [0, 0]]))
+    assert check_convex_certificate(singular).reasons == ("the coordinate matrix T is singular",)
+    first_bad = hand_certificate(S=(_diag3(-15, 3, 1), hand_certificate().S[1]))
+    reasons = check_convex_certificate(first_bad).reasons
+    assert "S[0] is not positive definite (lambda_min ~ -15)" in reasons
+    obj = hand_certificate().to_json()
+    obj["sha256"] = "0" * 64
+    assert check_convex_certificate(loads(json.dumps(obj))).reasons == ("the stored sha256 does not match the content",)
+    assert 0 <= check.seconds < 60

@@ -3,6 +3,7 @@ identity, H > 0 exactly (not by float), Q > 0, decay <= 1 for a family, both end
 
 import dataclasses
 import json
+import re
 from fractions import Fraction
 
 import pytest
@@ -394,3 +395,58 @@ def test_each_failed_step_says_which_in_its_own_words():
     obj["sha256"] = "0" * 64
     assert check_convex_certificate(loads(json.dumps(obj))).reasons == ("the stored sha256 does not match the content",)
     assert 0 <= check.seconds < 60
+
+
+def _as_text(M):
+    return [[str(x) for x in row] for row in M]
+
+
+def test_text_numbers_become_the_same_exact_certificate():
+    """Every number given as text (as a file gives them) is stored as the exact Fraction: the same certificate,
+    the same hash, the same check (a validated copy stored under another name would leave the text behind)."""
+    hand = hand_certificate()
+    text = ConvexCertificate(
+        degree=4,
+        coordinates=_as_text(hand.coordinates),
+        Q=_as_text(hand.Q),
+        H=_as_text(hand.H),
+        S=[_as_text(S) for S in hand.S],
+        matrices=[_as_text(A) for A in hand.matrices],
+        decay="1",
+        scale="1",
+    )
+    assert text == hand and text.sha256() == hand.sha256()
+    for value in (text.decay, text.scale, text.Q[0][0], text.H[0][3], text.S[1][2][2], text.coordinates[0][0]):
+        assert type(value) is Fraction
+    assert all(type(x) is Fraction for A in text.matrices for row in A for x in row)
+    assert check_convex_certificate(text).valid
+
+
+@pytest.mark.parametrize("field", ["Q", "H", "S"])
+def test_a_gram_matrix_that_is_not_symmetric_is_refused(field):
+    """z^T Q z reads only Q's symmetric part, but the exact definiteness test reads the matrix as given: a file's
+    Gram matrices must be symmetric (Q[0][1] = 1 with Q[1][0] = 0 is refused, not symmetrised)."""
+    obj = hand_certificate().to_json()
+    target = obj[field][0] if field == "S" else obj[field]
+    target[0][1] = "1"
+    name = "S[0]" if field == "S" else field
+    with pytest.raises(CertificateFormatError, match=rf"^{re.escape(name)} must be symmetric"):
+        loads(json.dumps(obj))
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("degree", 40, "degree must be in"),
+        ("coordinates", [["1", "0"]], "coordinates must have 2 rows"),
+        ("Q", [["1"]], "Q must have 3 rows"),
+        ("H", [["1"]], "H must have 4 rows"),
+        ("decay", "0", "decay must be > 0"),
+        ("scale", "-1", "scale must be > 0"),
+    ],
+)
+def test_each_bad_field_is_named_in_its_error(field, value, message):
+    obj = hand_certificate().to_json()
+    obj[field] = value
+    with pytest.raises(CertificateFormatError, match=rf"^{re.escape(message)}"):
+        loads(json.dumps(obj))

@@ -3,13 +3,14 @@ identity, H > 0 exactly (not by float), Q > 0, decay <= 1 for a family, both end
 
 import dataclasses
 import json
+import math
 import re
 from fractions import Fraction
 
 import pytest
 import sympy as sp
 from _strategies import fractions
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from certify.engine.convex.certificate import ConvexCertificate, load, loads
@@ -17,7 +18,7 @@ from certify.engine.convex.check import check_convex_certificate
 from certify.engine.convex.hessian import hessian_basis, hessian_form
 from certify.engine.convex.roots import integer_root, root_lower, root_upper
 from certify.engine.sos.coordinates import identity
-from certify.engine.sos.polynomial import gram_form
+from certify.engine.sos.polynomial import gram_form, monomial_basis
 from certify.errors import CertificateFormatError
 
 F = Fraction
@@ -450,3 +451,45 @@ def test_each_bad_field_is_named_in_its_error(field, value, message):
     obj[field] = value
     with pytest.raises(CertificateFormatError, match=rf"^{re.escape(message)}"):
         loads(json.dumps(obj))
+
+
+@settings(max_examples=40)
+@given(
+    variables=st.integers(min_value=1, max_value=3),
+    half_degree=st.integers(min_value=1, max_value=3),
+    data=st.data(),
+)
+def test_hessian_form_equals_sympys_second_derivatives_of_any_form(variables, half_degree, data):
+    """sum_ij y_i y_j d_i d_j V by sympy's polynomial derivatives for an arbitrary form (no symmetry between the
+    variables, so an exponent taken from the wrong variable or a diagonal term counted twice shows), and the basis:
+    n C(n+d-2, d-1) monomials x^alpha y_i with |alpha| = d - 1."""
+    basis = monomial_basis(variables, 2 * half_degree)
+    coefficients = data.draw(st.lists(fractions(max_denominator=7), min_size=len(basis), max_size=len(basis)))
+    V = {m: c for m, c in zip(basis, coefficients, strict=True) if c}
+    xs, ys = sp.symbols(f"x:{variables}"), sp.symbols(f"y:{variables}")
+    gens = (*xs, *ys)
+    V_poly = sp.Poly.from_dict(
+        {m + (0,) * variables: sp.Rational(c.numerator, c.denominator) for m, c in V.items()}
+        or {(0,) * (2 * variables): 0},
+        *gens,
+        domain="QQ",
+    )
+    expected = sp.Poly(0, *gens, domain="QQ")
+    for i in range(variables):
+        for j in range(variables):
+            expected += V_poly.diff(xs[i]).diff(xs[j]) * sp.Poly(ys[i] * ys[j], *gens, domain="QQ")
+    assert {m: F(int(c.p), int(c.q)) for m, c in expected.terms() if c} == hessian_form(V, variables)
+    hb = hessian_basis(variables, half_degree)
+    assert len(hb) == len(set(hb)) == variables * math.comb(variables + half_degree - 2, half_degree - 1)
+    assert all(sum(w[variables:]) == 1 and sum(w[:variables]) == half_degree - 1 for w in hb)
+
+
+@pytest.mark.parametrize(("variables", "half_degree"), [(0, 2), (2, 0)])
+def test_a_hessian_basis_needs_a_variable_and_a_positive_degree(variables, half_degree):
+    with pytest.raises(ValueError, match="a Hessian basis needs variables >= 1 and half_degree >= 1"):
+        hessian_basis(variables, half_degree)
+
+
+def test_a_form_of_the_wrong_length_is_refused():
+    with pytest.raises(ValueError, match="the form has an exponent of length 3, expected 2"):
+        hessian_form({(2, 0, 0): F(1)}, 2)

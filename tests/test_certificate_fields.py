@@ -76,18 +76,31 @@ SAMPLES = {
 }
 
 
-def test_every_kind_has_a_sample_and_declares_its_fields():
+@pytest.fixture(scope="session")
+def built():
+    """The samples built so far in this test run (each builder runs once per run, not once per test that needs it;
+    a session fixture, so every run, mutmut's per-mutant runs included, builds its own)."""
+    return {}
+
+
+def _sample(built, schema):
+    if schema not in built:
+        built[schema] = SAMPLES[schema]()
+    return built[schema]
+
+
+def test_every_kind_has_a_sample_and_declares_its_fields(built):
     assert set(SAMPLES) == set(kinds.KINDS), "a new certificate kind needs a sample in SAMPLES"
     for schema, kind in kinds.KINDS.items():
-        doc = SAMPLES[schema]().to_json()
+        doc = _sample(built, schema).to_json()
         assert set(doc) <= set(kind.fields), (schema, sorted(set(doc) - set(kind.fields)))
 
 
 @pytest.fixture(scope="module", params=sorted(kinds.KINDS))
-def sample_file(request, tmp_path_factory):
+def sample_file(request, tmp_path_factory, built):
     schema = request.param
     path = tmp_path_factory.mktemp("fields") / "cert.json"
-    doc = SAMPLES[schema]().to_json()
+    doc = _sample(built, schema).to_json()
     path.write_text(json.dumps(doc), encoding="utf-8")
     return schema, doc, path
 

@@ -493,3 +493,50 @@ def test_a_hessian_basis_needs_a_variable_and_a_positive_degree(variables, half_
 def test_a_form_of_the_wrong_length_is_refused():
     with pytest.raises(ValueError, match="the form has an exponent of length 3, expected 2"):
         hessian_form({(2, 0, 0): F(1)}, 2)
+
+
+def test_the_constructor_stores_exact_copies_of_rho_and_meta():
+    """rho given as text is stored as Fractions, meta given as any mapping as a dict (validated copies, not the
+    caller's objects), and a one-point interval rho_L = rho_U is a family certificate like any other."""
+    import types
+
+    cert = dataclasses.replace(family_certificate(), rho=("0", "1"), meta=types.MappingProxyType({"by": "hand"}))
+    assert cert.rho == (F(0), F(1)) and all(type(r) is Fraction for r in cert.rho)
+    assert type(cert.meta) is dict and cert.meta == {"by": "hand"}
+    assert check_convex_certificate(cert).valid
+    point = family_certificate(rho=(F(1, 2), F(1, 2)))
+    assert point.rho == (F(1, 2), F(1, 2)) and check_convex_certificate(point).valid
+    with pytest.raises(CertificateFormatError, match=r"rho must be \[rho_L, rho_U\] with rho_L <= rho_U"):
+        dataclasses.replace(family_certificate(), rho=(F(1), F(0)))
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (dict(rho=("0", "1", "2")), r"rho must be a pair \[rho_L, rho_U\], got"),
+        (dict(rho=("zero", "1")), r"rho\[0\] must be"),
+        (dict(rho=("0", "one")), r"rho\[1\] must be"),
+        (dict(family=(FAMILY[0], FAMILY[1], FAMILY[1])), r"family must be the pair \(A0, A1\)"),
+        (dict(family=(_m([[1, 0]]), FAMILY[1])), r"family\.A0 must have 2 rows, found 1"),
+        (dict(family=(FAMILY[0], _m([[1, 0]]))), r"family\.A1 must have 2 rows"),
+    ],
+    ids=["rho-3", "rho0", "rho1", "family-3", "A0", "A1"],
+)
+def test_a_bad_family_or_interval_is_refused_by_name(edit, message):
+    with pytest.raises(CertificateFormatError, match=rf"^{message}"):
+        dataclasses.replace(family_certificate(), **edit)
+
+
+def test_between_one_and_sixteen_vertex_matrices():
+    """V = x^2 for 16 matrices (1/2), the most a file may list, is accepted; none is refused."""
+    from certify.engine.convex.certificate import MAX_MATRICES
+
+    assert MAX_MATRICES == 16
+    one = _m([[1]])
+    many = ConvexCertificate(
+        degree=2, coordinates=one, Q=one, H=_m([[2]]), S=(_m([[F(3, 4)]]),) * 16, matrices=(_m([[F(1, 2)]]),) * 16
+    )
+    assert check_convex_certificate(many).valid
+    for matrices in ((), (_m([[F(1, 2)]]),) * 17):
+        with pytest.raises(CertificateFormatError, match=r"^matrices must be a list of 1 to 16 square matrices"):
+            dataclasses.replace(many, matrices=matrices, S=(_m([[F(3, 4)]]),) * len(matrices))

@@ -285,16 +285,16 @@ def test_a_family_file_round_trips_and_its_rho_must_be_two_exact_ends():
 def test_a_bad_rho_end_is_named_in_the_error(end):
     rho = ["0", "1"]
     rho[end] = "one"
-    with pytest.raises(CertificateFormatError, match=rf"rho\[{end}\]"):
+    with pytest.raises(CertificateFormatError, match=rf"^rho\[{end}\] must be"):
         loads(_family_text(rho=rho))
 
 
 def test_a_file_error_names_the_file(tmp_path):
     path = tmp_path / "norm.json"
     path.write_text(_family_text()[:-1], encoding="utf-8")  # truncated: not JSON
-    with pytest.raises(CertificateFormatError, match="norm.json"):
+    with pytest.raises(CertificateFormatError, match=f"^{re.escape(str(path))} is not valid JSON"):
         load(path)
-    with pytest.raises(CertificateFormatError, match="convex certificate"):
+    with pytest.raises(CertificateFormatError, match="^convex certificate is not valid JSON"):
         loads("{")
     path.write_bytes(b"\xff\xfe{")
     with pytest.raises(CertificateFormatError, match="norm.json is not UTF-8 text"):

@@ -540,3 +540,10 @@ def test_between_one_and_sixteen_vertex_matrices():
     for matrices in ((), (_m([[F(1, 2)]]),) * 17):
         with pytest.raises(CertificateFormatError, match=r"^matrices must be a list of 1 to 16 square matrices"):
             dataclasses.replace(many, matrices=matrices, S=(_m([[F(3, 4)]]),) * len(matrices))
+
+
+def test_a_later_vertex_matrix_of_the_wrong_size_is_named():
+    obj = hand_certificate().to_json()
+    obj["matrices"][1] = [["1", "0"]]
+    with pytest.raises(CertificateFormatError, match=r"^matrices\[1\] must have 2 rows, found 1"):
+        loads(json.dumps(obj))

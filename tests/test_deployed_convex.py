@@ -202,3 +202,15 @@ def test_the_region_verdict_of_every_branch(region):
     ]
     for i, (loop, expected) in enumerate(cases):
         assert _verdict(loop) == expected, i
+
+
+def test_a_convex_region_without_an_a_step_claim_prints_no_a_steps(region):
+    """With d = 0 at rest (x2_rest_max = 0) the canonical claims have no a-step (None): the saturation sentence ends
+    with the d-steps and its data holds a_step None (the certificate is what the items read, duck-typed here)."""
+    cert = region.certificate
+    claims = dataclasses.replace(cert.claims, a_step=None)
+    deployed = SimpleNamespace(convex_certificate=SimpleNamespace(claims=claims, norm=cert.norm), domain=DOMAIN)
+    finding = items.assumption_saturation(SimpleNamespace(deployed=deployed))
+    low = format_lower_bound(claims.d_step, 6)
+    assert finding.detail.endswith(f"d-steps <= {low} (convex regional certificate certify.convex-region/1, exact)")
+    assert "a-steps" not in finding.detail and finding.data["a_step"] is None

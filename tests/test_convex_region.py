@@ -10,6 +10,8 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from certify.engine import kinds
 from certify.engine.convex import region_check, region_solve
@@ -387,3 +389,78 @@ def test_nothing_accepted_reports_the_first_failure_and_certifies_nothing(monkey
     result = solve_convex_region(PAPER, TIGHT, degree=2, objective="reference_step")
     assert not result.valid and result.certificate is None
     assert "failed the exact check" in result.status
+
+
+# the dwell search on its own (exact, no solver): every input, not only the paper clip's --------------------------
+
+
+def test_dwell_holds_at_its_boundaries():
+    """gamma^N <= 1 - beta exactly: equality holds, beta >= 1 never does (also when (1 - beta)^(2d) > 0 for an even
+    degree), N = 1 is the first window and N = 0 none."""
+    assert region_check.dwell_holds(F(1, 2), 1, 1, F(1, 2))  # (1/2)^1 = (1 - 1/2)^1: equality counts
+    assert not region_check.dwell_holds(F(1, 2), 1, 1, F(1, 2) + F(1, 10**30))
+    assert not region_check.dwell_holds(F(1, 16), 2, 1, F(3, 2))  # (1 - 3/2)^2 = 1/4 >= 1/16, but beta >= 1
+    assert not region_check.dwell_holds(F(1, 16), 2, 5, F(1))
+    assert not region_check.dwell_holds(F(1, 2), 1, 0, F(0))
+    assert region_check.dwell_holds(F(1, 2), 1, 1, F(0)) and region_check.dwell_holds(F(1, 2), 2, 2, F(1, 2))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    decay=st.one_of(
+        st.fractions(min_value=F(1, 10**6), max_value=F(999, 1000), max_denominator=10**6),
+        st.integers(min_value=1, max_value=10**5).map(lambda k: 1 - F(1, 10**6 + k)),  # decay near 1: N ~ 1e6
+    ),
+    degree=st.sampled_from([1, 2, 4, 6]),
+    beta=st.one_of(st.just(F(0)), st.fractions(min_value=0, max_value=F(999, 1000), max_denominator=10**4)),
+)
+def test_dwell_samples_is_the_least_N_that_holds(decay, degree, beta):
+    """The least N >= 1 with dwell_holds, for any decay in (0, 1) (near 1 too), degree and beta in [0, 1): the
+    galloping and the bisection may start anywhere, the answer is decided exactly at N and N - 1."""
+    N = region_check.dwell_samples(decay, degree, beta)
+    assert N is not None and N >= 1
+    assert region_check.dwell_holds(decay, degree, N, beta)
+    assert N == 1 or not region_check.dwell_holds(decay, degree, N - 1, beta)
+
+
+def test_dwell_samples_refuses_what_has_no_dwell_and_honours_its_limit():
+    assert region_check.dwell_samples(F(1, 2), 2, F(1)) is None  # beta >= 1
+    assert region_check.dwell_samples(F(1), 2, F(0)) is None  # no contraction
+    assert region_check.dwell_samples(F(0), 2, F(0)) is None  # decay must be > 0
+    N = region_check.dwell_samples(F(99, 100), 2, F(1, 2))
+    assert N == 138 and region_check.dwell_samples(F(99, 100), 2, F(1, 2), limit=N) == N  # (0.99^138 <= 1/4)
+    assert region_check.dwell_samples(F(99, 100), 2, F(1, 2), limit=N - 1) is None
+
+
+def test_jump_mass_bound_adds_both_masses_with_their_norms():
+    """beta >= J N(h) + A Tc u_max N(e_2), rounded up: each term with its own norm and factors (values chosen so that
+    a sum taken as a difference or a product as a quotient changes the result)."""
+    from types import SimpleNamespace
+
+    system = SimpleNamespace(Tc=F(1, 10))
+    domain = SimpleNamespace(u_max=F(20))
+    values = SimpleNamespace(jump_norm=F(3, 7), action_norm=F(5, 11))
+    beta = region_check.jump_mass_bound(system, domain, values, F(2), F(3))
+    exact = 2 * F(3, 7) + 3 * F(1, 10) * 20 * F(5, 11)
+    assert exact <= beta <= exact * (1 + F(1, 10**9))
+    assert region_check.jump_mass_bound(system, domain, values, F(0), F(0)) == 0
+
+
+@pytest.mark.parametrize("degree", [2, 6])
+@pytest.mark.parametrize("offset", [-137, -20, -7, -2, -1, 0, 1, 2, 9, 1000, 10**5])
+def test_dwell_samples_finds_the_least_N_from_any_float_seed(monkeypatch, degree, offset):
+    """The float seed only says where the exact search starts: from far below, just below, at, just above and far
+    above the least N (0.99^N <= (1/2)^degree: N = 138 at degree 2, 414 at degree 6, from 50-digit logarithms here)
+    the galloping and bisection end at the same N."""
+    mpmath.mp.dps = 50
+    expected = int(mpmath.ceil(degree * mpmath.log(mpmath.mpf(1) / 2) / mpmath.log(mpmath.mpf(99) / 100)))
+    assert expected == {2: 138, 6: 414}[degree]
+    monkeypatch.setattr(region_check, "_float_seed", lambda *_: max(1, expected + offset))
+    assert region_check.dwell_samples(F(99, 100), degree, F(1, 2)) == expected
+
+
+def test_a_decay_within_float_rounding_of_one_has_no_dwell_below_the_limit_and_no_crash():
+    """decay = 1 - 10^-20 is 1.0 as a float: the seed is the limit (no log of 1 in a denominator) and the exact
+    search decides that N > limit."""
+    assert region_check.dwell_samples(1 - F(1, 10**20), 2, F(1, 2)) is None
+    assert region_check.dwell_samples(1 - F(1, 10**20), 2, F(0)) == 1  # beta = 0: the first window already holds

@@ -24,7 +24,6 @@ safe side).  No solver is imported here.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -41,6 +40,7 @@ from certify.engine.rational import pow_upper, round_down, round_up
 from certify.engine.region import ellipsoid
 from certify.engine.region.certificate import dwell_statement
 from certify.engine.region.domain import Domain
+from certify.engine.region.dwell import samples_estimate
 from certify.engine.sos.polynomial import gram_form
 from certify.engine.system import SampledSystem
 
@@ -116,13 +116,17 @@ def dwell_holds(decay: Fraction, degree: int, samples: int, beta: Fraction) -> b
     return pow_upper(Fraction(decay), samples) <= (1 - beta) ** degree
 
 
+def _float_seed(decay: Fraction, degree: int, beta: Fraction, limit: int) -> int:
+    """Where :func:`dwell_samples`' exact search starts (a float estimate of the answer, never the answer itself)."""
+    return samples_estimate(Fraction(decay), degree, Fraction(beta), limit)
+
+
 def dwell_samples(decay: Fraction, degree: int, beta: Fraction, limit: int = 10**9) -> int | None:
     """The smallest N with :func:`dwell_holds` (None if beta >= 1, decay >= 1 or N > limit): a float seed, then
     galloping and bisection decided exactly (pow_upper(decay, N) does not increase with N)."""
     if not beta < 1 or not 0 < decay < 1:
         return None
-    seed = degree * math.log(float(1 - beta)) / math.log(float(decay)) if float(1 - beta) > 0 else limit
-    hi = max(1, min(limit, math.ceil(seed) if math.isfinite(seed) else limit))
+    hi = max(1, min(limit, _float_seed(decay, degree, beta, limit)))
     lo, step = 0, 1
     while not dwell_holds(decay, degree, hi, beta):
         if hi >= limit:

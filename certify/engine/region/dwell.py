@@ -99,20 +99,27 @@ def dwell_holds(gamma_squared: Fraction, samples: int, beta: Fraction) -> bool:
     return pow_upper(Fraction(gamma_squared), samples) <= (1 - beta) ** 2
 
 
-def _float_seed(g2: Fraction, beta: Fraction, limit: int) -> int:
-    """ceil(log(1 - beta) / log(gamma)) in floats: where :func:`dwell_samples`' exact search starts.
+def samples_estimate(factor: Fraction, degree: int, beta: Fraction, limit: int) -> int:
+    """ceil(degree log(1 - beta) / log(factor)) in floats, at most ``limit``: where an exact dwell search starts
+    (the least N with factor^N <= (1 - beta)^degree; factor = gamma^2 of an ellipsoid with degree 2, or a convex
+    norm's decay with its degree).
 
-    The logs are taken of the integers of the fractions, so a tiny 1 - beta does not underflow; where 1 - g2 is
-    below the float range the seed is the limit (g2^n then stays near 1, cheap to bound exactly).
+    The logs are taken of the integers of the fractions, so a tiny 1 - beta does not underflow; where 1 - factor is
+    below the float range the estimate is the limit (factor^n then stays near 1, cheap to bound exactly).
     """
     room = 1 - beta
     log_room = math.log(room.numerator) - math.log(room.denominator)
-    gap = float(1 - g2)
-    log_g2 = math.log1p(-gap) if gap < 0.5 else math.log(g2.numerator) - math.log(g2.denominator)
-    if log_g2 == 0:
+    gap = float(1 - factor)
+    log_factor = math.log1p(-gap) if gap < 0.5 else math.log(factor.numerator) - math.log(factor.denominator)
+    if log_factor == 0:
         return limit
-    estimate = log_room / (0.5 * log_g2)
+    estimate = log_room / (log_factor / degree)
     return math.ceil(estimate) if math.isfinite(estimate) and estimate < limit else limit
+
+
+def _float_seed(g2: Fraction, beta: Fraction, limit: int) -> int:
+    """:func:`samples_estimate` of the ellipsoid (degree 2): where :func:`dwell_samples`' exact search starts."""
+    return samples_estimate(g2, 2, beta, limit)
 
 
 def dwell_samples(gamma_squared: Fraction, beta: Fraction, limit: int = 10**9) -> int | None:

@@ -225,6 +225,8 @@ KINDS: tuple[Kind, ...] = (
                 "certify/engine/convex/region_check.py",
                 except_={
                     "describe": "the text of the claims for reports; the claims themselves are checked",
+                    "_float_seed": "where dwell_samples' exact search starts (a float estimate); from any start it ends "
+                    "at the same least N (tested from seeds far below and above)",
                     "ConvexRegionCheck.to_json": "serialisation of the check for reports; the verdict is .valid",
                 },
             ),

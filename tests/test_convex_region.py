@@ -464,3 +464,88 @@ def test_a_decay_within_float_rounding_of_one_has_no_dwell_below_the_limit_and_n
     search decides that N > limit."""
     assert region_check.dwell_samples(1 - F(1, 10**20), 2, F(1, 2)) is None
     assert region_check.dwell_samples(1 - F(1, 10**20), 2, F(0)) == 1  # beta = 0: the first window already holds
+
+
+# each claim's own exact test, apart from the canonical-claims comparison that would also catch it ----------------
+def _claim_items(monkeypatch, **claims):
+    """``region_check._claim_items`` on a duck-typed certificate of degree 2 whose norm values are chosen so that
+    every boundary is exact: V(e_1) = 4, V(h) = 9, N(h) = 1/4, x2 at rest 3, a_min = 1/10, max|d| = 8, M_w = 4,
+    M_e = 9, M_c = 4 at k2 = 2, u_max = 10, decay 1/2.  The canonical comparison is switched off (its own tests are
+    elsewhere): each item must stand on its own."""
+    from types import SimpleNamespace as NS
+
+    vals = NS(degree=2, step=F(4), jump=F(9), jump_norm=F(1, 4), action_norm=F(1))
+    monkeypatch.setattr(region_check, "norm_values", lambda *_: vals)
+    monkeypatch.setattr(region_check, "canonical_claims", lambda *_, **__: None)
+    given = dict(reference_step=F(1, 2), regime_jump=F(1, 3), d_step=F(1, 3), a_step=F(1, 9), x2_bound=F(100))
+    given.update(error_bound=F(3), action_bound=F(4), dwell=None)
+    given.update(claims)
+    w_M = given.pop("w_M", F(4))
+    x2_rest = given.pop("x2_rest", F(3))
+    cert = NS(
+        system=NS(k2=F(2), Tc=F(1, 10)),
+        domain=NS(a_range=(F(1, 10), F(1)), d_abs_max=F(8), x2_rest_max=x2_rest, u_max=F(10)),
+        norm=NS(decay=F(1, 2), degree=2),
+        claims=NS(**given),
+        w=NS(M=w_M),
+        error=NS(M=F(9)),
+        corners=[NS(M=F(4))] * 4,
+    )
+    items = region_check._claim_items(cert)
+    assert items.pop("claims are the canonical ones of this norm and domain") is False  # switched off above
+    return items
+
+
+STEP, JUMP, D_STEP = "reference step: b^(2d) V(e_1) <= 1", "regime jump: J^(2d) V(h) <= 1", "d-step: Dd^(2d) V(h) <= 1"
+A_STEP, X2 = "a-step at the worst rest x2", "x2 bound on B: (a_min X - max|d|)^(2d) >= M_w"
+ERROR = "error bound on B: e_B^(2d) >= M_e"
+ACTION = "action bound: u_bar <= u_max, u_bar^(2d) >= k2^(2d) M_c at the corners"
+DWELL = "dwell: decay^N <= (1 - beta)^(2d)"
+
+
+def test_every_claim_item_holds_at_its_exact_boundary(monkeypatch):
+    items = _claim_items(monkeypatch)
+    assert items == {STEP: True, JUMP: True, D_STEP: True, A_STEP: True, X2: True, ERROR: True, ACTION: True}
+    assert _claim_items(monkeypatch, reference_step=F(0), regime_jump=F(0), d_step=F(0), a_step=F(0))[STEP]
+
+
+@pytest.mark.parametrize(
+    ("claim", "value", "item"),
+    [
+        ("reference_step", F(1, 2) + F(1, 1000), STEP),  # 1.004: just above, far below 2
+        ("reference_step", F(-1, 10), STEP),  # a negative size is no claim, although (-1/10)^2 V(e_1) <= 1
+        ("regime_jump", F(1, 3) + F(1, 1000), JUMP),
+        ("regime_jump", F(-1, 10), JUMP),
+        ("d_step", F(1, 3) + F(1, 1000), D_STEP),
+        ("d_step", F(-1, 10), D_STEP),
+        ("a_step", F(1, 9) + F(1, 1000), A_STEP),
+        ("a_step", F(-1, 100), A_STEP),
+        ("a_step", None, A_STEP),  # no a-step claim although x2 at rest is 3
+        ("x2_bound", F(99), X2),  # room 1.9: 3.61 < 4 (with +max|d| or a_max it would pass)
+        ("error_bound", F(3) - F(1, 1000), ERROR),
+        ("error_bound", F(-3), ERROR),  # (-3)^2 >= 9, but a negative bound is no claim
+        ("action_bound", F(4) - F(1, 1000), ACTION),
+        ("action_bound", F(11), ACTION),  # above u_max
+    ],
+)
+def test_each_claim_item_fails_just_past_its_boundary(monkeypatch, claim, value, item):
+    items = _claim_items(monkeypatch, **{claim: value})
+    assert items[item] is False and all(ok for name, ok in items.items() if name != item)
+
+
+def test_the_small_room_and_zero_edges_of_the_x2_and_a_step_items(monkeypatch):
+    """room = a_min X - max|d| in (0, 1) (X = 85: room 1/2, M_w = 1/4) and room = 0 with M_w = 0 hold; no a-step claim
+    holds exactly when x2 at rest is 0; an error bound of 0 holds when M_e = 0 is not below it."""
+    assert _claim_items(monkeypatch, x2_bound=F(85), w_M=F(1, 4))[X2]
+    assert _claim_items(monkeypatch, x2_bound=F(80), w_M=F(0))[X2]
+    assert not _claim_items(monkeypatch, x2_bound=F(80))[X2]
+    assert _claim_items(monkeypatch, a_step=None, x2_rest=F(0))[A_STEP]
+
+
+def test_the_dwell_item_needs_the_x2_bound_and_the_least_window(monkeypatch):
+    """beta = J N(h) = 2 x 1/4 = 1/2 with decay 1/2 at degree 2: (1/2)^N <= 1/4 from N = 2 on."""
+    from types import SimpleNamespace as NS
+
+    assert _claim_items(monkeypatch, dwell=NS(samples=2, jump_mass=F(2), gain_mass=F(0)))[DWELL]
+    assert not _claim_items(monkeypatch, dwell=NS(samples=1, jump_mass=F(2), gain_mass=F(0)))[DWELL]
+    assert not _claim_items(monkeypatch, dwell=NS(samples=2, jump_mass=F(2), gain_mass=F(0)), x2_bound=F(99))[DWELL]

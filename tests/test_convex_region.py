@@ -549,3 +549,47 @@ def test_the_dwell_item_needs_the_x2_bound_and_the_least_window(monkeypatch):
     assert _claim_items(monkeypatch, dwell=NS(samples=2, jump_mass=F(2), gain_mass=F(0)))[DWELL]
     assert not _claim_items(monkeypatch, dwell=NS(samples=1, jump_mass=F(2), gain_mass=F(0)))[DWELL]
     assert not _claim_items(monkeypatch, dwell=NS(samples=2, jump_mass=F(2), gain_mass=F(0)), x2_bound=F(99))[DWELL]
+
+
+@pytest.fixture(scope="module")
+def degree_two():
+    """A degree-2 certificate of this kind (the ellipsoid inside it) on the tight clip of test_certificate_fields."""
+    tight = Domain.of(("1/10", "9/10"), ("0", "8"), ("10/9", "10"), "12000")
+    result = solve_convex_region(SampledSystem.paper(), tight, degree=2)
+    assert result.valid, result.status
+    return result.certificate
+
+
+def _six_digits(x: Fraction) -> bool:
+    """x is a decimal of at most six significant digits."""
+    e = int(mpmath.floor(mpmath.log10(mpmath.mpf(x.numerator) / x.denominator)))
+    return (x * F(10) ** (5 - e)).denominator == 1
+
+
+@pytest.mark.parametrize("which", ["region", "degree_two"])
+def test_the_canonical_claims_are_six_digit_decimals_on_their_safe_side_and_tight(request, which):
+    """Each claim against its exact value in 50-digit arithmetic (not certify's roots and roundings): sizes are the
+    largest 6-digit decimal below V(e_1)^(-1/2d), V(h)^(-1/2d) and the jump over x2 at rest, bounds the smallest above
+    (a_min X - ... within the BOUND_DIGITS roots).  At degree 2 a claim taken as a root of another degree shows."""
+    cert = request.getfixturevalue(which)
+    mpmath.mp.dps = 50
+    vals = region_check.norm_values(cert.system, cert.domain, cert.norm, cert.w)
+    n, cl = vals.degree, cert.claims
+    mp = lambda x: mpmath.mpf(x.numerator) / x.denominator
+    ulp = lambda x: mpmath.mpf(10) ** (mpmath.floor(mpmath.log10(mp(x))) - 5)
+
+    def below(claim, exact):  # the largest 6-digit decimal <= exact
+        assert _six_digits(claim) and mp(claim) <= exact < mp(claim) + ulp(claim)
+
+    def above(claim, exact, slack=0):  # the smallest 6-digit decimal >= exact (up to the 20-digit roots under it)
+        assert _six_digits(claim) and mp(claim) >= exact and mp(claim) - ulp(claim) < exact * (1 + slack)
+
+    below(cl.reference_step, mp(vals.step) ** (-mpmath.mpf(1) / n))
+    below(cl.regime_jump, mp(vals.jump) ** (-mpmath.mpf(1) / n))
+    assert cl.d_step == cl.regime_jump
+    if cl.a_step is not None:
+        below(cl.a_step, mp(cl.regime_jump) / mp(cert.domain.x2_rest_max))
+    above(cl.x2_bound, mp(vals.x2_on_B))
+    above(cl.error_bound, mp(cert.error.M) ** (mpmath.mpf(1) / n), slack=mpmath.mpf(10) ** -18)
+    worst = max(mp(b.M) for b in cert.corners) ** (mpmath.mpf(1) / n)
+    above(cl.action_bound, mp(cert.system.k2) * worst, slack=mpmath.mpf(10) ** -18)

@@ -4,6 +4,7 @@ inequality, an independent sympy/mpmath re-check, and the claims in a float simu
 
 import copy
 import json
+import re
 from fractions import Fraction
 
 import mpmath
@@ -593,3 +594,95 @@ def test_the_canonical_claims_are_six_digit_decimals_on_their_safe_side_and_tigh
     above(cl.error_bound, mp(cert.error.M) ** (mpmath.mpf(1) / n), slack=mpmath.mpf(10) ** -18)
     worst = max(mp(b.M) for b in cert.corners) ** (mpmath.mpf(1) / n)
     above(cl.action_bound, mp(cert.system.k2) * worst, slack=mpmath.mpf(10) ** -18)
+
+
+def _set(path, value):
+    def edit(obj):
+        for key in path[:-1]:
+            obj = obj[key]
+        obj[path[-1]] = value
+
+    return edit
+
+
+_CLAIM_KEYS = "a_step, action_bound, d_step, dwell, error_bound, reference_step, regime_jump, x2_bound"
+_NUMBER = "must be a finite decimal or fraction in ASCII digits"
+#: one malformed document per reading rule: (edit, the error's first words)
+MALFORMED_FILES = {
+    "W not symmetric": (
+        _set(["bounds", "w", "W", 0, 1], "7/3"),
+        r"bounds\.w\.W must be symmetric: bounds\.w\.W\[1\]\[0\]",
+    ),
+    "bound M": (_set(["bounds", "error", "M"], "x"), rf"bounds\.error\.M {_NUMBER}"),
+    "bound keys": (_set(["bounds", "w"], {"M": "1"}), r"bounds\.w must hold exactly M, W; found \['M'\]"),
+    "bounds keys": (_set(["bounds"], {"w": 1}), r"bounds must hold exactly corners, error, w; found \['w'\]"),
+    "claims extra key": (_set(["claims", "speed"], "1"), rf"claims must hold exactly {_CLAIM_KEYS}; found \['a_step'"),
+    "claims a list": (_set(["claims"], [1]), rf"claims must hold exactly {_CLAIM_KEYS}; found list$"),
+    "claim": (_set(["claims", "reference_step"], "x"), rf"claims\.reference_step {_NUMBER}"),
+    "a_step": (_set(["claims", "a_step"], "x"), rf"claims\.a_step {_NUMBER}"),
+    "dwell keys": (
+        _set(["claims", "dwell"], {"samples": 5}),
+        r"claims\.dwell must hold exactly gain_mass, jump_mass, samples",
+    ),
+    "samples 0": (_set(["claims", "dwell", "samples"], 0), r"claims\.dwell\.samples must be in \[1, 1e12\], got 0"),
+    "samples 1e12+1": (
+        _set(["claims", "dwell", "samples"], 10**12 + 1),
+        r"claims\.dwell\.samples must be in \[1, 1e12\]",
+    ),
+    "samples 5/2": (
+        _set(["claims", "dwell", "samples"], "5/2"),
+        r"claims\.dwell\.samples must be an integer, got '5/2'",
+    ),
+    "samples 5.5": (_set(["claims", "dwell", "samples"], 5.5), r"claims\.dwell\.samples must be an integer"),
+    "samples true": (
+        _set(["claims", "dwell", "samples"], True),
+        r"claims\.dwell\.samples must be an integer, got True",
+    ),
+    "jump_mass": (_set(["claims", "dwell", "jump_mass"], "x"), rf"claims\.dwell\.jump_mass {_NUMBER}"),
+    "gain_mass": (_set(["claims", "dwell", "gain_mass"], "x"), rf"claims\.dwell\.gain_mass {_NUMBER}"),
+    "system keys": (_set(["system"], {"k1": "10"}), r"system must hold exactly Tc, k1, k2; found \['k1'\]"),
+    "system k2": (_set(["system", "k2"], "x"), rf"system\.k2 {_NUMBER}"),
+    "a_range of 3": (
+        _set(["domain", "a_range"], ["1", "2", "3"]),
+        r"domain\.a_range must be a list of 2 exact numbers",
+    ),
+    "clip end": (_set(["domain", "clip"], ["x", "1"]), rf"domain\.clip\[0\] {_NUMBER}"),
+    "u_max": (_set(["domain", "u_max"], "x"), rf"domain\.u_max {_NUMBER}"),
+    "direction of 4": (
+        _set(["directions", "reference_step"], ["1", "0", "0", "0"]),
+        r"directions\.reference_step must be a list of 3",
+    ),
+    "directions keys": (
+        _set(["directions"], {"reference_step": ["1", "0", "0"]}),
+        r"directions must hold exactly action_jump",
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(MALFORMED_FILES))
+def test_a_malformed_file_is_refused_naming_the_field(region, name):
+    edit, message = MALFORMED_FILES[name]
+    obj = copy.deepcopy(region.to_json())
+    edit(obj)
+    with pytest.raises(CertificateFormatError, match=f"^{message}"):
+        loads(json.dumps(obj))
+
+
+def test_the_edges_a_file_may_take(region, tmp_path):
+    """A dwell of 1 and of 10^12 samples reads (the check decides whether it holds); meta may be absent; a file that
+    is not JSON is named by its path, a text by the kind's name."""
+    for samples in (1, 10**12):
+        obj = copy.deepcopy(region.to_json())
+        obj["claims"]["dwell"]["samples"] = samples
+        assert loads(json.dumps(obj)).claims.dwell.samples == samples
+    obj = copy.deepcopy(region.to_json())
+    del obj["meta"]
+    assert loads(json.dumps(obj)).meta == {} and loads(json.dumps(obj)) == region
+    with pytest.raises(CertificateFormatError, match="^convex region certificate is not valid JSON"):
+        loads("{")
+    path = tmp_path / "ball.json"
+    path.write_text("{", encoding="utf-8")
+    from certify.engine.convex.region_certificate import load
+
+    with pytest.raises(CertificateFormatError, match=f"^{re.escape(str(path))} is not valid JSON"):
+        load(path)

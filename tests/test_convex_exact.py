@@ -547,3 +547,11 @@ def test_a_later_vertex_matrix_of_the_wrong_size_is_named():
     obj["matrices"][1] = [["1", "0"]]
     with pytest.raises(CertificateFormatError, match=r"^matrices\[1\] must have 2 rows, found 1"):
         loads(json.dumps(obj))
+
+
+@pytest.mark.parametrize(("value", "n"), [(-1, 2), (5, 0), (-4, 0), (True, 2), (4.0, 2), (F(4), 2)])
+def test_integer_root_refuses_what_is_not_a_nonnegative_integer_and_a_positive_degree(value, n):
+    from certify.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="^integer_root needs an integer value >= 0 and n >= 1"):
+        integer_root(value, n)

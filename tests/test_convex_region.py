@@ -686,3 +686,32 @@ def test_the_edges_a_file_may_take(region, tmp_path):
 
     with pytest.raises(CertificateFormatError, match=f"^{re.escape(str(path))} is not valid JSON"):
         load(path)
+
+
+def test_bound_form_and_the_line_in_norm_coordinates_against_sympy():
+    """M V - (l^T y)^4 for a sparse V (x^4 + y^4: the power's mixed monomials are absent from V, so a default other
+    than 0 for a missing monomial shows), and l = T^-T v for a T with no zero entry, both against sympy."""
+    from certify.engine.convex.bounds import bound_form, in_coordinates
+
+    x, y = sp.symbols("x y")
+    V = {(4, 0): F(1), (0, 4): F(1)}
+    got = bound_form(V, F(3, 2), (F(1), F(-2)), 4)
+    expected = sp.Poly(sp.Rational(3, 2) * (x**4 + y**4) - (x - 2 * y) ** 4, x, y)
+    assert got == {m: F(int(c.p), int(c.q)) for m, c in expected.terms()}
+    T_inverse = ((F(2), F(1)), (F(1, 3), F(5)))
+    v = (F(7), F(-3))
+    line = sp.Matrix([[2, 1], [sp.Rational(1, 3), 5]]).T * sp.Matrix([7, -3])
+    assert in_coordinates(T_inverse, v) == tuple(F(int(c.p), int(c.q)) for c in line)
+
+
+def test_a_bound_says_which_of_its_conditions_fails():
+    """M = 0 is refused by its own reason (whatever W says), and a W that is not positive definite by its own."""
+    from certify.engine.convex.bounds import bound_reasons
+
+    V, basis = {(2, 0): F(1), (0, 2): F(1)}, ((1, 0), (0, 1))
+    zero = bound_reasons(V, basis, LinearBound(F(0), ((F(0), F(0)), (F(0), F(0)))), (F(0), F(0)), 2, "corner 0")
+    assert zero[0] == "corner 0: M must be > 0"
+    # M V - (x)^2 = x^2 (M - 1) + M y^2 with M = 1/2: W = diag(-1/2, 1/2) reproduces it and is not > 0
+    indefinite = LinearBound(F(1, 2), ((F(-1, 2), F(0)), (F(0), F(1, 2))))
+    reasons = bound_reasons(V, basis, indefinite, (F(1), F(0)), 2, "w bound")
+    assert reasons == ["w bound: W is not positive definite (lambda_min ~ -0.5)"]

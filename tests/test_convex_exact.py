@@ -6,6 +6,7 @@ import json
 import math
 import re
 from fractions import Fraction
+from types import MappingProxyType
 
 import pytest
 import sympy as sp
@@ -13,13 +14,13 @@ from _strategies import fractions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from certify.engine.convex.certificate import ConvexCertificate, load, loads
+from certify.engine.convex.certificate import MAX_DIMENSION, MAX_MATRICES, ConvexCertificate, load, loads
 from certify.engine.convex.check import check_convex_certificate
 from certify.engine.convex.hessian import hessian_basis, hessian_form
 from certify.engine.convex.roots import integer_root, root_lower, root_upper
 from certify.engine.sos.coordinates import identity
 from certify.engine.sos.polynomial import gram_form, monomial_basis
-from certify.errors import CertificateFormatError
+from certify.errors import CertificateFormatError, ParameterError
 
 F = Fraction
 
@@ -346,24 +347,18 @@ def test_a_family_file_without_its_interval_is_refused_by_name():
         loads(json.dumps(obj))
 
 
-def _identity(n, value=1):
-    return tuple(tuple(F(value) if i == j else F(0) for j in range(n)) for i in range(n))
-
-
 @pytest.mark.parametrize("n", [1, 8], ids=["n=1", "n=MAX_DIMENSION"])
 def test_the_smallest_and_largest_state_dimensions_are_accepted(n):
     """V = |y|^2 (degree 2) for A = I/2 in dimension 1 and in the largest one a file may hold (8): Q = I, the
     Hessian form 2 |u|^2 has H = 2 I, and V - V(A y) = 3/4 |y|^2 has S = 3/4 I."""
-    from certify.engine.convex.certificate import MAX_DIMENSION
-
     assert MAX_DIMENSION == 8
     cert = ConvexCertificate(
         degree=2,
         coordinates=identity(n),
-        Q=_identity(n),
-        H=_identity(n, 2),
-        S=(_identity(n, F(3, 4)),),
-        matrices=(_identity(n, F(1, 2)),),
+        Q=identity(n),
+        H=_scaled(identity(n), 2),
+        S=(_scaled(identity(n), F(3, 4)),),
+        matrices=(_scaled(identity(n), F(1, 2)),),
     )
     assert check_convex_certificate(cert).valid
     assert loads(json.dumps(cert.to_json())) == cert
@@ -498,9 +493,7 @@ def test_a_form_of_the_wrong_length_is_refused():
 def test_the_constructor_stores_exact_copies_of_rho_and_meta():
     """rho given as text is stored as Fractions, meta given as any mapping as a dict (validated copies, not the
     caller's objects), and a one-point interval rho_L = rho_U is a family certificate like any other."""
-    import types
-
-    cert = dataclasses.replace(family_certificate(), rho=("0", "1"), meta=types.MappingProxyType({"by": "hand"}))
+    cert = dataclasses.replace(family_certificate(), rho=("0", "1"), meta=MappingProxyType({"by": "hand"}))
     assert cert.rho == (F(0), F(1)) and all(type(r) is Fraction for r in cert.rho)
     assert type(cert.meta) is dict and cert.meta == {"by": "hand"}
     assert check_convex_certificate(cert).valid
@@ -529,8 +522,6 @@ def test_a_bad_family_or_interval_is_refused_by_name(edit, message):
 
 def test_between_one_and_sixteen_vertex_matrices():
     """V = x^2 for 16 matrices (1/2), the most a file may list, is accepted; none is refused."""
-    from certify.engine.convex.certificate import MAX_MATRICES
-
     assert MAX_MATRICES == 16
     one = _m([[1]])
     many = ConvexCertificate(
@@ -551,7 +542,5 @@ def test_a_later_vertex_matrix_of_the_wrong_size_is_named():
 
 @pytest.mark.parametrize(("value", "n"), [(-1, 2), (5, 0), (-4, 0), (True, 2), (4.0, 2), (F(4), 2)])
 def test_integer_root_refuses_what_is_not_a_nonnegative_integer_and_a_positive_degree(value, n):
-    from certify.errors import ParameterError
-
     with pytest.raises(ParameterError, match="^integer_root needs an integer value >= 0 and n >= 1"):
         integer_root(value, n)

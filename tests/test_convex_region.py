@@ -6,6 +6,7 @@ import copy
 import json
 import re
 from fractions import Fraction
+from types import SimpleNamespace as NS
 
 import mpmath
 import numpy as np
@@ -16,8 +17,8 @@ from hypothesis import strategies as st
 
 from certify.engine import kinds
 from certify.engine.convex import region_check, region_solve
-from certify.engine.convex.bounds import LinearBound
-from certify.engine.convex.region_certificate import SCHEMA, ConvexRegionCertificate, from_json, loads
+from certify.engine.convex.bounds import LinearBound, bound_form, bound_reasons, in_coordinates
+from certify.engine.convex.region_certificate import SCHEMA, ConvexRegionCertificate, from_json, load, loads
 from certify.engine.convex.region_solve import solve_convex_region
 from certify.engine.region.domain import Domain
 from certify.engine.system import SampledSystem
@@ -436,11 +437,9 @@ def test_dwell_samples_refuses_what_has_no_dwell_and_honours_its_limit():
 def test_jump_mass_bound_adds_both_masses_with_their_norms():
     """beta >= J N(h) + A Tc u_max N(e_2), rounded up: each term with its own norm and factors (values chosen so that
     a sum taken as a difference or a product as a quotient changes the result)."""
-    from types import SimpleNamespace
-
-    system = SimpleNamespace(Tc=F(1, 10))
-    domain = SimpleNamespace(u_max=F(20))
-    values = SimpleNamespace(jump_norm=F(3, 7), action_norm=F(5, 11))
+    system = NS(Tc=F(1, 10))
+    domain = NS(u_max=F(20))
+    values = NS(jump_norm=F(3, 7), action_norm=F(5, 11))
     beta = region_check.jump_mass_bound(system, domain, values, F(2), F(3))
     exact = 2 * F(3, 7) + 3 * F(1, 10) * 20 * F(5, 11)
     assert exact <= beta <= exact * (1 + F(1, 10**9))
@@ -453,8 +452,8 @@ def test_dwell_samples_finds_the_least_N_from_any_float_seed(monkeypatch, degree
     """The float seed only says where the exact search starts: from far below, just below, at, just above and far
     above the least N (0.99^N <= (1/2)^degree: N = 138 at degree 2, 414 at degree 6, from 50-digit logarithms here)
     the galloping and bisection end at the same N."""
-    mpmath.mp.dps = 50
-    expected = int(mpmath.ceil(degree * mpmath.log(mpmath.mpf(1) / 2) / mpmath.log(mpmath.mpf(99) / 100)))
+    with mpmath.workdps(50):
+        expected = int(mpmath.ceil(degree * mpmath.log(mpmath.mpf(1) / 2) / mpmath.log(mpmath.mpf(99) / 100)))
     assert expected == {2: 138, 6: 414}[degree]
     monkeypatch.setattr(region_check, "_float_seed", lambda *_: max(1, expected + offset))
     assert region_check.dwell_samples(F(99, 100), degree, F(1, 2)) == expected
@@ -473,8 +472,6 @@ def _claim_items(monkeypatch, **claims):
     every boundary is exact: V(e_1) = 4, V(h) = 9, N(h) = 1/4, x2 at rest 3, a_min = 1/10, max|d| = 8, M_w = 4,
     M_e = 9, M_c = 4 at k2 = 2, u_max = 10, decay 1/2.  The canonical comparison is switched off (its own tests are
     elsewhere): each item must stand on its own."""
-    from types import SimpleNamespace as NS
-
     vals = NS(degree=2, step=F(4), jump=F(9), jump_norm=F(1, 4), action_norm=F(1))
     monkeypatch.setattr(region_check, "norm_values", lambda *_: vals)
     monkeypatch.setattr(region_check, "canonical_claims", lambda *_, **__: None)
@@ -545,8 +542,6 @@ def test_the_small_room_and_zero_edges_of_the_x2_and_a_step_items(monkeypatch):
 
 def test_the_dwell_item_needs_the_x2_bound_and_the_least_window(monkeypatch):
     """beta = J N(h) = 2 x 1/4 = 1/2 with decay 1/2 at degree 2: (1/2)^N <= 1/4 from N = 2 on."""
-    from types import SimpleNamespace as NS
-
     assert _claim_items(monkeypatch, dwell=NS(samples=2, jump_mass=F(2), gain_mass=F(0)))[DWELL]
     assert not _claim_items(monkeypatch, dwell=NS(samples=1, jump_mass=F(2), gain_mass=F(0)))[DWELL]
     assert not _claim_items(monkeypatch, dwell=NS(samples=2, jump_mass=F(2), gain_mass=F(0)), x2_bound=F(99))[DWELL]
@@ -573,36 +568,27 @@ def test_the_canonical_claims_are_six_digit_decimals_on_their_safe_side_and_tigh
     largest 6-digit decimal below V(e_1)^(-1/2d), V(h)^(-1/2d) and the jump over x2 at rest, bounds the smallest above
     (a_min X - ... within the BOUND_DIGITS roots).  At degree 2 a claim taken as a root of another degree shows."""
     cert = request.getfixturevalue(which)
-    mpmath.mp.dps = 50
-    vals = region_check.norm_values(cert.system, cert.domain, cert.norm, cert.w)
-    n, cl = vals.degree, cert.claims
-    mp = lambda x: mpmath.mpf(x.numerator) / x.denominator
-    ulp = lambda x: mpmath.mpf(10) ** (mpmath.floor(mpmath.log10(mp(x))) - 5)
+    with mpmath.workdps(50):  # this test's precision only, not the process's
+        vals = region_check.norm_values(cert.system, cert.domain, cert.norm, cert.w)
+        n, cl = vals.degree, cert.claims
+        mp = lambda x: mpmath.mpf(x.numerator) / x.denominator
+        ulp = lambda x: mpmath.mpf(10) ** (mpmath.floor(mpmath.log10(mp(x))) - 5)
 
-    def below(claim, exact):  # the largest 6-digit decimal <= exact
-        assert _six_digits(claim) and mp(claim) <= exact < mp(claim) + ulp(claim)
+        def below(claim, exact):  # the largest 6-digit decimal <= exact
+            assert _six_digits(claim) and mp(claim) <= exact < mp(claim) + ulp(claim)
 
-    def above(claim, exact, slack=0):  # the smallest 6-digit decimal >= exact (up to the 20-digit roots under it)
-        assert _six_digits(claim) and mp(claim) >= exact and mp(claim) - ulp(claim) < exact * (1 + slack)
+        def above(claim, exact, slack=0):  # the smallest 6-digit decimal >= exact (up to the 20-digit roots under it)
+            assert _six_digits(claim) and mp(claim) >= exact and mp(claim) - ulp(claim) < exact * (1 + slack)
 
-    below(cl.reference_step, mp(vals.step) ** (-mpmath.mpf(1) / n))
-    below(cl.regime_jump, mp(vals.jump) ** (-mpmath.mpf(1) / n))
-    assert cl.d_step == cl.regime_jump
-    if cl.a_step is not None:
-        below(cl.a_step, mp(cl.regime_jump) / mp(cert.domain.x2_rest_max))
-    above(cl.x2_bound, mp(vals.x2_on_B))
-    above(cl.error_bound, mp(cert.error.M) ** (mpmath.mpf(1) / n), slack=mpmath.mpf(10) ** -18)
-    worst = max(mp(b.M) for b in cert.corners) ** (mpmath.mpf(1) / n)
-    above(cl.action_bound, mp(cert.system.k2) * worst, slack=mpmath.mpf(10) ** -18)
-
-
-def _set(path, value):
-    def edit(obj):
-        for key in path[:-1]:
-            obj = obj[key]
-        obj[path[-1]] = value
-
-    return edit
+        below(cl.reference_step, mp(vals.step) ** (-mpmath.mpf(1) / n))
+        below(cl.regime_jump, mp(vals.jump) ** (-mpmath.mpf(1) / n))
+        assert cl.d_step == cl.regime_jump
+        if cl.a_step is not None:
+            below(cl.a_step, mp(cl.regime_jump) / mp(cert.domain.x2_rest_max))
+        above(cl.x2_bound, mp(vals.x2_on_B))
+        above(cl.error_bound, mp(cert.error.M) ** (mpmath.mpf(1) / n), slack=mpmath.mpf(10) ** -18)
+        worst = max(mp(b.M) for b in cert.corners) ** (mpmath.mpf(1) / n)
+        above(cl.action_bound, mp(cert.system.k2) * worst, slack=mpmath.mpf(10) ** -18)
 
 
 _CLAIM_KEYS = "a_step, action_bound, d_step, dwell, error_bound, reference_step, regime_jump, x2_bound"
@@ -682,8 +668,6 @@ def test_the_edges_a_file_may_take(region, tmp_path):
         loads("{")
     path = tmp_path / "ball.json"
     path.write_text("{", encoding="utf-8")
-    from certify.engine.convex.region_certificate import load
-
     with pytest.raises(CertificateFormatError, match=f"^{re.escape(str(path))} is not valid JSON"):
         load(path)
 
@@ -691,8 +675,6 @@ def test_the_edges_a_file_may_take(region, tmp_path):
 def test_bound_form_and_the_line_in_norm_coordinates_against_sympy():
     """M V - (l^T y)^4 for a sparse V (x^4 + y^4: the power's mixed monomials are absent from V, so a default other
     than 0 for a missing monomial shows), and l = T^-T v for a T with no zero entry, both against sympy."""
-    from certify.engine.convex.bounds import bound_form, in_coordinates
-
     x, y = sp.symbols("x y")
     V = {(4, 0): F(1), (0, 4): F(1)}
     got = bound_form(V, F(3, 2), (F(1), F(-2)), 4)
@@ -706,8 +688,6 @@ def test_bound_form_and_the_line_in_norm_coordinates_against_sympy():
 
 def test_a_bound_says_which_of_its_conditions_fails():
     """M = 0 is refused by its own reason (whatever W says), and a W that is not positive definite by its own."""
-    from certify.engine.convex.bounds import bound_reasons
-
     V, basis = {(2, 0): F(1), (0, 2): F(1)}, ((1, 0), (0, 1))
     zero = bound_reasons(V, basis, LinearBound(F(0), ((F(0), F(0)), (F(0), F(0)))), (F(0), F(0)), 2, "corner 0")
     assert zero[0] == "corner 0: M must be > 0"

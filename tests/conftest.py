@@ -60,6 +60,24 @@ def clarabel_binding_stops_early(monkeypatch):
     monkeypatch.setattr(clarabel, "DefaultSolver", StopsEarly)
 
 
+@pytest.fixture
+def short_numbers(monkeypatch):
+    """Every rounding in certify.engine.rational fails on a number longer than 4096 bits: a size guard that fails
+    at once where an unbounded exact power (an exponent read from a file) would run for days."""
+    from fractions import Fraction
+
+    from certify.engine import rational
+
+    real = rational.round_up
+
+    def guarded(x, digits=rational.DIGITS):
+        x = Fraction(x)
+        assert max(x.numerator.bit_length(), x.denominator.bit_length()) <= 4096, "a number grew past the guard"
+        return real(x, digits)
+
+    monkeypatch.setattr(rational, "round_up", guarded)
+
+
 #: node id -> marked slow, for every test this run collected, before -m, -k or --deselect drop any (filled by the
 #: hook below; test_mutation_guard.py reads it instead of collecting the suite again in a subprocess)
 COLLECTED_SLOW_MARKS: dict[str, bool] = {}

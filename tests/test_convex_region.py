@@ -130,6 +130,7 @@ TAMPERS = {
     "claims.error_bound": _set(["claims", "error_bound"], lambda x: _bump(x, F(-1, 10**3))),
     "claims.action_bound": _set(["claims", "action_bound"], lambda x: _bump(x, F(-1, 10**3))),
     "claims.dwell.samples": _set(["claims", "dwell", "samples"], lambda n: int(n) - 1),
+    "claims.dwell.samples 1e12": _set(["claims", "dwell", "samples"], 10**12),  # true, not canonical
     "claims.dwell.jump_mass": _set(["claims", "dwell", "jump_mass"], "9"),
     "claims.dwell.gain_mass": _set(["claims", "dwell", "gain_mass"], "1/10"),
     "sha256": _set(["sha256"], "0" * 64),
@@ -147,7 +148,7 @@ def _rehash(obj):
 
 @pytest.mark.parametrize("rehash", [False, True], ids=["stale-sha", "rehashed"])
 @pytest.mark.parametrize("name", sorted(TAMPERS))
-def test_tampering_any_field_makes_the_certificate_invalid_or_malformed(region, name, rehash):
+def test_tampering_any_field_makes_the_certificate_invalid_or_malformed(region, short_numbers, name, rehash):
     obj = copy.deepcopy(region.to_json())
     TAMPERS[name](obj)
     try:

@@ -93,6 +93,63 @@ def test_rational_bounds_hand_cases():
         rational.sqrt_lower(F(-1))
 
 
+#: bases on both sides of 1, near 1 (slow decays, as a dwell's), and far from it
+BASES = st.one_of(
+    fractions(F(1, 10**6), F(1), max_denominator=10**8),
+    fractions(F(1), F(3), max_denominator=10**8),
+    st.integers(1, 10**6).map(lambda k: 1 - F(k, 10**9)),
+    st.integers(1, 10**6).map(lambda k: 1 + F(k, 10**9)),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(BASES, st.integers(0, 3000), st.integers(0, 3000), st.sampled_from([-1, 0, 1]), st.integers(8, 30))
+@example(F(1, 3), 1, 1, 0, 30)  # bound = pow_upper(1/3, 1) = R(1/3) > 1/3: the base itself is not a power bound
+def test_pow_upper_at_most_is_the_comparison_with_pow_upper(x, n, m, nudge, digits):
+    """The same answer as ``pow_upper(x, n) <= bound``, for bounds at an intermediate power pow_upper(x, m) (where
+    the early exits fire) and one step of the last digit on either side of it, and at pow_upper(x, n) itself."""
+    for target in (rational.pow_upper(x, m, digits), rational.pow_upper(x, n, digits), x):
+        bound = target + nudge * target / 10**digits
+        assert rational.pow_upper_at_most(x, n, bound, digits) == (rational.pow_upper(x, n, digits) <= bound)
+
+
+@settings(max_examples=200, deadline=None)
+@given(BASES, st.integers(0, 5000), st.integers(8, 30))
+def test_pow_upper_is_monotone_in_the_exponent(x, n, digits):
+    """The lemma pow_upper_at_most's early exits rest on: non-increasing in n for x < 1, non-decreasing for x > 1,
+    with rounding (pow_upper is not x^n)."""
+    now, after = rational.pow_upper(x, n, digits), rational.pow_upper(x, n + 1, digits)
+    assert (after <= now) if x <= 1 else (after >= now)
+    assert (now <= 1) if x <= 1 else (now >= 1)
+
+
+@pytest.mark.parametrize("n", [10**12, 2**39, 2**39 - 1, 10**9 + 7])
+def test_pow_upper_at_most_stays_short_for_exponents_read_from_a_file(short_numbers, n):
+    """A claimed dwell of up to 1e12 samples: pow_upper(99/100, 1e9) alone has a 14.5-million-bit denominator (17 s);
+    the comparison is decided within the first powers past the bound, on both sides of 1 (a power of two has one
+    set bit: only the squared bases can decide it; 2^39 - 1 has all set)."""
+    assert rational.pow_upper_at_most(F(99, 100), n, F(1, 4))
+    assert not rational.pow_upper_at_most(F(99, 100), min(n, 10**4), F(0))  # bound 0: decided only at the end
+    assert not rational.pow_upper_at_most(F(101, 100), n, F(4))
+    assert rational.pow_upper_at_most(F(1), n, F(1)) and not rational.pow_upper_at_most(F(1), n, F(99, 100))
+    assert rational.pow_upper_at_most(F(0), n, F(0))
+
+
+def test_pow_upper_at_most_hand_cases():
+    assert rational.pow_upper_at_most(F(1, 2), 10, F(1, 1024)) and not rational.pow_upper_at_most(
+        F(1, 2), 10, F(1, 1025)
+    )
+    assert rational.pow_upper_at_most(F(2), 10, F(1024)) and not rational.pow_upper_at_most(F(2), 10, F(1023))
+    assert rational.pow_upper_at_most(F(1, 2), 0, F(1)) and not rational.pow_upper_at_most(F(3), 0, F(99, 100))
+    assert not rational.pow_upper_at_most(F(1, 3), 1, F(1, 3))  # R(1/3) > 1/3 at 30 digits
+    with pytest.raises(ParameterError, match="exponent"):
+        rational.pow_upper_at_most(F(1, 2), -1, F(1))
+    with pytest.raises(ParameterError, match="exponent"):
+        rational.pow_upper_at_most(F(1, 2), True, F(1))
+    with pytest.raises(ParameterError, match="base"):
+        rational.pow_upper_at_most(F(-1, 2), 2, F(1))
+
+
 # --------------------------------------------------------------------------- N*
 def test_dwell_samples_hand_cases():
     # gamma = 1/2 (g2 = 1/4): beta/(1 - 2^-N) <= 1

@@ -237,11 +237,12 @@ TAMPER = [
     ("error_bound", lambda o: o["claims"].__setitem__("error_bound", "1/100")),
     ("dwell samples", lambda o: o["claims"]["dwell"].__setitem__("samples", o["claims"]["dwell"]["samples"] // 2)),
     ("dwell jump", lambda o: o["claims"]["dwell"].__setitem__("jump_mass", "11")),
+    ("dwell samples 1e12", lambda o: o["claims"]["dwell"].__setitem__("samples", 10**12)),  # true, not canonical
 ]
 
 
 @pytest.mark.parametrize("name, tamper", TAMPER, ids=[t[0] for t in TAMPER])
-def test_tampering_with_any_field_invalidates(solved, name, tamper):
+def test_tampering_with_any_field_invalidates(solved, short_numbers, name, tamper):
     original = solved.certificate.to_json()
     obj = copy.deepcopy(original)
     tamper(obj)
@@ -292,7 +293,7 @@ WEAKENING = {"u_max"}
 
 
 @pytest.mark.parametrize("name, tamper", TAMPER, ids=[t[0] for t in TAMPER])
-def test_tampering_with_a_recomputed_hash(solved, name, tamper):
+def test_tampering_with_a_recomputed_hash(solved, short_numbers, name, tamper):
     """A determined tamperer recomputes the sha256 field: the mathematics still catches every
     strengthening edit, and a trusted hash (expected_sha256, e.g. from the audit record) catches the rest."""
     original = solved.certificate

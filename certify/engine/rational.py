@@ -145,6 +145,37 @@ def pow_upper(x: Fraction, n: int, digits: int = 30) -> Fraction:
     return result
 
 
+def pow_upper_at_most(x: Fraction, n: int, bound: Fraction, digits: int = 30) -> bool:
+    """``pow_upper(x, n, digits) <= bound``: the same answer, computed with numbers no longer than ``bound``'s square.
+
+    Why: an exponent read from a file (a dwell of up to 1e12 samples) makes pow_upper's result a number of billions
+    of digits (0.99^(1e12) is 10^(-4.4e9)), though the comparison is decided long before.
+
+    pow_upper(x, n) is monotone in n: non-increasing for x < 1, non-decreasing for x > 1. (With R the upward
+    rounding, b_0 = x and b_(k+1) = R(b_k^2), pow_upper folds acc -> R(acc b_k) over the set bits k of n. For n
+    even, n + 1 starts the fold from R(x) instead of 1; for n = H + 2^t - 1, n + 1 replaces the partial product q_t
+    of bits 0..t-1 by b_t, and q_t >= b_t for x < 1 (q_1 = R(x) >= R(x^2) = b_1, q_(t+1) = R(q_t b_t) >= R(b_t^2)),
+    q_t <= b_t for x > 1 alike.) The loop's squared bases are b_k = pow_upper(x, 2^k) with 2^k <= n (k >= 1), so
+    for x < 1 the answer is True once one of them is <= bound, and for x > 1 False once one is > bound. Until then
+    every base, and every partial product pow_upper(x, m) >= b_k (m < 2^k), lies beyond bound^2 on x's side.
+    """
+    x = _check_nonnegative(x, "base")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ParameterError(f"exponent must be a non-negative integer, got {n!r}")
+    bound = Fraction(bound)
+    shrinking = x < 1  # x = 0 or 1: every partial product is x itself
+    result, base = Fraction(1), x
+    while n:
+        if n & 1:
+            result = round_up(result * base, digits)
+        n >>= 1
+        if n:
+            base = round_up(base * base, digits)
+            if (base <= bound) == shrinking:  # x < 1: proved <= bound; x > 1: proved > bound
+                return shrinking
+    return result <= bound
+
+
 def pow_lower(x: Fraction, n: int, digits: int = 30) -> Fraction:
     """A rational <= x^n for 0 <= x and integer n >= 0 (squaring with downward rounding)."""
     x = _check_nonnegative(x, "base")
@@ -168,5 +199,6 @@ __all__ = [
     "sqrt_lower",
     "sqrt_upper",
     "pow_upper",
+    "pow_upper_at_most",
     "pow_lower",
 ]

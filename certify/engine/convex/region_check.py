@@ -36,7 +36,7 @@ from certify.engine.convex.check import check_convex_certificate
 from certify.engine.convex.region_certificate import ConvexRegionCertificate, NormClaims, NormDwell
 from certify.engine.convex.roots import root_lower, root_upper
 from certify.engine.linalg import ExactMatrix
-from certify.engine.rational import pow_upper, round_down, round_up
+from certify.engine.rational import pow_upper_at_most, round_down, round_up
 from certify.engine.region import ellipsoid
 from certify.engine.region.certificate import dwell_statement
 from certify.engine.region.domain import Domain
@@ -113,7 +113,7 @@ def dwell_holds(decay: Fraction, degree: int, samples: int, beta: Fraction) -> b
     """gamma^N <= 1 - beta with gamma = decay^(1/degree), exactly: beta < 1 and decay^N <= (1 - beta)^degree."""
     if not beta < 1 or samples < 1:
         return False
-    return pow_upper(Fraction(decay), samples) <= (1 - beta) ** degree
+    return pow_upper_at_most(Fraction(decay), samples, (1 - beta) ** degree)
 
 
 def _float_seed(decay: Fraction, degree: int, beta: Fraction, limit: int) -> int:

@@ -36,7 +36,15 @@ from certify import derived
 from certify.display import Displayed
 from certify.engine import contraction
 from certify.engine.linalg import Matrix, min_eig_lower_bound
-from certify.engine.rational import pow_upper, round_down, round_up, round_up_quotient, sqrt_lower, sqrt_upper
+from certify.engine.rational import (
+    pow_upper,
+    pow_upper_at_most,
+    round_down,
+    round_up,
+    round_up_quotient,
+    sqrt_lower,
+    sqrt_upper,
+)
 from certify.engine.region.domain import Domain
 from certify.engine.region.ellipsoid import (
     action_direction,
@@ -96,7 +104,7 @@ def dwell_holds(gamma_squared: Fraction, samples: int, beta: Fraction) -> bool:
     """beta/(1 - gamma^N) <= 1, exactly: beta < 1 and g2^N <= (1 - beta)^2 (g2^N bounded from above)."""
     if not beta < 1 or samples < 1:
         return False
-    return pow_upper(Fraction(gamma_squared), samples) <= (1 - beta) ** 2
+    return pow_upper_at_most(Fraction(gamma_squared), samples, (1 - beta) ** 2)
 
 
 def samples_estimate(factor: Fraction, degree: int, beta: Fraction, limit: int) -> int:

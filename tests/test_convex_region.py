@@ -404,6 +404,7 @@ def test_dwell_holds_at_its_boundaries():
     assert not region_check.dwell_holds(F(1, 2), 1, 1, F(1, 2) + F(1, 10**30))
     assert not region_check.dwell_holds(F(1, 16), 2, 1, F(3, 2))  # (1 - 3/2)^2 = 1/4 >= 1/16, but beta >= 1
     assert not region_check.dwell_holds(F(1, 16), 2, 5, F(1))
+    assert not region_check.dwell_holds(F(0), 2, 5, F(1))  # 0^5 <= (1 - 1)^2 = 0, but beta = 1 is no dwell
     assert not region_check.dwell_holds(F(1, 2), 1, 0, F(0))
     assert region_check.dwell_holds(F(1, 2), 1, 1, F(0)) and region_check.dwell_holds(F(1, 2), 2, 2, F(1, 2))
 
@@ -443,7 +444,8 @@ def test_jump_mass_bound_adds_both_masses_with_their_norms():
     values = NS(jump_norm=F(3, 7), action_norm=F(5, 11))
     beta = region_check.jump_mass_bound(system, domain, values, F(2), F(3))
     exact = 2 * F(3, 7) + 3 * F(1, 10) * 20 * F(5, 11)
-    assert exact <= beta <= exact * (1 + F(1, 10**9))
+    assert exact <= beta < exact + F(1, 10**19)  # 20 significant digits (BOUND_DIGITS) of a value in [1, 10)
+    assert exact < beta  # the sum 6/7 + 30/11 has no finite decimal: the rounding is strict
     assert region_check.jump_mass_bound(system, domain, values, F(0), F(0)) == 0
 
 
@@ -479,7 +481,7 @@ def _claim_items(monkeypatch, **claims):
     given = dict(reference_step=F(1, 2), regime_jump=F(1, 3), d_step=F(1, 3), a_step=F(1, 9), x2_bound=F(100))
     given.update(error_bound=F(3), action_bound=F(4), dwell=None)
     given.update(claims)
-    w_M = given.pop("w_M", F(4))
+    w_M, error_M, corner_M = given.pop("w_M", F(4)), given.pop("error_M", F(9)), given.pop("corner_M", F(4))
     x2_rest = given.pop("x2_rest", F(3))
     cert = NS(
         system=NS(k2=F(2), Tc=F(1, 10)),
@@ -487,8 +489,8 @@ def _claim_items(monkeypatch, **claims):
         norm=NS(decay=F(1, 2), degree=2),
         claims=NS(**given),
         w=NS(M=w_M),
-        error=NS(M=F(9)),
-        corners=[NS(M=F(4))] * 4,
+        error=NS(M=error_M),
+        corners=[NS(M=corner_M)] * 4,
     )
     items = region_check._claim_items(cert)
     assert items.pop("claims are the canonical ones of this norm and domain") is False  # switched off above
@@ -505,7 +507,16 @@ DWELL = "dwell: decay^N <= (1 - beta)^(2d)"
 def test_every_claim_item_holds_at_its_exact_boundary(monkeypatch):
     items = _claim_items(monkeypatch)
     assert items == {STEP: True, JUMP: True, D_STEP: True, A_STEP: True, X2: True, ERROR: True, ACTION: True}
-    assert _claim_items(monkeypatch, reference_step=F(0), regime_jump=F(0), d_step=F(0), a_step=F(0))[STEP]
+    zero_sizes = _claim_items(monkeypatch, reference_step=F(0), regime_jump=F(0), d_step=F(0), a_step=F(0))
+    assert all(zero_sizes.values())  # a size of 0 is a (weak) claim, not a negative one
+
+
+def test_bounds_of_zero_and_an_action_bound_below_one_hold(monkeypatch):
+    """e_B = 0 with M_e = 0, u_bar = 0 with M_c = 0, and u_bar = 1/2 >= k2 sqrt(M_c) = 2 x 1/4 hold exactly."""
+    assert _claim_items(monkeypatch, error_bound=F(0), error_M=F(0))[ERROR]
+    assert _claim_items(monkeypatch, action_bound=F(0), corner_M=F(0))[ACTION]
+    assert _claim_items(monkeypatch, action_bound=F(1, 2), corner_M=F(1, 16))[ACTION]
+    assert not _claim_items(monkeypatch, action_bound=F(1, 2) - F(1, 10**6), corner_M=F(1, 16))[ACTION]
 
 
 @pytest.mark.parametrize(
@@ -639,6 +650,17 @@ MALFORMED_FILES = {
         _set(["directions", "reference_step"], ["1", "0", "0", "0"]),
         r"directions\.reference_step must be a list of 3",
     ),
+    "domain keys": (
+        _set(["domain"], {"u_max": "1"}),
+        r"domain must hold exactly a_range, clip, d_range, u_max; found \['u_max'\]",
+    ),
+    "corner M": (_set(["bounds", "corners", 1, "M"], "x"), rf"bounds\.corners\[1\]\.M {_NUMBER}"),
+    "direction entry": (_set(["directions", "regime_jump", 2], "x"), rf"directions\.regime_jump\[2\] {_NUMBER}"),
+    "missing claims": (lambda o: o.pop("claims"), r"missing field 'claims'$"),
+    "sha256 of 63 digits": (_set(["sha256"], "0" * 63), r"sha256 must be 64 lower-case hex digits"),
+    "sha256 not hex": (_set(["sha256"], "X" * 64), r"sha256 must be 64 lower-case hex digits"),
+    "sha256 upper case": (_set(["sha256"], "A" * 64), r"sha256 must be 64 lower-case hex digits"),
+    "sha256 a number": (_set(["sha256"], 5), r"sha256 must be 64 lower-case hex digits"),
     "directions keys": (
         _set(["directions"], {"reference_step": ["1", "0", "0"]}),
         r"directions must hold exactly action_jump",
@@ -671,6 +693,31 @@ def test_the_edges_a_file_may_take(region, tmp_path):
     path.write_text("{", encoding="utf-8")
     with pytest.raises(CertificateFormatError, match=f"^{re.escape(str(path))} is not valid JSON"):
         load(path)
+
+
+def test_meta_and_a_null_a_step_are_read_as_written(region):
+    """meta is kept (not hashed) and an a-step claim of null (x2 at rest 0) reads as None, hashes and round-trips."""
+    obj = copy.deepcopy(region.to_json())
+    obj["meta"] = {"note": "reviewed", "runs": 3}
+    assert loads(json.dumps(obj)).meta == {"note": "reviewed", "runs": 3}
+    obj["claims"]["a_step"] = None
+    obj["sha256"] = _rehash(obj)
+    cert = loads(json.dumps(obj))
+    assert cert.claims.a_step is None and cert.stored_sha256 == cert.sha256() == obj["sha256"]
+    assert loads(json.dumps(cert.to_json())) == cert and cert.to_json()["claims"]["a_step"] is None
+
+
+def test_the_canonical_claims_without_a_dwell_or_a_rest_x2(region):
+    """A budget whose beta is >= 1 has no dwell (None, not a dwell of None samples); a domain without disturbance
+    (x2 at rest 0) has no a-step claim, and every other claim is computed as before."""
+    cert = region
+    base = (cert.system, cert.domain, cert.norm, cert.corners, cert.error, cert.w)
+    no_dwell = region_check.canonical_claims(*base, (F(10**6), F(0)))
+    assert no_dwell.dwell is None and no_dwell == region_check.canonical_claims(*base)
+    calm = Domain.of(("0.1", "0.9"), ("0", "0"), ("0.5", "12"), "12000")
+    assert calm.x2_rest_max == 0
+    claims = region_check.canonical_claims(cert.system, calm, *base[2:])
+    assert claims.a_step is None and claims.reference_step == cert.claims.reference_step
 
 
 def test_bound_form_and_the_line_in_norm_coordinates_against_sympy():

@@ -208,8 +208,30 @@ def test_root_bounds_are_on_their_side_and_one_step_apart(x, n, digits):
 
 def test_roots_of_exact_powers_are_exact():
     assert root_lower(F(64), 6) == root_upper(F(64), 6) == 2
-    assert root_lower(F(1, 729), 6) == root_upper(F(1, 729), 6) == F(1, 3) or root_upper(F(1, 729), 6) ** 6 >= F(1, 729)
     assert root_lower(F(0), 6) == root_upper(F(0), 6) == 0
+    assert root_lower(F(5, 4), 1) == root_upper(F(5, 4), 1) == F(5, 4)  # the first root index is 1
+
+
+def test_roots_step_exactly_one_unit_of_their_last_digit():
+    """(1/729)^(1/6) = 1/3 is no finite decimal: the two roots are the 20-digit decimals around it; sqrt 2 to 5 digits
+    is 1.4142 / 1.4143 (places > 0: a step of 10^-4, not a float's 1e-4), and sqrt(2e50) to 5 digits is 14142e21 /
+    14143e21 (places < 0: a step of 10^21)."""
+    third = F(10**20 // 3, 10**20)
+    assert root_lower(F(1, 729), 6) == third and root_upper(F(1, 729), 6) == third + F(1, 10**20)
+    assert root_lower(F(2), 2, 5) == F(14142, 10**4) and root_upper(F(2), 2, 5) == F(14143, 10**4)
+    assert root_lower(F(2 * 10**50), 2, 5) == 14142 * 10**21 and root_upper(F(2 * 10**50), 2, 5) == 14143 * 10**21
+    assert root_upper(F(2), 2, 1) == 2 and root_lower(F(2), 2, 1) == 1  # places = 0: a step of 1
+
+
+@pytest.mark.parametrize("index", [0, -2, True, 2.0, "2"])
+def test_a_root_index_that_is_no_integer_of_at_least_one_is_refused(index):
+    for root in (root_lower, root_upper):
+        with pytest.raises(
+            ParameterError, match=rf"^root index must be an integer >= 1, got {re.escape(repr(index))}$"
+        ):
+            root(F(2), index)
+    with pytest.raises(ParameterError, match=r"^root argument must be >= 0, got -1/2$"):
+        root_lower(F(-1, 2), 2)
 
 
 @pytest.mark.parametrize("order", [1, -1], ids=["tight-vertex-first", "tight-vertex-last"])

@@ -3,7 +3,9 @@
 inequality, an independent sympy/mpmath re-check, and the claims in a float simulation of the recursion."""
 
 import copy
+import dataclasses
 import json
+import math
 import re
 from fractions import Fraction
 from types import SimpleNamespace as NS
@@ -231,6 +233,86 @@ def test_a_norm_that_fails_its_own_check_fails_the_region(region):
     assert not check.valid and not check.items["the norm certificate is exactly valid"]
 
 
+#: what a reviewer reads of a valid check, in order (each name is the reason "fails: <name>" when it fails)
+ITEM_NAMES = [
+    "sha256 field matches the content",
+    "sha256 is the expected one",
+    "the norm's family is A_d of (k1, k2, Tc)",
+    "the norm's interval is the rho box [a_min alpha_L, a_max alpha_U]",
+    "directions are those of (reststep), (jumpdir)",
+    "the norm certificate is exactly valid",
+    "the norm contracts on the box: decay < 1",
+    "|u| <= u_max on B at the four (s, alphahat) corners: k2^(2d) M_c <= u_max^(2d), exact SOS bounds",
+    "|e| and |w| on B: exact SOS bounds",
+    "reference step: b^(2d) V(e_1) <= 1",
+    "regime jump: J^(2d) V(h) <= 1",
+    "d-step: Dd^(2d) V(h) <= 1",
+    "a-step at the worst rest x2",
+    "x2 bound on B: (a_min X - max|d|)^(2d) >= M_w",
+    "error bound on B: e_B^(2d) >= M_e",
+    "action bound: u_bar <= u_max, u_bar^(2d) >= k2^(2d) M_c at the corners",
+    "dwell: decay^N <= (1 - beta)^(2d)",
+    "claims are the canonical ones of this norm and domain",
+]
+
+
+def test_the_items_of_a_valid_check_are_named_and_no_reason_is_given(region):
+    check = region_check.check(region, expected_sha256=region.sha256())
+    assert check.valid and check.reasons == () and list(check.items) == ITEM_NAMES and all(check.items.values())
+
+
+def test_only_the_failing_items_are_reasons_and_each_bound_names_itself(region):
+    """An error bound and a w bound with M = 0: exactly their item fails, and the reasons are "fails: <item>" followed
+    by each bound's own reason under its name (the error bound's first)."""
+    zero = LinearBound(F(0), region.error.W)
+    cert = dataclasses.replace(region, error=zero, w=LinearBound(F(0), region.w.W), stored_sha256=None)
+    check = region_check.check(cert)
+    assert [name for name, ok in check.items.items() if not ok] == ["|e| and |w| on B: exact SOS bounds"]
+    assert check.reasons[0] == "fails: |e| and |w| on B: exact SOS bounds"
+    owners = [reason.split(": ", 1)[0] for reason in check.reasons[1:]]
+    assert owners == sorted(owners) and set(owners) == {"error bound", "w bound"}  # the error bound's first
+    assert {"error bound: M must be > 0", "w bound: M must be > 0"} <= set(check.reasons)
+    only_w = region_check.check(dataclasses.replace(region, w=LinearBound(F(0), region.w.W), stored_sha256=None))
+    assert only_w.reasons[1] == "w bound: M must be > 0" and all(r.startswith("w bound: ") for r in only_w.reasons[1:])
+
+
+@pytest.mark.parametrize("decay", [F(1), F(3, 2)])
+def test_a_norm_that_does_not_contract_fails_its_own_item(region, decay):
+    cert = dataclasses.replace(region, norm=dataclasses.replace(region.norm, decay=decay), stored_sha256=None)
+    check = region_check.check(cert)
+    assert not check.valid and check.items["the norm contracts on the box: decay < 1"] is False
+
+
+def _independent_V(norm, x):
+    """V(T x) = z(y)^T Q z(y), y = T x, from the file's Q, basis and T (not certify's gram_form, value or image)."""
+    y = [sum((F(t) * F(v) for t, v in zip(row, x)), F(0)) for row in norm.coordinates]
+    z = [math.prod(F(yk) ** e for yk, e in zip(y, m)) for m in norm.basis]
+    return sum(z[i] * F(norm.Q[i][j]) * z[j] for i in range(len(z)) for j in range(len(z)))
+
+
+@pytest.mark.parametrize("which", ["region", "degree_two"])
+def test_the_norm_values_against_an_independent_evaluation(request, which):
+    """V(e_1) and V(h) exactly, N(h), N(e_2) and the x2 bound on B as 20-digit upper bounds of their 50-digit values
+    (a root of another index, of another argument or to 16 digits shows)."""
+    cert = request.getfixturevalue(which)
+    vals = region_check.norm_values(cert.system, cert.domain, cert.norm, cert.w)
+    Tc = cert.system.Tc
+    assert vals.degree == cert.norm.degree
+    assert vals.step == _independent_V(cert.norm, (1, 0, 0)) and vals.jump == _independent_V(cert.norm, (-Tc, 1, 1))
+    with mpmath.workdps(50):
+        mp = lambda x: mpmath.mpf(x.numerator) / x.denominator
+        root = lambda x: mp(x) ** (mpmath.mpf(1) / vals.degree)
+
+        def tight_above(bound, exact):  # the BOUND_DIGITS (20) digit value above exact
+            assert mp(bound) >= exact and mp(bound) - exact < exact * mpmath.mpf(10) ** -18
+
+        tight_above(vals.jump_norm, root(vals.jump))
+        tight_above(vals.action_norm, root(_independent_V(cert.norm, (0, 1, 0))))
+        a_min, d_max = cert.domain.a_range[0], cert.domain.d_abs_max
+        tight_above(vals.x2_on_B, (root(cert.w.M) + mp(d_max)) / mp(a_min))
+
+
+# independent re-check ---------------------------------------------------------------------------------
 # independent re-check ---------------------------------------------------------------------------------
 def _q(x):
     x = F(x)
@@ -341,7 +423,6 @@ def test_the_action_claim_comes_from_the_worst_corner_whichever_it_is(region):
     to 3M/2 (exact: 3M/2 V - l^6 = z^T (W + M/2 Q) z, still definite), corner 2 is the worst: the canonical action
     bound must come from it, and a claim from corner 0 alone is refused by the action item (a 'one corner' check
     in either place would accept a |u| bound below what corner 2 allows)."""
-    import dataclasses
 
     system, norm = region.system, region.norm
     domain = Domain.of(region.domain.a_range, region.domain.d_range, region.domain.clip, "13000")
@@ -580,9 +661,12 @@ def test_the_canonical_claims_are_six_digit_decimals_on_their_safe_side_and_tigh
     largest 6-digit decimal below V(e_1)^(-1/2d), V(h)^(-1/2d) and the jump over x2 at rest, bounds the smallest above
     (a_min X - ... within the BOUND_DIGITS roots).  At degree 2 a claim taken as a root of another degree shows."""
     cert = request.getfixturevalue(which)
+    budget = None if cert.claims.dwell is None else (cert.claims.dwell.jump_mass, cert.claims.dwell.gain_mass)
+    cl = region_check.canonical_claims(cert.system, cert.domain, cert.norm, cert.corners, cert.error, cert.w, budget)
+    assert cl == cert.claims
     with mpmath.workdps(50):  # this test's precision only, not the process's
         vals = region_check.norm_values(cert.system, cert.domain, cert.norm, cert.w)
-        n, cl = vals.degree, cert.claims
+        n = vals.degree
         mp = lambda x: mpmath.mpf(x.numerator) / x.denominator
         ulp = lambda x: mpmath.mpf(10) ** (mpmath.floor(mpmath.log10(mp(x))) - 5)
 

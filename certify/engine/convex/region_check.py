@@ -66,10 +66,8 @@ class NormValues:
     degree: int
     step: Fraction  # V(e_1)
     jump: Fraction  # V(h)
-    action: Fraction  # V(e_2)
     jump_norm: Fraction  # >= N(h)
     action_norm: Fraction  # >= N(e_2)
-    w_on_B: Fraction  # >= max_B |w|
     x2_on_B: Fraction  # >= (max_B |w| + max|d|) / a_min
 
 
@@ -86,15 +84,13 @@ def norm_values(system: SampledSystem, domain: Domain, norm: ConvexCertificate, 
         at(ellipsoid.jump_direction(system)),
         at(ellipsoid.action_direction()),
     )
-    w_on_B = root_upper(w.M, n, BOUND_DIGITS)
+    w_on_B = root_upper(w.M, n, BOUND_DIGITS)  # >= max_B |w|
     return NormValues(
         n,
         step,
         jump,
-        action,
         root_upper(jump, n, BOUND_DIGITS),
         root_upper(action, n, BOUND_DIGITS),
-        w_on_B,
         round_up((w_on_B + domain.d_abs_max) / domain.a_range[0], BOUND_DIGITS),
     )
 

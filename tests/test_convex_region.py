@@ -434,6 +434,8 @@ def test_the_action_claim_comes_from_the_worst_corner_whichever_it_is(region):
     budget = None if d is None else (d.jump_mass, d.gain_mass)
     claims = region_check.canonical_claims(system, domain, norm, corners, region.error, region.w, budget)
     assert claims.action_bound**6 >= system.k2**6 * (3 * M / 2)  # the worst corner, checked here
+    # and rounded as every claim: the smallest six-digit decimal above k2 (3M/2)^(1/6) = 12000 (3/2)^(1/6) = 12838.96
+    assert claims.action_bound == F(12839) and F(128389, 10) ** 6 < (3 * M / 2) * system.k2**6
     cert = ConvexRegionCertificate(system, domain, norm, corners, region.error, region.w, claims, region.directions)
     assert region_check.check(cert).valid
     low = dataclasses.replace(claims, action_bound=F(12000))  # k2 M^(1/6) = 12000: corner 0's bound
@@ -541,6 +543,22 @@ def test_dwell_samples_finds_the_least_N_from_any_float_seed(monkeypatch, degree
     assert expected == {2: 138, 6: 414}[degree]
     monkeypatch.setattr(region_check, "_float_seed", lambda *_: max(1, expected + offset))
     assert region_check.dwell_samples(F(99, 100), degree, F(1, 2)) == expected
+
+
+@pytest.mark.parametrize("seed", [1, 2, 5, 64])
+def test_a_first_window_that_already_holds_is_found_from_any_seed(monkeypatch, seed):
+    """beta = 0: N = 1 holds (decay^1 <= 1), so the answer is 1 whatever the seed (the search's failing end starts at
+    0, not at 1, which it has not checked)."""
+    monkeypatch.setattr(region_check, "_float_seed", lambda *_: seed)
+    assert region_check.dwell_samples(F(1, 2), 2, F(0)) == 1
+
+
+def test_a_limit_of_one_sample_is_honoured_whatever_the_seed(monkeypatch):
+    """(1/2)^N <= 1/4 from N = 2 on: with a limit of 1 there is no dwell, though a seed of 2 already holds."""
+    assert region_check.dwell_samples(F(1, 2), 1, F(3, 4)) == 2
+    for seed in (1, 2, 3):
+        monkeypatch.setattr(region_check, "_float_seed", lambda *_, s=seed: s)
+        assert region_check.dwell_samples(F(1, 2), 1, F(3, 4), limit=1) is None
 
 
 def test_a_decay_within_float_rounding_of_one_has_no_dwell_below_the_limit_and_no_crash():

@@ -146,8 +146,16 @@ def test_pow_upper_at_most_hand_cases():
         rational.pow_upper_at_most(F(1, 2), -1, F(1))
     with pytest.raises(ParameterError, match="exponent"):
         rational.pow_upper_at_most(F(1, 2), True, F(1))
-    with pytest.raises(ParameterError, match="base"):
+    with pytest.raises(ParameterError, match=r"^base must be >= 0, got -1/2$"):
         rational.pow_upper_at_most(F(-1, 2), 2, F(1))
+
+
+def test_pow_upper_at_most_rounds_as_pow_upper_by_default():
+    """The default is pow_upper's 30 digits (the digit count moves ties of a dwell's N): (1/3)^2 rounded up to 30
+    digits is above its 31-digit rounding, so that bound is not met."""
+    thirty, thirty_one = rational.pow_upper(F(1, 3), 2), rational.pow_upper(F(1, 3), 2, 31)
+    assert thirty_one < thirty
+    assert rational.pow_upper_at_most(F(1, 3), 2, thirty) and not rational.pow_upper_at_most(F(1, 3), 2, thirty_one)
 
 
 # --------------------------------------------------------------------------- N*

@@ -428,7 +428,7 @@ MUTANTS = (
         "power-exit-at-the-unrounded-base",
         "region",
         "certify/engine/rational.py",
-        "    shrinking = x < 1  # x = 0 or 1: every partial product is x itself",
+        "    shrinking = x < 1  # x = 0 or 1: every squared base is x itself",
         "    shrinking = x < 1\n    if (x <= bound) == shrinking and n:\n        return shrinking",
         ("tests/test_dwell.py::test_pow_upper_at_most_hand_cases",),
     ),

@@ -163,7 +163,7 @@ def pow_upper_at_most(x: Fraction, n: int, bound: Fraction, digits: int = 30) ->
     if isinstance(n, bool) or not isinstance(n, int) or n < 0:
         raise ParameterError(f"exponent must be a non-negative integer, got {n!r}")
     bound = Fraction(bound)
-    shrinking = x < 1  # x = 0 or 1: every partial product is x itself
+    shrinking = x < 1  # x = 0 or 1: every squared base is x itself
     result, base = Fraction(1), x
     while n:
         if n & 1:

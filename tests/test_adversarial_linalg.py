@@ -336,3 +336,14 @@ def test_scaled_float_is_the_float_of_each_exactly_scaled_entry(entries):
         return
     expected = [float(F(x) * F(2) ** -e) for x in entries]
     assert scaled.tolist() == [expected] and 0.5 <= float(np.abs(scaled).max()) <= 2
+
+
+def test_the_elimination_stops_between_its_rows_when_the_budget_is_spent():
+    """A file's 400-digit entries make each elimination row cost seconds: each row is a checkpoint of the command's
+    budget (certify verify --budget), and without an active budget the same test completes."""
+    from certify.engine.budget import Budget, BudgetSpent
+
+    N = [[2, 1], [1, 2]]
+    with Budget(0).bounding(), pytest.raises(BudgetSpent):
+        linalg.leading_minors_positive(N)
+    assert linalg.leading_minors_positive(N)

@@ -404,3 +404,14 @@ def test_products_inverses_and_balls_in_a_cubic_field(a_coeffs, b_coeffs):
         lo, hi = lower_end(ball), upper_end(ball)
         assert F(str(va)) - F(1, 10**12) <= hi and lo <= F(str(va)) + F(1, 10**12)  # the ball holds the value
         assert K.sign(a) == (1 if va > 0 else -1)
+
+
+def test_a_matrix_vector_product_stops_when_the_budget_is_spent():
+    """The exact-JSR product multiplies the entries' sizes at each step: each row is a checkpoint of the budget."""
+    from certify.engine.budget import Budget, BudgetSpent
+
+    K = NumberField(SQRT2)
+    A, v = ((F(1), F(2)), (F(3), F(4))), (K.rational(1), K.rational(1))
+    with Budget(0).bounding(), pytest.raises(BudgetSpent):
+        K.image(A, v)
+    assert K.image(A, v) == (K.rational(3), K.rational(7))

@@ -315,3 +315,13 @@ def test_the_exact_checker_loads_no_solver_and_no_sympy():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_the_rate_check_stops_between_its_pieces_when_the_budget_is_spent(piecewise):
+    """A file may ask for thousands of pieces: the check stops at its next checkpoint (each elimination row, each
+    piece) once the command's budget is spent, and completes without one."""
+    from certify.engine.budget import Budget, BudgetSpent
+
+    with Budget(0).bounding(), pytest.raises(BudgetSpent):
+        check_rate_certificate(piecewise)
+    assert check_rate_certificate(piecewise).valid  # no budget active: the same check completes

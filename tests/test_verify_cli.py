@@ -32,6 +32,23 @@ def test_verify_valid_json(capsys, paper_file):
     assert len(data["endpoint_margins"]) == 2 and data["lambda_min_P"] > 0 and 0 < data["gamma"] < 1
 
 
+def test_a_spent_budget_decides_nothing_and_writes_nothing_on_stdout(capsys, paper_file):
+    """The check runs under --budget: spent at its first exact step, it ends inconclusive (exit 3, one line on
+    stderr naming the flag), never valid; with the default budget the same file is valid."""
+    code, out, err = _run(capsys, "verify", str(paper_file), "--budget", "1e-9")
+    assert code == 3 and out == ""
+    assert err.count("\n") == 1 and "inconclusive: budget of 1e-09 s spent" in err and "--budget" in err
+    assert _run(capsys, "verify", str(paper_file))[0] == 0
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "x", "86401"])
+def test_a_budget_that_is_no_time_is_bad_input(capsys, paper_file, value):
+    with pytest.raises(SystemExit) as stop:  # argparse's own exit, as for every bad flag
+        main(["verify", str(paper_file), "--budget", value])
+    out, err = capsys.readouterr()
+    assert stop.value.code == 2 and out == "" and "argument --budget: must be" in err
+
+
 def test_verify_rejects_one_changed_entry(capsys, paper_file, tmp_path):
     obj = json.loads(paper_file.read_text())
     obj["P"][2][2] = str(int(obj["P"][2][2]) + 10**5)  # one entry, 0.7%: breaks an endpoint LMI

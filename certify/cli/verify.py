@@ -2,7 +2,7 @@
 
 Every kind certify writes is checked by its own exact checker (``certify.engine.registry``):
 the quadratic certificate of Theorem 1, the polynomial (SOS) certificate, the regional
-certificate of the deployed loop and the rate-bounded certificate P(rho).  Exit 0 valid, 1 invalid, 2 malformed (one-line reason).
+certificate of the deployed loop and the rate-bounded certificate P(rho).  Exit 0 valid, 1 invalid, 2 malformed (one-line reason), 3 when ``--budget`` (default 120 s) is spent first.
 Proved bounds are printed rounded in their safe direction (a lower bound down, an upper
 bound up); ``--exact`` prints them as exact rationals, and ``--json`` always holds them exactly.
 A stored ``sha256`` that does not match the content is reported (``sha256_matches: false``,
@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import json
 
+from certify.cli.arguments import seconds
 from certify.console import log
 from certify.engine import registry
+from certify.engine.budget import DEFAULT_SECONDS, Budget
 from certify.engine.certificate import Certificate, family_json
 from certify.engine.system import SampledSystem
 from certify.errors import ExitCode
@@ -39,6 +41,14 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--json", action="store_true", help="print the result as one JSON document on stdout")
     parser.add_argument("--exact", action="store_true", help="print proved bounds as exact rationals")
+    parser.add_argument(
+        "--budget",
+        type=seconds,
+        default=DEFAULT_SECONDS,
+        metavar="SECONDS",
+        help=f"wall-time budget of the check [s] (default {DEFAULT_SECONDS:g}); when it is spent the check decides "
+        "nothing: exit 3, one line on stderr, nothing on stdout",
+    )
 
 
 def _sha256_matches(cert) -> bool | None:
@@ -49,7 +59,10 @@ def _sha256_matches(cert) -> bool | None:
 def run(args) -> int:
     _, cert = registry.read(args.certificate)  # CertificateFormatError -> exit 2 in certify.cli.app
     kind = registry.kind_of(cert)  # the registry's kind (a polynomial file: the sos kind of its degree)
-    result = kind.check(cert)
+    # a file can ask for hours of exact work within the readers' limits (many 400-digit entries, thousands of rate
+    # pieces): the check runs under a budget, and BudgetSpent (exit 3, certify.cli.app) decides nothing
+    with Budget(args.budget, label="certify verify", report=True).bounding():
+        result = kind.check(cert)
     matches = _sha256_matches(cert)
     if matches is False:
         log(

@@ -19,6 +19,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from certify.engine.budget import checkpoint
+
 Matrix = Sequence[Sequence[Fraction]]
 ExactMatrix = tuple[tuple[Fraction, ...], ...]
 
@@ -141,6 +143,7 @@ def leading_minors_positive(N: Sequence[Sequence[int]]) -> bool:
         if pivot <= 0:
             return False
         row_k = work[k]
+        checkpoint()  # a row of 400-digit entries costs seconds: a command's budget binds here
         for i in range(k + 1, n):
             row_i, w_ki = work[i], row_k[i]
             for j in range(i, n):

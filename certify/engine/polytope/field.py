@@ -26,6 +26,7 @@ from typing import Any
 
 from flint import arb, fmpq
 
+from certify.engine.budget import checkpoint
 from certify.engine.linalg import Matrix
 from certify.engine.polytope.algebraic import RealAlgebraic, with_precision
 
@@ -193,6 +194,7 @@ class NumberField:
         """A v for a rational matrix A."""
         out = []
         for row in A:
+            checkpoint()  # the exact-JSR product multiplies the entries' sizes at each step
             acc = [Fraction(0)] * self.degree
             for a, x in zip(row, v):
                 if a:

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certify.engine.budget import checkpoint
 from certify.engine.linalg import is_positive_definite, min_eig_lower_bound
 from certify.engine.rate.certificate import RateCertificate
 from certify.engine.rate.decrease import affine_dynamics, decrease_matrix
@@ -115,6 +116,7 @@ def check_parametrisation(
     dynamics = affine_dynamics(system)
     margin: Fraction | None = None
     for piece in pieces:
+        checkpoint()  # a file may ask for thousands of pieces
         t = proved_margin(decrease_matrix(system, param, piece, dynamics), piece.lo, piece.hi)
         if t is None:
             reasons.append(

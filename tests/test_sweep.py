@@ -419,3 +419,20 @@ def test_ctrl_c_while_the_workers_start_exits_130_without_a_traceback(tmp_path):
         err = proc.communicate(timeout=60)[1]
         assert proc.returncode == 130 and "Traceback" not in err, (attempt, proc.returncode, err[-2000:])
         assert "interrupted" in err.strip().splitlines()[-1]
+
+
+@pytest.mark.parametrize("failure", [OSError("refused"), ValueError("bad address"), AssertionError()])
+def test_a_scheduler_that_cannot_be_reached_is_bad_input_not_an_internal_error(monkeypatch, failure):
+    """Whatever distributed's Client raises on connecting (its loop runner asserts when its event-loop thread did not
+    start in time, seen on a loaded machine), --scheduler is refused with one line naming the address."""
+    import distributed
+
+    from certify.errors import ParameterError
+    from certify.sweep import executors
+
+    def refuse(*args, **kwargs):
+        raise failure
+
+    monkeypatch.setattr(distributed, "Client", refuse)
+    with pytest.raises(ParameterError, match=r"^--scheduler 'tcp://127\.0\.0\.1:1': cannot connect"):
+        executors.connect("tcp://127.0.0.1:1")

@@ -76,7 +76,9 @@ def connect(scheduler: Any):
         raise ParameterError("--scheduler needs dask[distributed] installed") from None
     try:
         return Client(scheduler, timeout="10s") if isinstance(scheduler, str) else Client(scheduler)
-    except (OSError, TimeoutError, ValueError) as exc:  # ValueError: a malformed address ("", "foo", "tcp://")
+    # ValueError: a malformed address ("", "foo", "tcp://"); AssertionError: distributed's loop runner asserts
+    # when its event-loop thread has not started in time (seen on a loaded machine, for any address)
+    except (OSError, TimeoutError, ValueError, AssertionError) as exc:
         raise ParameterError(f"--scheduler {scheduler!r}: cannot connect ({' '.join(str(exc).split())})") from None
 
 

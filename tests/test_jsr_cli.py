@@ -90,6 +90,25 @@ def test_no_upper_bound_is_exit_3(tmp_path, capsys, monkeypatch):
     assert out["upper"] is None and Fraction(out["lower"]) <= 1
 
 
+def test_a_budget_spent_in_the_exact_attempt_still_reports_the_enclosure(tmp_path, capsys, monkeypatch):
+    """The exact attempt's polytope growth checks the command's budget at every product; spent there, the attempt
+    proves nothing and the command still prints its document (exit 3), not an error in place of the lower bound."""
+    import certify.engine.jsr.ladder as ladder
+    from certify.engine.budget import checkpoint
+
+    def exact_step_past_the_budget(*args, **kwargs):
+        while True:  # a long exact step: only the command's budget ends it
+            checkpoint()
+
+    monkeypatch.setattr(ladder, "exact_jsr", exact_step_past_the_budget)
+    path = _write(tmp_path, {"matrices": [[[1, 1], [0, 1]], [["1", "0"], ["1", "1"]]]})
+    assert main(["jsr", path, "--json", "--seconds", "0.5"]) == 3
+    out = json.loads(capsys.readouterr().out)
+    assert out["upper"] is None and Fraction(out["lower"]) > 1  # the witness bound proved before the exact attempt
+    assert out["exact"]["proved"] is False and "budget of 0.5 s spent" in out["exact"]["reason"]
+    assert "budget of 0.5 s spent" in out["stopped"]
+
+
 def test_seconds_bounds_the_whole_command_and_a_spent_budget_is_reported(tmp_path, capsys):
     """--seconds is the budget of the search, the solves and the exact checks together; when it runs out before an
     upper bound is proved, the output says so (exit 3), never a bound it did not prove."""

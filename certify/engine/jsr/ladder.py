@@ -33,6 +33,7 @@ from certify.engine.jsr.matrix_set import MatrixSet
 from certify.engine.jsr.polynomial_bound import PolynomialBound
 from certify.engine.linalg import safe_float
 from certify.engine.sos.certificate import MAX_GRAM_SIZE
+from certify.engine.witness.block_search import Pattern
 from certify.numbers import format_exact, lower_bound_float, upper_bound_float
 
 #: the ladder stops once (upper - lower) / lower is at most this
@@ -207,6 +208,16 @@ def _climb(
     return rungs, proved, f"top of the ladder (degree {top})"
 
 
+def _exact_attempt(matrices: MatrixSet, extra: list[Pattern], seconds: float) -> ExactJsr:
+    """The exact attempt within its share; a long exact step the command's budget cuts short proves nothing, and the
+    enclosure is still reported (not an error in place of the lower bound already proved)."""
+    began = time.perf_counter()
+    try:
+        return exact_jsr(matrices, extra, seconds=min(EXACT_CAP, EXACT_SHARE * seconds))
+    except BudgetSpent:
+        return ExactJsr(None, None, f"the exact attempt stopped: {_spent()}", None, time.perf_counter() - began)
+
+
 def jsr_ladder(matrices: MatrixSet, seconds: float = DEFAULT_SECONDS, degree: int | None = None) -> JsrResult:
     """The exact value or the tightest enclosure within ``seconds`` (module docstring); ``degree`` fixes the ladder."""
     start = time.perf_counter()
@@ -214,7 +225,7 @@ def jsr_ladder(matrices: MatrixSet, seconds: float = DEFAULT_SECONDS, degree: in
     search = replace(enclosure.DEFAULT_SEARCH, seconds=min(SEARCH_CAP, max(SEARCH_SHARE * seconds, min(seconds, 1.0))))
     lower = enclosure.lower_bound(matrices, search)
     extra = [lower.pattern] if lower.pattern else []
-    exact = exact_jsr(matrices, extra, seconds=min(EXACT_CAP, EXACT_SHARE * seconds))
+    exact = _exact_attempt(matrices, extra, seconds)
     rungs, proved, stopped = _climb(matrices, lower.value, exact, degree, deadline)
     best = min(proved, key=lambda u: u.value) if proved else None
     low, high = lower.value, None if best is None else best.value

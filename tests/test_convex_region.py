@@ -218,10 +218,10 @@ def test_the_dwell_inequality_has_the_degree_as_exponent(region):
     assert not region_check.dwell_holds(norm.decay, norm.degree, dwell.samples - 1, beta)
     # the same two facts in 60-digit logarithms, independent of dwell_holds: N log(decay) <= 2d log(1 - beta); the
     # upward rounding of pow_upper (30 digits) could move N* only if the real threshold were within ~1e-29 of an integer
-    mpmath.mp.dps = 60
     log = lambda x: mpmath.log(mpmath.mpf(x.numerator) / x.denominator)
-    assert dwell.samples * log(norm.decay) <= norm.degree * log(1 - beta)
-    assert (dwell.samples - 1) * log(norm.decay) > norm.degree * log(1 - beta)
+    with mpmath.workdps(60):  # local: a global precision would slow every later mpmath user of this worker
+        assert dwell.samples * log(norm.decay) <= norm.degree * log(1 - beta)
+        assert (dwell.samples - 1) * log(norm.decay) > norm.degree * log(1 - beta)
 
 
 def test_a_norm_that_fails_its_own_check_fails_the_region(region):
@@ -346,12 +346,12 @@ def test_independent_recheck_of_corners_claims_and_dwell(region):
     assert _q(claims.reference_step) ** n * at([1, 0, 0]) <= 1
     assert _q(claims.regime_jump) ** n * at([-Tc, 1, 1]) <= 1
     assert (_q(claims.a_step) * 80) ** n * at([-Tc, 1, 1]) <= 1  # worst rest x2 = max|d| / a_min = 8 / 0.1
-    mpmath.mp.dps = 60
     root = lambda x: mpmath.mpf(sp.Rational(x).p) / sp.Rational(x).q
-    N_h, N_e2 = (root(at(x)) ** (mpmath.mpf(1) / n) for x in ([-Tc, 1, 1], [0, 1, 0]))
-    beta = root(_q(claims.dwell.jump_mass)) * N_h + root(_q(claims.dwell.gain_mass)) * root(Tc * u_max) * N_e2
-    decay = root(_q(norm.decay))
-    assert claims.dwell.samples * mpmath.log(decay) <= n * mpmath.log(1 - beta)  # gamma^N <= 1 - beta
+    with mpmath.workdps(60):  # local, as above
+        N_h, N_e2 = (root(at(x)) ** (mpmath.mpf(1) / n) for x in ([-Tc, 1, 1], [0, 1, 0]))
+        beta = root(_q(claims.dwell.jump_mass)) * N_h + root(_q(claims.dwell.gain_mass)) * root(Tc * u_max) * N_e2
+        decay = root(_q(norm.decay))
+        assert claims.dwell.samples * mpmath.log(decay) <= n * mpmath.log(1 - beta)  # gamma^N <= 1 - beta
 
 
 @pytest.mark.slow  # slow: a float simulation of the recursion over every claim (about 9 s); the claims are proved

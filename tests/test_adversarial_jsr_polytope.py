@@ -552,3 +552,48 @@ def test_the_first_refinement_of_a_fresh_number_has_the_full_width():
     root = RealAlgebraic((F(-2), F(0), F(1)), F(1), F(2))  # nothing cached yet: 10 bisections from (1, 2)
     lo, hi = root.interval(10)
     assert hi - lo == F(1, 2**10) and lo * lo < 2 < hi * hi
+
+
+def _wide_value(degree: int = 64, digits: int = 399) -> RealAlgebraic:
+    """A monic q of the reader's largest degree with 400-digit coefficients, q(0) < 0 < q(10^399): a Sturm chain of
+    minutes before the budget was read in it (every such file passes the reader)."""
+    import random
+
+    rng = random.Random(1)
+    q = [F(rng.randrange(10**digits, 10 ** (digits + 1)) * rng.choice((-1, 1))) for _ in range(degree)] + [F(1)]
+    q[0] = -abs(q[0])
+    return RealAlgebraic(tuple(q), F(0), F(10**399))
+
+
+def test_the_value_checks_stop_when_the_budget_is_spent():
+    """The Sturm count and the bisection of the value read the command's budget at every step."""
+    from certify.engine.budget import Budget, BudgetSpent
+    from certify.engine.rate.roots import negated_remainder, primitive, sturm_sequence
+
+    wide = _wide_value(16, 100)  # small enough to run to the end in a second should a checkpoint be missing
+    for step in (wide.problems, lambda: wide.interval(64)):
+        with Budget(0).bounding(), pytest.raises(BudgetSpent):
+            step()
+    q = primitive(wide.polynomial)
+    with Budget(0).bounding(), pytest.raises(BudgetSpent):
+        negated_remainder(q, q[1:])  # one pseudo-division alone is a checkpoint, not only the chain
+    small = primitive((F(-2), F(0), F(1)))  # without an active budget the same functions run to the end
+    assert sturm_sequence(small) == [(-2, 0, 1), (0, 1), (1,)]
+    assert RealAlgebraic((F(-2), F(0), F(1)), F(1), F(2)).problems() == []
+
+
+def test_certify_verify_of_a_degree_64_value_stops_within_its_budget(tmp_path, capsys):
+    """The crafted file (one 1 x 1 matrix, one vertex, q of degree 64 with 400-digit coefficients) took 128-130 s
+    and then said INVALID; within a budget it decides nothing: exit 3, one line, nothing on stdout."""
+    import time
+
+    wide = _wide_value()
+    one = (F(1),) + (F(0),) * 63
+    cert = JsrPolytopeCertificate((((F(1),),),), wide, (0,), 1, ((one,),), (0,), ((((0, one),),),))
+    path = tmp_path / "wide.json"
+    cert.dump(path)
+    began = time.perf_counter()
+    assert main(["verify", str(path), "--budget", "0.5"]) == 3
+    assert time.perf_counter() - began < 30  # the budget, plus one step between two checkpoints (not minutes)
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and "budget of 0.5 s spent" in err

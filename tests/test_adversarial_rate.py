@@ -633,3 +633,17 @@ def test_load_names_the_file_and_reads_it_strictly(tmp_path):
     assert rate_file.load(path) == rate_file.from_json(small_certificate())
     with pytest.raises(CertificateFormatError, match="cannot read"):
         rate_file.load(tmp_path / "missing.json")
+
+
+def test_a_large_determinant_stops_between_its_interpolation_points_when_the_budget_is_spent():
+    """det M(rho) past 3 x 3 is interpolated from deg + 1 exact determinants (49 for a 16-state file): each point
+    reads the command's budget, and without one the same determinant is the cofactor expansion's."""
+    from certify.engine.budget import Budget, BudgetSpent
+
+    M = tuple(tuple(poly([Fraction(i == j), Fraction(1, 1 + i + j)]) for j in range(4)) for i in range(4))
+    with Budget(0).bounding(), pytest.raises(BudgetSpent):
+        determinant(M)
+    rho = sp.Symbol("rho")
+    expected = sp.Matrix(4, 4, lambda i, j: int(i == j) + sp.Rational(1, 1 + i + j) * rho).det()
+    got = determinant(M)
+    assert sp.expand(sum(sp.Rational(c.numerator, c.denominator) * rho**k for k, c in enumerate(got)) - expected) == 0

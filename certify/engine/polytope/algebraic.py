@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 from flint import arb, ctx, fmpq, fmpq_poly
 
 from certify.display import Displayed
+from certify.engine.budget import checkpoint
 
 if TYPE_CHECKING:  # the stub's class: flint builds the manager in C
     from flint.flint_base.flint_context import PrecisionManager
@@ -90,6 +91,7 @@ class RealAlgebraic(Displayed):
         for _ in range(done, steps):
             if lo == hi:
                 break
+            checkpoint()  # each step evaluates q of degree up to 64 at a point of up to 8192 more bits
             mid = (lo + hi) / 2
             at_mid = self.sign_at(mid)
             if at_mid == 0:

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
+from certify.engine.budget import checkpoint
 from certify.engine.linalg import ExactMatrix, Matrix
 
 Poly = tuple[Fraction, ...]
@@ -132,7 +133,10 @@ def _interpolated_determinant(M: PolyMatrix) -> Poly:
 
     bound = sum(max((degree(p) for p in row), default=0) for row in M)
     points = [Fraction(k) for k in range(max(bound, 0) + 1)]
-    values = [exact_determinant([list(row) for row in evaluate_matrix(M, x)]) for x in points]
+    values = []
+    for x in points:
+        checkpoint()  # one exact n x n determinant per point, degree + 1 of them (n = 16: 49)
+        values.append(exact_determinant([list(row) for row in evaluate_matrix(M, x)]))
     return poly(interpolate(points, values))
 
 

@@ -20,6 +20,7 @@ from fractions import Fraction
 from functools import reduce
 from itertools import pairwise
 
+from certify.engine.budget import checkpoint
 from certify.engine.rate.polynomial import Poly
 
 IntPoly = tuple[int, ...]  # constant first, no trailing zeros, content 1, any sign
@@ -57,6 +58,7 @@ def negated_remainder(A: IntPoly, B: IntPoly) -> IntPoly:
     lead, dB = B[-1], len(B) - 1
     k = 0
     while len(remainder) - 1 >= dB and remainder:
+        checkpoint()  # a file's degree-64 polynomial of 400-digit coefficients costs minutes per Sturm chain
         top = remainder[-1]
         shift = len(remainder) - 1 - dB
         remainder = [c * lead for c in remainder]

@@ -347,3 +347,78 @@ def test_the_elimination_stops_between_its_rows_when_the_budget_is_spent():
     with Budget(0).bounding(), pytest.raises(BudgetSpent):
         linalg.leading_minors_positive(N)
     assert linalg.leading_minors_positive(N)
+
+
+def _distinct_denominators(count: int) -> list[Fraction]:
+    """1 / (10^399 + 2k + 1): pairwise (almost) coprime 400-digit denominators, each within the readers' limit."""
+    return [Fraction(1, 10**399 + 2 * k + 1) for k in range(count)]
+
+
+def _off_diagonal(m: int, entries: list[Fraction]) -> list[list[Fraction]]:
+    Q = [[Fraction(int(i == j)) for j in range(m)] for i in range(m)]
+    pairs = [(r, c) for r in range(m) for c in range(r + 1, m)]
+    for (i, j), x in zip(pairs, entries):
+        Q[i][j] = Q[j][i] = x
+    return Q
+
+
+def test_a_common_denominator_past_the_size_limit_decides_nothing():
+    """55 distinct 400-digit denominators in a 12 x 12 matrix: their lcm has about 73,000 bits, past the limit of
+    2^16: the check decides nothing (a spent budget to every command), and the same numbers over one shared
+    denominator, or a denominator of exactly 2^16 bits, are decided."""
+    from certify.engine.budget import BudgetSpent, SizeLimitReached
+
+    with pytest.raises(SizeLimitReached, match="12 x 12 matrix has more than 65536 bits") as refused:
+        linalg.is_positive_definite(_off_diagonal(12, _distinct_denominators(55)))
+    assert isinstance(refused.value, BudgetSpent)  # every command reads it as a spent budget: nothing decided
+    assert linalg.is_positive_definite(_off_diagonal(12, [Fraction(1, 10**399)] * 66))
+    near = _off_diagonal(3, [Fraction(1, 2**65535)])  # bits(lcm) = 65536 exactly: at the limit, not past it
+    assert linalg.integer_form(near)[1] == 2**65535 and linalg.is_positive_definite(near)
+
+
+def test_the_lcm_of_many_denominators_stops_at_the_limit(monkeypatch):
+    """A crafted convex file (Q 120 x 120 over 1890 distinct 400-digit denominators) took 150-190 s and 1.3-1.6 GB:
+    the lcm fold never holds more than the limit's worth of denominators and stops there, before any integer of the
+    elimination exists."""
+    import math
+
+    from certify.engine.budget import SizeLimitReached
+
+    folds = []
+    lcm = math.lcm
+
+    def bounded_lcm(*args: int) -> int:
+        folds.append(args)
+        assert sum(a.bit_length() for a in args) <= linalg.MAX_DENOMINATOR_BITS + 2 * 1330, "an unbounded lcm"
+        assert len(folds) <= linalg.MAX_DENOMINATOR_BITS // 1328 + 2, "the fold went on past the limit"
+        return lcm(*args)
+
+    monkeypatch.setattr(math, "lcm", bounded_lcm)
+    with pytest.raises(SizeLimitReached):
+        linalg.is_positive_definite(_off_diagonal(60, _distinct_denominators(1770)))
+
+
+def test_an_elimination_past_the_size_limit_decides_nothing():
+    """n^3 b <= 2^35: the widest Bareiss step holds about n^3 b / 13.5 bits (b the entries' bits)."""
+    from certify.engine.budget import SizeLimitReached
+
+    n = 32
+    limit_bits = linalg.MAX_ELIMINATION_BITS // n**3  # 2^20 bits per entry for n = 32
+    N = [[int(i == j) for j in range(n)] for i in range(n)]
+    N[n - 1][n - 1] = 2 ** (limit_bits - 1)  # bit length limit_bits: at the limit (the pivots before it are 1)
+    assert linalg.leading_minors_positive(N)
+    N[n - 1][n - 1] = 2**limit_bits  # one bit more
+    with pytest.raises(SizeLimitReached, match="32 x 32 matrix of 1048577-bit integers"):
+        linalg.leading_minors_positive(N)
+    N[n - 1][n - 1] = -(2**limit_bits)  # a negative entry counts by its size too
+    with pytest.raises(SizeLimitReached):
+        linalg.leading_minors_positive(N)
+
+
+def test_a_congruence_stops_between_its_rows_when_the_budget_is_spent():
+    from certify.engine.budget import Budget, BudgetSpent
+
+    A, P = [[Fraction(1, 2), Fraction(0)], [Fraction(1, 3), Fraction(1)]], [[Fraction(2), 0], [0, Fraction(1)]]
+    with Budget(0).bounding(), pytest.raises(BudgetSpent):
+        linalg.congruence(A, P)
+    assert linalg.congruence(A, P) == linalg.matmul(linalg.transpose(A), linalg.matmul(P, A))

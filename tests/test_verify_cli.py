@@ -41,6 +41,35 @@ def test_a_spent_budget_decides_nothing_and_writes_nothing_on_stdout(capsys, pap
     assert _run(capsys, "verify", str(paper_file))[0] == 0
 
 
+def test_a_file_past_the_size_limit_decides_nothing_at_once(capsys, tmp_path):
+    """A convex file whose Q (36 x 36) has 630 distinct 400-digit denominators passes the reader with its hash; its
+    check once took 13 s (its 120 x 120 sibling 150-190 s and 1.3 GB past a 2-s budget).  It is refused by the size
+    limit before any elimination: exit 3, one line naming the limit, nothing on stdout."""
+    import time
+
+    from certify.engine.convex.certificate import ConvexCertificate
+    from certify.engine.convex.hessian import hessian_basis
+    from certify.engine.sos.polynomial import monomial_basis
+
+    n, degree = 8, 4
+    m, h = len(monomial_basis(n, degree // 2)), len(hessian_basis(n, degree // 2))
+    eye = lambda k: tuple(tuple(Fraction(int(i == j)) for j in range(k)) for i in range(k))
+    Q = [list(row) for row in eye(m)]
+    pairs = [(i, j) for i in range(m) for j in range(i + 1, m)]
+    for k, (i, j) in enumerate(pairs):
+        Q[i][j] = Q[j][i] = Fraction(1, 10**399 + 2 * k + 1)
+    A = tuple(tuple(Fraction(int(i == j), 2) for j in range(n)) for i in range(n))
+    cert = ConvexCertificate(degree=degree, coordinates=eye(n), Q=Q, H=eye(h), S=(eye(m),), matrices=(A,))
+    path = tmp_path / "wide.json"
+    path.write_text(json.dumps(cert.to_json()), encoding="utf-8")
+    began = time.perf_counter()
+    assert main(["verify", str(path)]) == 3
+    assert time.perf_counter() - began < 10  # refused before the work, whatever the budget (default 120 s)
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1
+    assert "the common denominator of a 36 x 36 matrix has more than 65536 bits" in err
+
+
 @pytest.mark.parametrize("value", ["0", "-1", "x", "86401"])
 def test_a_budget_that_is_no_time_is_bad_input(capsys, paper_file, value):
     with pytest.raises(SystemExit) as stop:  # argparse's own exit, as for every bad flag

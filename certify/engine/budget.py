@@ -142,6 +142,15 @@ class BudgetSpent(Exception):
     """
 
 
+class SizeLimitReached(BudgetSpent):
+    """An exact step would hold integers past certify's size limits (:data:`certify.engine.linalg.MAX_DENOMINATOR_BITS`,
+    :data:`certify.engine.linalg.MAX_ELIMINATION_BITS`): like a spent budget, it decides nothing (exit 3).
+
+    A file's many unrelated 400-digit numbers can ask for gigabytes of integers before the next checkpoint; the
+    limit refuses that work before it starts, where a budget would only stop it after the memory is spent.
+    """
+
+
 def checkpoint(where: str = "a long exact step") -> None:
     """Raise :class:`BudgetSpent` if the active budget is spent (called in the loops of long exact steps:
     building and checking large polynomial certificates, so that no step outlives the command's budget)."""
@@ -154,6 +163,7 @@ __all__ = [
     "BUDGET_SPENT",
     "Budget",
     "BudgetSpent",
+    "SizeLimitReached",
     "checkpoint",
     "DEFAULT_SECONDS",
     "MIN_SOLVE_SECONDS",

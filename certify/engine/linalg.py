@@ -16,13 +16,23 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from fractions import Fraction
+from itertools import chain
 
 import numpy as np
 
-from certify.engine.budget import checkpoint
+from certify.engine.budget import SizeLimitReached, checkpoint
 
 Matrix = Sequence[Sequence[Fraction]]
 ExactMatrix = tuple[tuple[Fraction, ...], ...]
+
+#: Size limits of exact integer work: past them a step decides nothing (SizeLimitReached, exit 3), before it holds
+#: the integers.  A file may carry hundreds of unrelated 400-digit numbers, whose common denominator alone has
+#: hundreds of thousands of digits; certify's own certificates stay below 400 bits in every test.
+#: The common denominator of one matrix, in bits (the lcm of about 49 unrelated 400-digit denominators).
+MAX_DENOMINATOR_BITS = 2**16
+#: n^3 b for the elimination of an n x n matrix of b-bit integers: Bareiss's step-k entries are (k+1)-minors, so the
+#: widest step holds about n^3 b / 13.5 bits (about 320 MB at this limit; n = 16 allows b = 8.4 million bits).
+MAX_ELIMINATION_BITS = 2**35
 
 
 def _over_common_denominator(entries: Sequence[Fraction]) -> tuple[list[int], int]:
@@ -56,13 +66,28 @@ def integer_form(M: Matrix) -> tuple[list[list[int]], int]:
     An entry that is neither an int nor a Fraction (a float) is first converted exactly by ``Fraction``.
     """
     rows = [[x if isinstance(x, (int, Fraction)) else Fraction(x) for x in row] for row in M]
-    d = math.lcm(*[x.denominator for row in rows for x in row])
+    denominators = {x.denominator for row in rows for x in row}  # each distinct one once: the lcm of a set
+    if sum(map(int.bit_length, denominators)) <= MAX_DENOMINATOR_BITS:  # bits(lcm) <= bits(product): within
+        d = math.lcm(*denominators)
+    else:
+        d = 1
+        for q in denominators:
+            d = math.lcm(d, q)
+            if d.bit_length() > MAX_DENOMINATOR_BITS:  # the fold stops here: its cost is bounded by the limit
+                raise SizeLimitReached(
+                    f"the common denominator of a {len(rows)} x {len(rows[0])} matrix has more than "
+                    f"{MAX_DENOMINATOR_BITS} bits (certify's size limit of one exact matrix)"
+                )
     return [[x.numerator * (d // x.denominator) for x in row] for row in rows], d
 
 
 def _integer_product(X: Sequence[Sequence[int]], Y: Sequence[Sequence[int]]) -> list[list[int]]:
     columns = list(zip(*Y))
-    return [[sum(a * b for a, b in zip(row, column)) for column in columns] for row in X]
+    product = []
+    for row in X:
+        checkpoint()  # n^2 products of up to 2^16-bit integers per row
+        product.append([sum(a * b for a, b in zip(row, column)) for column in columns])
+    return product
 
 
 def _integer_congruence(A: Matrix, P: Matrix) -> tuple[list[list[int]], int, list[list[int]], int]:
@@ -136,6 +161,12 @@ def leading_minors_positive(N: Sequence[Sequence[int]]) -> bool:
     stops at the first minor <= 0; until then each divisor D_k is > 0.
     """
     n = len(N)
+    bits = max(map(int.bit_length, map(abs, chain.from_iterable(N))), default=0)
+    if n**3 * bits > MAX_ELIMINATION_BITS:
+        raise SizeLimitReached(
+            f"the elimination of a {n} x {n} matrix of {bits}-bit integers would hold about "
+            f"{n**3 * bits // (27 * 2**22)} MB at its widest step (certify's size limit: n^3 b <= 2^35)"
+        )
     work = [list(row) for row in N]
     previous = 1
     for k in range(n):
@@ -239,6 +270,8 @@ __all__ = [
     "transpose",
     "congruence",
     "integer_form",
+    "MAX_DENOMINATOR_BITS",
+    "MAX_ELIMINATION_BITS",
     "stein",
     "leading_minors_positive",
     "subtract",

@@ -124,7 +124,11 @@ def monomial_images(A: Sequence[Sequence[Fraction]], degree: int) -> dict[Expone
                     product[mono] = product.get(mono, 0) + ca * cb
             images[m] = {mono: c for mono, c in product.items() if c}
     scale = d**degree
-    return {m: _to_form(images[m], scale) for m in monomial_basis(n, degree)}
+    out: dict[Exponent, Form] = {}
+    for m in monomial_basis(n, degree):
+        checkpoint()  # each image's Fractions reduce its integers by d^degree (one gcd per coefficient)
+        out[m] = _to_form(images[m], scale)
+    return out
 
 
 def substitute(p: Mapping[Exponent, Fraction], A: Sequence[Sequence[Fraction]]) -> Form:

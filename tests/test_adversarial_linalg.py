@@ -408,7 +408,8 @@ def test_an_elimination_past_the_size_limit_decides_nothing():
     N[n - 1][n - 1] = 2 ** (limit_bits - 1)  # bit length limit_bits: at the limit (the pivots before it are 1)
     assert linalg.leading_minors_positive(N)
     N[n - 1][n - 1] = 2**limit_bits  # one bit more
-    with pytest.raises(SizeLimitReached, match="32 x 32 matrix of 1048577-bit integers"):
+    # 32^3 * 1048577 / (13.5 * 8 * 2^20) = 303.4: the message says MB in whole numbers
+    with pytest.raises(SizeLimitReached, match="32 x 32 matrix of 1048577-bit integers would hold about 303 MB at"):
         linalg.leading_minors_positive(N)
     N[n - 1][n - 1] = -(2**limit_bits)  # a negative entry counts by its size too
     with pytest.raises(SizeLimitReached):

@@ -374,6 +374,10 @@ def test_a_common_denominator_past_the_size_limit_decides_nothing():
     assert linalg.is_positive_definite(_off_diagonal(12, [Fraction(1, 10**399)] * 66))
     near = _off_diagonal(3, [Fraction(1, 2**65535)])  # bits(lcm) = 65536 exactly: at the limit, not past it
     assert linalg.integer_form(near)[1] == 2**65535 and linalg.is_positive_definite(near)
+    # the fold itself at the limit: 3 divides q = 2^65535 + 1 (odd, 65536 bits), so the lcm is q, exactly at it
+    q = 2**65535 + 1
+    odd = _off_diagonal(3, [Fraction(1, q), Fraction(1, 3)])
+    assert linalg.integer_form(odd)[1] == q and linalg.is_positive_definite(odd)
 
 
 def test_the_lcm_of_many_denominators_stops_at_the_limit(monkeypatch):

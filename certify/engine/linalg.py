@@ -64,6 +64,7 @@ def integer_form(M: Matrix) -> tuple[list[list[int]], int]:
     """(N, d) with M = N / d exactly: d > 0 the lcm of the entries' denominators, N integer.
 
     An entry that is neither an int nor a Fraction (a float) is first converted exactly by ``Fraction``.
+    Raises :class:`SizeLimitReached` (nothing decided) when d would pass :data:`MAX_DENOMINATOR_BITS` bits.
     """
     rows = [[x if isinstance(x, (int, Fraction)) else Fraction(x) for x in row] for row in M]
     denominators = {x.denominator for row in rows for x in row}  # each distinct one once: the lcm of a set
@@ -158,7 +159,8 @@ def leading_minors_positive(N: Sequence[Sequence[int]]) -> bool:
     Fraction-free elimination (Bareiss): at step k the pivot work[k][k] is D_{k+1}, and every update
     (D_{k+1} w_ij - w_ki w_kj) / D_k divides exactly (Sylvester's identity), so the entries stay integers
     (minors of N).  The elimination keeps N's symmetry, so only the upper triangle is updated and read.  It
-    stops at the first minor <= 0; until then each divisor D_k is > 0.
+    stops at the first minor <= 0; until then each divisor D_k is > 0.  Raises :class:`SizeLimitReached` (nothing
+    decided) before any work when n^3 b > :data:`MAX_ELIMINATION_BITS` (b the largest entry's bits).
     """
     n = len(N)
     bits = max(map(int.bit_length, map(abs, chain.from_iterable(N))), default=0)

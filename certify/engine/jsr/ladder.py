@@ -191,9 +191,9 @@ def _climb(
         try:
             upper = tuned.bound(matrices, hint if hint is None or math.isfinite(hint) else None)
             ok = upper is not None and tuned.check(matrices, upper)
-        except BudgetSpent:  # a long exact step met the command's budget: this rung proves nothing
-            rungs.append(Rung(tuned.name, tuned.degree, time.perf_counter() - began, None, "the budget ran out"))
-            return rungs, proved, f"{_spent()} at degree {tuned.degree}"
+        except BudgetSpent as spent:  # the command's budget or a size limit stopped an exact step: nothing proved
+            rungs.append(Rung(tuned.name, tuned.degree, time.perf_counter() - began, None, str(spent)))
+            return rungs, proved, f"{spent} at degree {tuned.degree}"
         rungs.append(
             Rung(
                 tuned.name, tuned.degree, time.perf_counter() - began, upper.value if ok and upper is not None else None
@@ -214,8 +214,8 @@ def _exact_attempt(matrices: MatrixSet, extra: list[Pattern], seconds: float) ->
     began = time.perf_counter()
     try:
         return exact_jsr(matrices, extra, seconds=min(EXACT_CAP, EXACT_SHARE * seconds))
-    except BudgetSpent:
-        return ExactJsr(None, None, f"the exact attempt stopped: {_spent()}", None, time.perf_counter() - began)
+    except BudgetSpent as spent:  # its own reason: the budget's, or the size limit's (SizeLimitReached)
+        return ExactJsr(None, None, f"the exact attempt stopped: {spent}", None, time.perf_counter() - began)
 
 
 def jsr_ladder(matrices: MatrixSet, seconds: float = DEFAULT_SECONDS, degree: int | None = None) -> JsrResult:
